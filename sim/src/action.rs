@@ -1,0 +1,167 @@
+//! The actions an agent can take, as data: serde for JSON, `FromStr` for the command line.
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::SimError;
+
+/// One agent action. Serialised as `{"action": "MoveAhead"}` or
+/// `{"action": "Teleport", "x": 1.0, "z": 2.0, "rotation_deg": 90.0, "horizon_deg": 30.0}`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "action")]
+pub enum Action {
+    /// Step forward by the agent's step length.
+    MoveAhead,
+    /// Step backward.
+    MoveBack,
+    /// Step to the left without turning.
+    MoveLeft,
+    /// Step to the right without turning.
+    MoveRight,
+    /// Turn left (counter-clockwise seen from above) by the rotation step.
+    RotateLeft,
+    /// Turn right by the rotation step.
+    RotateRight,
+    /// Tilt the camera up by the horizon step.
+    LookUp,
+    /// Tilt the camera down by the horizon step.
+    LookDown,
+    /// Put the agent at a pose, for episode setup. Rotation and horizon keep their values when absent.
+    Teleport {
+        x: f32,
+        z: f32,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        rotation_deg: Option<f32>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        horizon_deg: Option<f32>,
+    },
+    /// Do nothing; returns fresh metadata (AI2-THOR's `Done`).
+    Done,
+}
+
+impl Action {
+    /// The action's name as AI2-THOR spells it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Action::MoveAhead => "MoveAhead",
+            Action::MoveBack => "MoveBack",
+            Action::MoveLeft => "MoveLeft",
+            Action::MoveRight => "MoveRight",
+            Action::RotateLeft => "RotateLeft",
+            Action::RotateRight => "RotateRight",
+            Action::LookUp => "LookUp",
+            Action::LookDown => "LookDown",
+            Action::Teleport { .. } => "Teleport",
+            Action::Done => "Done",
+        }
+    }
+
+    /// Parses a comma-separated list such as `MoveAhead,RotateLeft,Teleport:1.5:2:90`.
+    pub fn parse_list(text: &str) -> Result<Vec<Action>, SimError> {
+        text.split(',').map(str::trim).filter(|s| !s.is_empty()).map(str::parse).collect()
+    }
+}
+
+impl fmt::Display for Action {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Action::Teleport { x, z, rotation_deg, horizon_deg } => {
+                write!(f, "Teleport:{x}:{z}")?;
+                if let Some(r) = rotation_deg {
+                    write!(f, ":{r}")?;
+                    if let Some(h) = horizon_deg {
+                        write!(f, ":{h}")?;
+                    }
+                }
+                Ok(())
+            }
+            other => f.write_str(other.name()),
+        }
+    }
+}
+
+impl FromStr for Action {
+    type Err = SimError;
+
+    /// Accepts AI2-THOR's names, ALFRED's suffixed ones (`MoveAhead_25`, `RotateLeft_90`,
+    /// `LookDown_15`) and `Teleport:x:z[:rotation_deg[:horizon_deg]]`.
+    fn from_str(text: &str) -> Result<Action, SimError> {
+        let bad = |message: &str| SimError::ActionSyntax { text: text.to_string(), message: message.to_string() };
+        let mut parts = text.split(':');
+        let head = parts.next().unwrap_or_default();
+        let args: Vec<&str> = parts.collect();
+        let base = match head {
+            "MoveAhead_25" => "MoveAhead",
+            "RotateLeft_90" => "RotateLeft",
+            "RotateRight_90" => "RotateRight",
+            "LookUp_15" => "LookUp",
+            "LookDown_15" => "LookDown",
+            other => other,
+        };
+        let simple = match base {
+            "MoveAhead" => Some(Action::MoveAhead),
+            "MoveBack" => Some(Action::MoveBack),
+            "MoveLeft" => Some(Action::MoveLeft),
+            "MoveRight" => Some(Action::MoveRight),
+            "RotateLeft" => Some(Action::RotateLeft),
+            "RotateRight" => Some(Action::RotateRight),
+            "LookUp" => Some(Action::LookUp),
+            "LookDown" => Some(Action::LookDown),
+            "Done" => Some(Action::Done),
+            _ => None,
+        };
+        if let Some(a) = simple {
+            return if args.is_empty() { Ok(a) } else { Err(bad("this action takes no arguments")) };
+        }
+        if base != "Teleport" {
+            const NAMES: [&str; 10] =
+                ["MoveAhead", "MoveBack", "MoveLeft", "MoveRight", "RotateLeft", "RotateRight", "LookUp", "LookDown", "Teleport", "Done"];
+            let hint = crate::catalogue::suggest(base, NAMES.into_iter()).map(|s| format!(" (did you mean {s}?)")).unwrap_or_default();
+            return Err(bad(&format!("unknown action{hint}")));
+        }
+        if !(2..=4).contains(&args.len()) {
+            return Err(bad("Teleport takes x:z[:rotation_deg[:horizon_deg]]"));
+        }
+        let mut nums = Vec::new();
+        for a in &args {
+            let v: f32 = a.trim().parse().map_err(|_| bad(&format!("{a:?} is not a number")))?;
+            nums.push(v);
+        }
+        Ok(Action::Teleport { x: nums[0], z: nums[1], rotation_deg: nums.get(2).copied(), horizon_deg: nums.get(3).copied() })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_names_alfred_suffixes_and_teleport() {
+        let list = Action::parse_list("MoveAhead, RotateLeft_90,LookDown_15,Teleport:1.5:-2:90:30").unwrap();
+        assert_eq!(list[0], Action::MoveAhead);
+        assert_eq!(list[1], Action::RotateLeft);
+        assert_eq!(list[2], Action::LookDown);
+        assert_eq!(list[3], Action::Teleport { x: 1.5, z: -2.0, rotation_deg: Some(90.0), horizon_deg: Some(30.0) });
+        assert_eq!(list[3].to_string(), "Teleport:1.5:-2:90:30");
+    }
+
+    #[test]
+    fn bad_actions_say_why() {
+        let err = "MoveAhaed".parse::<Action>().unwrap_err().to_string();
+        assert!(err.contains("did you mean MoveAhead"), "{err}");
+        assert!("Teleport:1".parse::<Action>().is_err());
+        assert!("Teleport:a:b".parse::<Action>().is_err());
+        assert!("RotateLeft:3".parse::<Action>().is_err());
+    }
+
+    #[test]
+    fn json_round_trip() {
+        for a in [Action::MoveAhead, Action::Teleport { x: 1.0, z: 2.0, rotation_deg: None, horizon_deg: Some(0.0) }] {
+            let j = serde_json::to_string(&a).unwrap();
+            assert_eq!(serde_json::from_str::<Action>(&j).unwrap(), a);
+        }
+        assert_eq!(serde_json::to_string(&Action::RotateLeft).unwrap(), r#"{"action":"RotateLeft"}"#);
+    }
+}

@@ -1,0 +1,7 @@
+//! The object catalogue: AI2-THOR's object types and their affordances, read from data.
+
+mod catalogue;
+mod object_type;
+
+pub use catalogue::{suggest, Catalogue, TypeIndex};
+pub use object_type::{ObjectType, Placement, Shape, TypeSource};

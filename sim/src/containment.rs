@@ -1,0 +1,64 @@
+//! Which receptacle each object rests on, derived from where the physics put it.
+
+use glam::Vec2;
+
+use crate::geometry::OrientedBox;
+
+/// How far an object's bottom may sit from a receptacle's top and still rest on it, metres.
+pub const REST_TOLERANCE_M: f32 = 0.03;
+
+/// For every box, the index of the receptacle it rests on: the highest receptacle whose top lies
+/// within [`REST_TOLERANCE_M`] of the box's bottom and whose footprint holds the box's centre.
+pub fn resting_on(boxes: &[OrientedBox], is_receptacle: &[bool]) -> Vec<Option<usize>> {
+    boxes
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let centre = Vec2::new(b.center.x, b.center.z);
+            let bottom = b.bottom();
+            boxes
+                .iter()
+                .enumerate()
+                .filter(|&(j, r)| {
+                    j != i && is_receptacle[j] && (r.top() - bottom).abs() <= REST_TOLERANCE_M && r.footprint_contains(centre)
+                })
+                .max_by(|a, b| a.1.top().total_cmp(&b.1.top()).then(b.0.cmp(&a.0)))
+                .map(|(j, _)| j)
+        })
+        .collect()
+}
+
+/// The chain of receptacles under `i`, nearest first (a knife in a mug on a counter: mug, counter).
+pub fn parent_chain(parents: &[Option<usize>], i: usize) -> Vec<usize> {
+    let mut chain = Vec::new();
+    let mut cur = parents[i];
+    while let Some(p) = cur {
+        if chain.contains(&p) || p == i {
+            break;
+        }
+        chain.push(p);
+        cur = parents[p];
+    }
+    chain
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    fn bx(x: f32, bottom: f32, size: Vec3) -> OrientedBox {
+        OrientedBox { center: Vec3::new(x, bottom + size.y * 0.5, 0.0), half_extents: size * 0.5, yaw_deg: 0.0 }
+    }
+
+    #[test]
+    fn stacked_objects_rest_on_the_highest_surface_below() {
+        let counter = bx(0.0, 0.0, Vec3::new(2.0, 0.9, 0.6));
+        let plate = bx(0.1, 0.9, Vec3::new(0.24, 0.02, 0.24));
+        let apple = bx(0.12, 0.92, Vec3::new(0.08, 0.08, 0.08));
+        let far = bx(3.0, 0.9, Vec3::new(0.1, 0.1, 0.1));
+        let parents = resting_on(&[counter, plate, apple, far], &[true, true, false, false]);
+        assert_eq!(parents, vec![None, Some(0), Some(1), None]);
+        assert_eq!(parent_chain(&parents, 2), vec![1, 0]);
+    }
+}

@@ -1,0 +1,259 @@
+//! The environment: reset a scene, step actions, read metadata.
+
+use std::sync::Arc;
+
+use glam::{Vec2, Vec3};
+
+use super::env_config::EnvConfig;
+use super::step_result::{AgentMetadata, Metadata, ObjectMetadata, StepResult};
+use crate::action::Action;
+use crate::containment::{parent_chain, resting_on};
+use crate::error::SimError;
+use crate::navigation::{check_move, check_stand, Blocked, NavGraph};
+use crate::physics::{BodyRef, PhysicsWorld};
+use crate::rng::Rng;
+use crate::scene::Scene;
+use crate::state::ObjectState;
+use crate::types::{wrap_deg, AgentPose};
+
+/// What a validated action will change.
+enum Effect {
+    /// Move or turn the agent.
+    Agent(AgentPose),
+    /// Nothing changes.
+    Nothing,
+}
+
+/// One simulated household and one agent in it.
+///
+/// A step reads top to bottom: validate the action → apply it → advance physics → snapshot
+/// into metadata. A refused action changes nothing and returns `success: false` with a message.
+pub struct Env {
+    config: EnvConfig,
+    scene: Arc<Scene>,
+    physics: PhysicsWorld,
+    agent: AgentPose,
+    states: Vec<ObjectState>,
+    held: Option<usize>,
+    step_count: u64,
+    seed: u64,
+    nav: Option<NavGraph>,
+}
+
+impl Env {
+    /// An environment on `scene`, reset with `seed`.
+    pub fn new(config: EnvConfig, scene: Arc<Scene>, seed: u64) -> Result<Env, SimError> {
+        config.agent.validate().map_err(|message| SimError::ActionSyntax { text: "config".into(), message })?;
+        let mut physics = PhysicsWorld::build(&scene, &config.physics, config.agent.shape());
+        physics.sleep_all();
+        let mut env = Env {
+            agent: scene.agent_start,
+            states: scene.entities.iter().map(|e| e.initial_state).collect(),
+            config,
+            scene,
+            physics,
+            held: None,
+            step_count: 0,
+            seed,
+            nav: None,
+        };
+        env.reset_in_place(seed);
+        Ok(env)
+    }
+
+    /// Starts a new episode on `scene`: everything back to the scene's initial state. With
+    /// `random_start`, the agent's pose is drawn from `seed`.
+    pub fn reset(&mut self, scene: Arc<Scene>, seed: u64) -> Metadata {
+        self.physics = PhysicsWorld::build(&scene, &self.config.physics, self.config.agent.shape());
+        self.physics.sleep_all();
+        self.states = scene.entities.iter().map(|e| e.initial_state).collect();
+        self.scene = scene;
+        self.reset_in_place(seed)
+    }
+
+    fn reset_in_place(&mut self, seed: u64) -> Metadata {
+        self.seed = seed;
+        self.held = None;
+        self.step_count = 0;
+        self.nav = None;
+        self.agent = self.scene.agent_start;
+        if self.config.random_start {
+            let grid = self.reachable_positions();
+            if !grid.is_empty() {
+                let mut rng = Rng::new(seed);
+                let p = grid[rng.below(grid.len())];
+                let turns = (360.0 / self.config.agent.rotate_step_deg).round().max(1.0) as usize;
+                let rotation = rng.below(turns) as f32 * self.config.agent.rotate_step_deg;
+                self.agent = AgentPose { position: p, rotation_deg: wrap_deg(rotation), horizon_deg: self.agent.horizon_deg };
+            }
+        }
+        self.metadata()
+    }
+
+    /// The scene being simulated.
+    pub fn scene(&self) -> &Arc<Scene> {
+        &self.scene
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &EnvConfig {
+        &self.config
+    }
+
+    /// The seed of the current episode.
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// The agent's pose.
+    pub fn agent(&self) -> AgentPose {
+        self.agent
+    }
+
+    /// The reachable grid from the scene's start, built on first use and kept until something moves.
+    pub fn nav_graph(&mut self) -> &NavGraph {
+        let (physics, scene, step, held) = (&self.physics, &self.scene, self.config.agent.step_m, self.held);
+        self.nav.get_or_insert_with(|| NavGraph::build(physics, scene, scene.agent_start.position, step, held))
+    }
+
+    /// Grid positions the agent can walk to from the scene's start, sorted by (x, z)
+    /// (AI2-THOR's GetReachablePositions).
+    pub fn reachable_positions(&mut self) -> Vec<Vec2> {
+        self.nav_graph().positions()
+    }
+
+    /// Takes one action.
+    pub fn step(&mut self, action: &Action) -> StepResult {
+        self.step_count += 1;
+        let outcome = self.validate(action);
+        let error = match outcome {
+            Ok(effect) => {
+                self.apply(effect);
+                None
+            }
+            Err(message) => Some(message),
+        };
+        self.physics.settle();
+        StepResult { action: action.clone(), success: error.is_none(), error, metadata: self.metadata() }
+    }
+
+    fn blocked_message(&self, action: &str, blocked: Blocked) -> String {
+        match blocked {
+            Blocked::NoFloor => format!("{action} failed: there is no floor there"),
+            Blocked::By(BodyRef::Entity(i)) => format!("{action} blocked by {}", self.scene.entities[i].id),
+            Blocked::By(BodyRef::Wall(w)) => {
+                format!("{action} blocked by a wall of room {:?}", self.scene.rooms[self.scene.walls[w].room].name)
+            }
+            Blocked::By(BodyRef::Floor) => format!("{action} blocked by the floor"),
+        }
+    }
+
+    /// Checks an action against the world without changing anything.
+    fn validate(&self, action: &Action) -> Result<Effect, String> {
+        let a = self.agent;
+        let cfg = &self.config.agent;
+        let step_to = |dir: Vec2| -> Result<Effect, String> {
+            let to = a.position + dir * cfg.step_m;
+            check_move(&self.physics, &self.scene, a.position, to, self.held)
+                .map(|()| Effect::Agent(AgentPose { position: to, ..a }))
+                .map_err(|b| self.blocked_message(action.name(), b))
+        };
+        match action {
+            Action::MoveAhead => step_to(a.forward()),
+            Action::MoveBack => step_to(-a.forward()),
+            Action::MoveRight => step_to(a.right()),
+            Action::MoveLeft => step_to(-a.right()),
+            Action::RotateLeft => Ok(Effect::Agent(AgentPose { rotation_deg: wrap_deg(a.rotation_deg - cfg.rotate_step_deg), ..a })),
+            Action::RotateRight => Ok(Effect::Agent(AgentPose { rotation_deg: wrap_deg(a.rotation_deg + cfg.rotate_step_deg), ..a })),
+            Action::LookUp | Action::LookDown => {
+                let sign = if matches!(action, Action::LookUp) { -1.0 } else { 1.0 };
+                let h = a.horizon_deg + sign * cfg.horizon_step_deg;
+                if h < cfg.min_horizon_deg - 1e-3 || h > cfg.max_horizon_deg + 1e-3 {
+                    Err(format!(
+                        "{} failed: horizon {h}° would leave [{}°, {}°]",
+                        action.name(),
+                        cfg.min_horizon_deg,
+                        cfg.max_horizon_deg
+                    ))
+                } else {
+                    Ok(Effect::Agent(AgentPose { horizon_deg: h, ..a }))
+                }
+            }
+            Action::Teleport { x, z, rotation_deg, horizon_deg } => {
+                let values = [Some(*x), Some(*z), *rotation_deg, *horizon_deg];
+                if values.iter().flatten().any(|v| !v.is_finite() || v.abs() > crate::scene::MAX_COORD_M) {
+                    return Err("Teleport failed: coordinates must be finite numbers within ±500".into());
+                }
+                let h = horizon_deg.unwrap_or(a.horizon_deg);
+                if h < cfg.min_horizon_deg || h > cfg.max_horizon_deg {
+                    return Err(format!("Teleport failed: horizon {h}° outside [{}°, {}°]", cfg.min_horizon_deg, cfg.max_horizon_deg));
+                }
+                let to = Vec2::new(*x, *z);
+                check_stand(&self.physics, &self.scene, to, self.held).map_err(|b| self.blocked_message("Teleport", b))?;
+                Ok(Effect::Agent(AgentPose {
+                    position: to,
+                    rotation_deg: wrap_deg(rotation_deg.unwrap_or(a.rotation_deg)),
+                    horizon_deg: h,
+                }))
+            }
+            Action::Done => Ok(Effect::Nothing),
+        }
+    }
+
+    fn apply(&mut self, effect: Effect) {
+        match effect {
+            Effect::Agent(pose) => self.agent = pose,
+            Effect::Nothing => {}
+        }
+    }
+
+    /// The camera's position, metres.
+    pub fn camera_position(&self) -> Vec3 {
+        Vec3::new(self.agent.position.x, self.config.agent.camera_height_m, self.agent.position.y)
+    }
+
+    /// A snapshot of the world: the agent and every object with its pose, states and containment.
+    pub fn metadata(&self) -> Metadata {
+        let scene = &self.scene;
+        let n = scene.entities.len();
+        let poses: Vec<_> = (0..n).map(|i| self.physics.entity_pose(i)).collect();
+        let boxes: Vec<_> = (0..n).map(|i| scene.entities[i].bounds_at(&poses[i])).collect();
+        let receptacle: Vec<bool> = (0..n).map(|i| scene.object_type(i).is_receptacle() && Some(i) != self.held).collect();
+        let parents = resting_on(&boxes, &receptacle);
+        let camera = self.camera_position();
+        let objects = (0..n)
+            .map(|i| {
+                let e = &scene.entities[i];
+                let t = scene.object_type(i);
+                ObjectMetadata {
+                    id: e.id.clone(),
+                    object_type: t.name.clone(),
+                    position: poses[i].position,
+                    rotation_deg: poses[i].yaw_deg,
+                    size_m: e.size_m,
+                    distance_m: boxes[i].distance(camera),
+                    pickupable: t.pickupable,
+                    receptacle: t.is_receptacle(),
+                    openable: t.openable,
+                    toggleable: t.toggleable,
+                    sliceable: t.sliceable,
+                    state: self.states[i],
+                    parent_receptacles: parent_chain(&parents, i).into_iter().map(|p| scene.entities[p].id.clone()).collect(),
+                    receptacle_object_ids: (0..n).filter(|&j| parents[j] == Some(i)).map(|j| scene.entities[j].id.clone()).collect(),
+                }
+            })
+            .collect();
+        Metadata {
+            scene: scene.name.clone(),
+            step: self.step_count,
+            agent: AgentMetadata {
+                position: Vec3::new(self.agent.position.x, self.config.agent.body_y_m, self.agent.position.y),
+                rotation_deg: self.agent.rotation_deg,
+                horizon_deg: self.agent.horizon_deg,
+                camera_position: camera,
+            },
+            held_object: self.held.map(|i| scene.entities[i].id.clone()),
+            objects,
+        }
+    }
+}

@@ -1,0 +1,27 @@
+//! The simulator's error type.
+
+use thiserror::Error;
+
+use crate::scene::Diagnostic;
+
+/// Everything that can go wrong in `sim`. A refused *action* is not an error: it is a
+/// [`StepResult`](crate::StepResult) with `success: false` and a message, as in AI2-THOR.
+#[derive(Debug, Error)]
+pub enum SimError {
+    /// A file could not be read or written.
+    #[error("{path}: {message}")]
+    Io { path: String, message: String },
+    /// The catalogue file is malformed.
+    #[error("catalogue {origin}: {message}")]
+    Catalogue { origin: String, message: String },
+    /// A scene failed to load or validate; every problem found is listed.
+    #[error("{}", format_diagnostics(.0))]
+    Scene(Vec<Diagnostic>),
+    /// An action string could not be parsed.
+    #[error("bad action {text:?}: {message}")]
+    ActionSyntax { text: String, message: String },
+}
+
+fn format_diagnostics(list: &[Diagnostic]) -> String {
+    list.iter().map(|d| d.to_string()).collect::<Vec<_>>().join("\n")
+}

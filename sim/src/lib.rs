@@ -1,0 +1,26 @@
+//! Hearth's simulator: AI2-THOR-style household scenes on rapier physics, with ALFRED's
+//! object semantics and a step API for agents.
+//!
+//! Data flows one way: a RON [`scene`] file is parsed and validated against the
+//! [`catalogue`], [`physics`] builds a rapier world from it, and [`Env::step`] validates an
+//! [`Action`], applies it, advances physics and returns a [`StepResult`] with metadata.
+
+pub mod action;
+pub mod catalogue;
+pub mod containment;
+pub mod env;
+pub mod error;
+pub mod geometry;
+pub mod navigation;
+pub mod physics;
+pub mod rng;
+pub mod scene;
+pub mod state;
+pub mod types;
+
+pub use action::Action;
+pub use catalogue::Catalogue;
+pub use env::{Env, EnvConfig, Metadata, StepResult};
+pub use error::SimError;
+pub use scene::{load_scene, LoadOptions, Scene};
+pub use types::{AgentPose, ObjectId, Pose};

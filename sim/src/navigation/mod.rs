@@ -1,0 +1,9 @@
+//! Navigation: the agent's body and camera constants, all-or-nothing moves, the reachable grid and paths on it.
+
+mod agent_config;
+mod nav_graph;
+mod reachable;
+
+pub use agent_config::AgentConfig;
+pub use nav_graph::{NavGraph, MAX_GRID_CELLS};
+pub use reachable::{check_move, check_stand, Blocked};

@@ -1,0 +1,257 @@
+//! The rapier world built from a scene. The only file in Hearth that talks to rapier.
+
+use glam::{Quat, Vec2, Vec3};
+use rapier3d::parry::query::ShapeCastOptions;
+use rapier3d::parry::shape::{Capsule, Cuboid};
+use rapier3d::prelude as rp;
+use serde::{Deserialize, Serialize};
+
+use super::body_ref::BodyRef;
+use crate::geometry::OrientedBox;
+use crate::scene::{EntityKind, Scene};
+use crate::types::Pose;
+
+/// Physics settings. Fixed time step: the simulation never reads the clock.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PhysicsConfig {
+    /// Time step in seconds. Default: 1/60.
+    pub dt_s: f32,
+    /// Most steps one settle (at load, after an action) may take. Default: 600 (10 s).
+    pub max_settle_steps: u32,
+    /// Speed below which a body counts as at rest, m/s (and rad/s). Default: 0.005.
+    pub rest_speed: f32,
+    /// Consecutive steps all bodies must be at rest before settling ends. Default: 10.
+    pub rest_steps: u32,
+    /// Friction coefficient of every collider. Default: 0.8.
+    pub friction: f32,
+}
+
+impl Default for PhysicsConfig {
+    fn default() -> Self {
+        PhysicsConfig { dt_s: 1.0 / 60.0, max_settle_steps: 600, rest_speed: 0.005, rest_steps: 10, friction: 0.8 }
+    }
+}
+
+/// The agent's collision shape: a vertical capsule standing just above the floor.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AgentShape {
+    /// Capsule radius, metres.
+    pub radius_m: f32,
+    /// Height of the capsule's top above the floor, metres.
+    pub height_m: f32,
+    /// Gap between the floor and the capsule's bottom, metres.
+    pub clearance_m: f32,
+}
+
+/// How a settle ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SettleOutcome {
+    /// Steps simulated.
+    pub steps: u32,
+    /// Whether every dynamic body came to rest.
+    pub at_rest: bool,
+}
+
+/// A rapier world holding a scene's floor, walls, furniture (fixed) and objects (dynamic).
+pub struct PhysicsWorld {
+    world: rp::PhysicsWorld,
+    config: PhysicsConfig,
+    bodies: Vec<rp::RigidBodyHandle>,
+    colliders: Vec<rp::ColliderHandle>,
+    /// Half heights of entity boxes, to convert between body centres and bottom-centre poses.
+    half_heights: Vec<f32>,
+    dynamic: Vec<usize>,
+    agent: Capsule,
+    agent_clearance_m: f32,
+    agent_half_span_m: f32,
+}
+
+fn to_rp_pose(b: &OrientedBox) -> rp::Pose {
+    rp::Pose::from_parts(b.center, Quat::from_rotation_y(b.yaw_deg.to_radians()))
+}
+
+/// Yaw of a rotation that turns only about +y (x and z rotations are locked).
+fn yaw_deg_of(q: Quat) -> f32 {
+    let f = q * Vec3::Z;
+    crate::types::wrap_deg(f.x.atan2(f.z).to_degrees())
+}
+
+impl PhysicsWorld {
+    /// Builds the world for `scene` with every entity at its scene pose.
+    pub fn build(scene: &Scene, config: &PhysicsConfig, agent: AgentShape) -> PhysicsWorld {
+        let mut world = rp::PhysicsWorld::new();
+        world.integration_parameters.dt = config.dt_s;
+        let friction = config.friction;
+
+        let (lo, hi) = scene.floor_bounds();
+        let centre = (lo + hi) * 0.5;
+        let half = (hi - lo) * 0.5 + Vec2::splat(1.0);
+        world.insert(
+            rp::RigidBodyBuilder::fixed().translation(Vec3::new(centre.x, -0.1, centre.y)),
+            rp::ColliderBuilder::cuboid(half.x, 0.1, half.y).friction(friction).user_data(BodyRef::Floor.to_user_data()),
+        );
+        for (i, wall) in scene.walls.iter().enumerate() {
+            let h = wall.bounds.half_extents;
+            world.insert(
+                rp::RigidBodyBuilder::fixed().pose(to_rp_pose(&wall.bounds)),
+                rp::ColliderBuilder::cuboid(h.x, h.y, h.z).friction(friction).user_data(BodyRef::Wall(i).to_user_data()),
+            );
+        }
+        let mut bodies = Vec::new();
+        let mut colliders = Vec::new();
+        let mut half_heights = Vec::new();
+        let mut dynamic = Vec::new();
+        for (i, e) in scene.entities.iter().enumerate() {
+            let b = e.bounds();
+            let h = b.half_extents;
+            let builder = match e.kind {
+                EntityKind::Furniture => rp::RigidBodyBuilder::fixed(),
+                EntityKind::Object => {
+                    dynamic.push(i);
+                    rp::RigidBodyBuilder::dynamic().enabled_rotations(false, true, false).can_sleep(true)
+                }
+            };
+            let collider = rp::ColliderBuilder::cuboid(h.x, h.y, h.z)
+                .friction(friction)
+                .restitution(0.0)
+                .density(300.0)
+                .user_data(BodyRef::Entity(i).to_user_data());
+            let (body, col) = world.insert(builder.pose(to_rp_pose(&b)), collider);
+            bodies.push(body);
+            colliders.push(col);
+            half_heights.push(h.y);
+        }
+        // Scene queries read the broad phase, which only a collision pass fills.
+        world.detect_collisions(&(), &());
+        let half_span = ((agent.height_m - agent.clearance_m) * 0.5 - agent.radius_m).max(0.0);
+        PhysicsWorld {
+            world,
+            config: config.clone(),
+            bodies,
+            colliders,
+            half_heights,
+            dynamic,
+            agent: Capsule::new_y(half_span, agent.radius_m),
+            agent_clearance_m: agent.clearance_m,
+            agent_half_span_m: half_span,
+        }
+    }
+
+    /// Steps until every dynamic body has been at rest for `rest_steps` consecutive steps
+    /// (then puts them to sleep), or `max_settle_steps` have passed.
+    pub fn settle(&mut self) -> SettleOutcome {
+        let mut calm = 0;
+        let mut steps = 0;
+        if self.all_asleep() {
+            return SettleOutcome { steps, at_rest: true };
+        }
+        while steps < self.config.max_settle_steps {
+            self.world.step();
+            steps += 1;
+            if self.all_slow() {
+                calm += 1;
+                if calm >= self.config.rest_steps {
+                    self.sleep_all();
+                    return SettleOutcome { steps, at_rest: true };
+                }
+            } else {
+                calm = 0;
+            }
+        }
+        SettleOutcome { steps, at_rest: false }
+    }
+
+    /// Puts every dynamic body to sleep: for worlds built from an already settled scene.
+    pub fn sleep_all(&mut self) {
+        for &i in &self.dynamic {
+            if let Some(b) = self.world.bodies.get_mut(self.bodies[i]) {
+                b.sleep();
+            }
+        }
+    }
+
+    fn all_asleep(&self) -> bool {
+        self.dynamic.iter().all(|&i| self.world.bodies.get(self.bodies[i]).is_none_or(|b| b.is_sleeping()))
+    }
+
+    fn all_slow(&self) -> bool {
+        let v = self.config.rest_speed;
+        self.dynamic.iter().all(|&i| {
+            self.world.bodies.get(self.bodies[i]).is_none_or(|b| b.is_sleeping() || (b.linvel().length() < v && b.angvel().length() < v))
+        })
+    }
+
+    /// Entity `i`'s current pose (centre of its bottom face and yaw).
+    pub fn entity_pose(&self, i: usize) -> Pose {
+        let b = &self.world.bodies[self.bodies[i]];
+        let p = b.position();
+        Pose { position: p.translation - Vec3::new(0.0, self.half_heights[i], 0.0), yaw_deg: yaw_deg_of(p.rotation) }
+    }
+
+    /// Whether entity `i` is a dynamic body still moving.
+    pub fn is_moving(&self, i: usize) -> bool {
+        let b = &self.world.bodies[self.bodies[i]];
+        b.is_dynamic() && !b.is_sleeping()
+    }
+
+    /// Entities whose boxes, shrunk by `tolerance_m` on every side, intersect entity `i`'s
+    /// box or a wall: what "inside a wall" and "inside each other" mean.
+    pub fn penetrations(&self, i: usize, tolerance_m: f32) -> Vec<BodyRef> {
+        let collider = &self.world.colliders[self.colliders[i]];
+        let Some(cuboid) = collider.shape().as_cuboid() else { return Vec::new() };
+        let shrunk = Cuboid::new((cuboid.half_extents - Vec3::splat(tolerance_m)).max(Vec3::splat(0.001)));
+        let filter = rp::QueryFilter::default().exclude_collider(self.colliders[i]);
+        let qp = self.world.query_pipeline_with_filter(filter);
+        let mut hits: Vec<BodyRef> = qp
+            .intersect_shape(*collider.position(), &shrunk)
+            .map(|(_, c)| BodyRef::from_user_data(c.user_data))
+            .filter(|b| *b != BodyRef::Floor)
+            .collect();
+        hits.sort();
+        hits
+    }
+
+    fn agent_pose_at(&self, p: Vec2) -> rp::Pose {
+        let y = self.agent_clearance_m + self.agent.radius + self.agent_half_span_m;
+        rp::Pose::from_translation(Vec3::new(p.x, y, p.y))
+    }
+
+    /// What the agent's body would intersect standing at `p` (x, z), ignoring `ignore`.
+    pub fn agent_blocker_at(&self, p: Vec2, ignore: Option<usize>) -> Option<BodyRef> {
+        let mut filter = rp::QueryFilter::default();
+        if let Some(i) = ignore {
+            filter = filter.exclude_collider(self.colliders[i]);
+        }
+        let qp = self.world.query_pipeline_with_filter(filter);
+        let mut hits: Vec<BodyRef> =
+            qp.intersect_shape(self.agent_pose_at(p), &self.agent).map(|(_, c)| BodyRef::from_user_data(c.user_data)).collect();
+        hits.sort();
+        hits.into_iter().find(|b| *b != BodyRef::Floor)
+    }
+
+    /// The first thing the agent's body hits sliding in a straight line from `from` to `to`,
+    /// or what it would intersect at `to`. `None` means the whole move is free.
+    pub fn agent_sweep(&self, from: Vec2, to: Vec2, ignore: Option<usize>) -> Option<BodyRef> {
+        let mut filter = rp::QueryFilter::default();
+        if let Some(i) = ignore {
+            filter = filter.exclude_collider(self.colliders[i]);
+        }
+        let start = self.agent_pose_at(from);
+        let delta = to - from;
+        let options = ShapeCastOptions {
+            max_time_of_impact: 1.0,
+            target_distance: 0.0,
+            stop_at_penetration: false,
+            compute_impact_geometry_on_penetration: false,
+        };
+        let qp = self.world.query_pipeline_with_filter(filter);
+        if let Some((handle, _)) = qp.cast_shape(&start, Vec3::new(delta.x, 0.0, delta.y), &self.agent, options) {
+            let b = BodyRef::from_user_data(self.world.colliders[handle].user_data);
+            if b != BodyRef::Floor {
+                return Some(b);
+            }
+        }
+        self.agent_blocker_at(to, ignore)
+    }
+}

@@ -1,0 +1,198 @@
+//! Loading a scene file: parse, resolve, then the checks that need physics (overlaps,
+//! settling, a free start, reachable receptacles). Every problem is reported, none panics.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use glam::{Vec2, Vec3};
+
+use super::diagnostic::Diagnostic;
+use super::resolve::{resolve, Report};
+use super::scene::{EntityKind, Scene};
+use super::scene_file::SceneFile;
+use crate::catalogue::{Catalogue, Placement};
+use crate::error::SimError;
+use crate::navigation::{check_stand, AgentConfig, Blocked, NavGraph};
+use crate::physics::{BodyRef, PhysicsConfig, PhysicsWorld};
+
+/// Largest scene file read, bytes.
+pub const MAX_SCENE_BYTES: u64 = 8 * 1024 * 1024;
+/// Deepest nesting the RON parser follows.
+pub const MAX_NESTING: usize = 32;
+/// How far apart overlapping boxes must reach into each other to count as "inside", metres.
+pub const OVERLAP_TOLERANCE_M: f32 = 0.01;
+/// How far an object may move while settling at load and still count as resting where placed, metres.
+pub const SETTLE_DRIFT_M: f32 = 0.03;
+
+/// What loading needs besides the file.
+#[derive(Clone, Debug)]
+pub struct LoadOptions {
+    /// Object types. Default: the bundled catalogue.
+    pub catalogue: Arc<Catalogue>,
+    /// Folder that asset paths in scenes are relative to. Default: the repository's `assets/`.
+    pub assets_dir: PathBuf,
+    /// Agent constants used by the start and reachability checks. Default: AI2-THOR's.
+    pub agent: AgentConfig,
+    /// Physics used to settle objects. Default: [`PhysicsConfig::default`].
+    pub physics: PhysicsConfig,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        LoadOptions {
+            catalogue: Catalogue::bundled(),
+            assets_dir: default_assets_dir(),
+            agent: AgentConfig::default(),
+            physics: PhysicsConfig::default(),
+        }
+    }
+}
+
+/// `$HEARTH_ASSETS` if set, else the `assets/` folder of the source tree Hearth was built from.
+pub fn default_assets_dir() -> PathBuf {
+    std::env::var_os("HEARTH_ASSETS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets"))
+}
+
+/// Reads, parses and validates the scene at `path`.
+pub fn load_scene(path: &Path, options: &LoadOptions) -> Result<Scene, SimError> {
+    let label = path.display().to_string();
+    let io = |e: std::io::Error| SimError::Scene(vec![Diagnostic { file: label.clone(), line_col: None, item: None, message: e.to_string() }]);
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if meta.len() > MAX_SCENE_BYTES {
+        let message = format!("file is {} bytes; scenes are limited to {MAX_SCENE_BYTES}", meta.len());
+        return Err(SimError::Scene(vec![Diagnostic { file: label, line_col: None, item: None, message }]));
+    }
+    let bytes = std::fs::read(path).map_err(io)?;
+    let Ok(text) = String::from_utf8(bytes) else {
+        let message = "not a text file (invalid UTF-8)".to_string();
+        return Err(SimError::Scene(vec![Diagnostic { file: label, line_col: None, item: None, message }]));
+    };
+    load_scene_str(&text, path, options)
+}
+
+/// Parses and validates scene text; `path` names it in diagnostics and gives the default name.
+pub fn load_scene_str(text: &str, path: &Path, options: &LoadOptions) -> Result<Scene, SimError> {
+    let mut report = Report::new(&path.display().to_string());
+    let scene = parse_scene_file(text, &mut report)
+        .and_then(|file| resolve(file, path, &options.catalogue, &options.assets_dir, &mut report));
+    match scene {
+        Some(mut scene) if report.list.is_empty() => {
+            physical_checks(&mut scene, options, &mut report);
+            if report.list.is_empty() { Ok(scene) } else { Err(SimError::Scene(report.list)) }
+        }
+        _ => Err(SimError::Scene(report.list)),
+    }
+}
+
+/// Parses RON text into the file structure, reporting syntax errors with line and column.
+pub fn parse_scene_file_str(text: &str, file_label: &str) -> Result<SceneFile, Vec<Diagnostic>> {
+    let mut report = Report::new(file_label);
+    parse_scene_file(text, &mut report).ok_or(report.list)
+}
+
+fn parse_scene_file(text: &str, report: &mut Report) -> Option<SceneFile> {
+    if text.trim().is_empty() {
+        report.at(None, "empty file");
+        return None;
+    }
+    let options = ron::Options::default()
+        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+        .with_recursion_limit(MAX_NESTING);
+    match options.from_str::<SceneFile>(text) {
+        Ok(f) => Some(f),
+        Err(e) => {
+            let pos = e.span.start;
+            report.at(Some((pos.line, pos.col)), e.code.to_string());
+            None
+        }
+    }
+}
+
+fn name_of(scene: &Scene, b: BodyRef) -> String {
+    match b {
+        BodyRef::Floor => "the floor".into(),
+        BodyRef::Wall(w) => format!("a wall of room {:?}", scene.rooms[scene.walls[w].room].name),
+        BodyRef::Entity(j) => scene.entities[j].id.to_string(),
+    }
+}
+
+fn physical_checks(scene: &mut Scene, options: &LoadOptions, report: &mut Report) {
+    let mut physics = PhysicsWorld::build(scene, &options.physics, options.agent.shape());
+    let n = scene.entities.len();
+
+    // Inside walls, inside each other.
+    for i in 0..n {
+        let placement_i = scene.object_type(i).placement;
+        for hit in physics.penetrations(i, OVERLAP_TOLERANCE_M) {
+            match hit {
+                BodyRef::Wall(_) if placement_i != Placement::Wall => {
+                    report.item(&scene.entities[i].label, format!("is inside {}", name_of(scene, hit)));
+                }
+                BodyRef::Entity(j) if j > i => {
+                    let pj = scene.object_type(j).placement;
+                    let fixture_on_furniture = (placement_i == Placement::Fixture && scene.entities[j].kind == EntityKind::Furniture)
+                        || (pj == Placement::Fixture && scene.entities[i].kind == EntityKind::Furniture);
+                    if !fixture_on_furniture {
+                        report.item(&scene.entities[i].label, format!("is inside {}", name_of(scene, hit)));
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    if !report.list.is_empty() {
+        return;
+    }
+
+    // Objects come to rest where they were placed.
+    let before: Vec<_> = (0..n).map(|i| physics.entity_pose(i)).collect();
+    let outcome = physics.settle();
+    for i in 0..n {
+        if scene.entities[i].kind != EntityKind::Object {
+            continue;
+        }
+        let after = physics.entity_pose(i);
+        let moved = after.position - before[i].position;
+        let label = &scene.entities[i].label;
+        if !outcome.at_rest && physics.is_moving(i) {
+            report.item(label, format!("does not come to rest: still moving after {} physics steps", outcome.steps));
+        } else if moved.y < -SETTLE_DRIFT_M {
+            report.item(label, format!("does not rest on a surface: it fell {:.2} m when the scene settled", -moved.y));
+        } else if moved.length() > SETTLE_DRIFT_M {
+            report.item(label, format!("does not rest where placed: it moved {:.2} m when the scene settled", moved.length()));
+        }
+    }
+    for (i, e) in scene.entities.iter_mut().enumerate() {
+        e.pose = physics.entity_pose(i);
+    }
+
+    // A free start, and every receptacle within reach of some reachable position.
+    let start = scene.agent_start.position;
+    match check_stand(&physics, scene, start, None) {
+        Err(Blocked::By(b)) => report.item("agent", format!("start is not free floor: the agent's body overlaps {}", name_of(scene, b))),
+        Err(Blocked::NoFloor) => report.item("agent", "start is not on the floor"),
+        Ok(()) => {
+            let grid = NavGraph::build(&physics, scene, start, options.agent.step_m, None).positions();
+            let cam = options.agent.camera_height_m;
+            let reach = options.agent.visibility_distance_m;
+            for (i, e) in scene.entities.iter().enumerate() {
+                if !scene.object_type(i).is_receptacle() {
+                    continue;
+                }
+                let b = e.bounds();
+                let nearest = grid
+                    .iter()
+                    .map(|p: &Vec2| b.distance(Vec3::new(p.x, cam, p.y)))
+                    .fold(f32::INFINITY, f32::min);
+                if nearest > reach {
+                    report.item(
+                        &e.label,
+                        format!("receptacle cannot be reached: the nearest reachable camera position is {nearest:.2} m away (limit {reach} m)"),
+                    );
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,130 @@
+//! A loaded, validated scene: rooms, walls and entities with ids, sizes and states resolved.
+
+use std::sync::Arc;
+
+use glam::{Vec2, Vec3};
+use serde::Serialize;
+
+use super::scene_file::RoomType;
+use crate::catalogue::{Catalogue, ObjectType, TypeIndex};
+use crate::geometry::{point_in_polygon, OrientedBox};
+use crate::state::ObjectState;
+use crate::types::{AgentPose, ObjectId, Pose};
+
+/// Wall thickness in metres; exterior walls stand outside the room outline.
+pub const WALL_THICKNESS_M: f32 = 0.1;
+
+/// One floor polygon with its walls' height and colours.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Room {
+    pub name: String,
+    /// Corners (x, z) in metres, counter-clockwise.
+    pub outline: Vec<Vec2>,
+    pub wall_height_m: f32,
+    pub floor_colour: (u8, u8, u8),
+    pub wall_colour: (u8, u8, u8),
+}
+
+/// One straight piece of wall, already split around doorways.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Wall {
+    /// Index of the room whose outline it bounds.
+    pub room: usize,
+    /// Index of the outline edge it lies on.
+    pub edge: usize,
+    /// Its solid box.
+    pub bounds: OrientedBox,
+    pub colour: (u8, u8, u8),
+}
+
+/// Whether an entity is fixed furniture or a small dynamic object.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum EntityKind {
+    /// Fixed in place (a static body).
+    Furniture,
+    /// Pickupable and simulated (a dynamic body).
+    Object,
+}
+
+/// A piece of furniture or an object, resolved against the catalogue.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Entity {
+    pub id: ObjectId,
+    pub type_index: TypeIndex,
+    pub kind: EntityKind,
+    /// How diagnostics name it, e.g. `objects[3] "Mug_2"`.
+    pub label: String,
+    /// Initial pose; for objects, the pose after settling at load.
+    pub pose: Pose,
+    /// Bounding-box size before rotation, metres.
+    pub size_m: Vec3,
+    pub colour: (u8, u8, u8),
+    /// URDF model path relative to the assets folder, for articulated furniture.
+    pub asset: Option<String>,
+    pub initial_state: ObjectState,
+}
+
+impl Entity {
+    /// The entity's box at pose `pose`.
+    pub fn bounds_at(&self, pose: &Pose) -> OrientedBox {
+        let half = self.size_m * 0.5;
+        OrientedBox { center: pose.position + Vec3::new(0.0, half.y, 0.0), half_extents: half, yaw_deg: pose.yaw_deg }
+    }
+
+    /// The entity's box at its initial pose.
+    pub fn bounds(&self) -> OrientedBox {
+        self.bounds_at(&self.pose)
+    }
+}
+
+/// A point light.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Light {
+    pub position: Vec3,
+    pub intensity: f32,
+    pub colour: (u8, u8, u8),
+}
+
+/// A scene ready to simulate: everything resolved, validated and settled.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub name: String,
+    /// The file it was loaded from, as the user named it.
+    pub file: String,
+    pub room_type: RoomType,
+    pub description: String,
+    pub rooms: Vec<Room>,
+    pub walls: Vec<Wall>,
+    pub entities: Vec<Entity>,
+    pub agent_start: AgentPose,
+    pub lights: Vec<Light>,
+    pub catalogue: Arc<Catalogue>,
+}
+
+impl Scene {
+    /// The catalogue entry of entity `i`.
+    pub fn object_type(&self, i: usize) -> &ObjectType {
+        self.catalogue.get(self.entities[i].type_index)
+    }
+
+    /// Whether (x, z) lies on the floor of some room.
+    pub fn on_floor(&self, p: Vec2) -> bool {
+        self.rooms.iter().any(|r| point_in_polygon(p, &r.outline))
+    }
+
+    /// The entity with id `id`.
+    pub fn entity_index(&self, id: &str) -> Option<usize> {
+        self.entities.iter().position(|e| e.id.as_str() == id)
+    }
+
+    /// The rectangle (min, max) on the floor plane enclosing every room.
+    pub fn floor_bounds(&self) -> (Vec2, Vec2) {
+        let mut lo = Vec2::splat(f32::INFINITY);
+        let mut hi = Vec2::splat(f32::NEG_INFINITY);
+        for p in self.rooms.iter().flat_map(|r| r.outline.iter()) {
+            lo = lo.min(*p);
+            hi = hi.max(*p);
+        }
+        (lo, hi)
+    }
+}

@@ -1,0 +1,44 @@
+//! One module per subcommand.
+
+pub mod play;
+pub mod run;
+pub mod scene;
+
+use std::path::{Path, PathBuf};
+
+/// Scene files named by `paths`: files as given, folders searched (not recursively) for `*.ron`
+/// files that hold a scene, sorted by name.
+pub fn scene_files(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let mut found: Vec<PathBuf> = std::fs::read_dir(p)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| f.extension().is_some_and(|x| x == "ron") && is_scene_file(f))
+                .collect();
+            found.sort();
+            out.extend(found);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
+/// Manifests such as `splits.ron` live beside scenes; a scene file's top-level item is `Scene(` or `(`.
+fn is_scene_file(path: &Path) -> bool {
+    let Ok(text) = std::fs::read_to_string(path) else { return true };
+    let body = text
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with("//") && !l.starts_with("#!"))
+        .collect::<Vec<_>>()
+        .join(" ");
+    !(body.starts_with("Splits(") || body.starts_with("Manifest("))
+}
+
+/// The bundled scenes folder of the source tree.
+pub fn bundled_scenes_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
+}

@@ -1,0 +1,42 @@
+//! `hearth`: the household simulator's command line.
+
+mod commands;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Hearth: a household simulator and embodied-AI benchmark (AI2-THOR semantics, ALFRED tasks), headless.
+#[derive(Parser)]
+#[command(name = "hearth", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// The main job: load the bundled scenes, walk the agent to every receptacle, print results.
+    Run(commands::run::RunArgs),
+    /// Work with scene files.
+    #[command(subcommand)]
+    Scene(commands::scene::SceneCommand),
+    /// Step through a scene with a list of actions, printing each step's result.
+    Play(commands::play::PlayArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(args) => commands::run::run(args),
+        Command::Scene(cmd) => commands::scene::run(cmd),
+        Command::Play(args) => commands::play::run(args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
