@@ -122,8 +122,15 @@ impl PhysicsWorld {
             colliders.push(col);
             half_heights.push(h.y);
         }
-        // Scene queries read the broad phase, which only a collision pass fills.
+        // Scene queries read the broad phase, which only a collision pass fills. That pass
+        // skips the island manager, so dynamic bodies are marked modified again afterwards
+        // for the first physics step to activate them.
         world.detect_collisions(&(), &());
+        for &i in &dynamic {
+            let body = &mut world.bodies[bodies[i]];
+            let pose = *body.position();
+            body.set_position(pose, true);
+        }
         let half_span = ((agent.height_m - agent.clearance_m) * 0.5 - agent.radius_m).max(0.0);
         PhysicsWorld {
             world,

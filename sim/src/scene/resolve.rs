@@ -165,14 +165,14 @@ fn resolve_rooms(file: &SceneFile, report: &mut Report) -> Option<Vec<Room>> {
             continue;
         }
         let mut outline: Vec<Vec2> = r.outline.iter().map(|&(x, z)| Vec2::new(x, z)).collect();
-        let area = signed_area(&outline);
-        if area.abs() < 0.5 {
-            report.item(&label, format!("floor area {:.2} m² is below 0.5 m²", area.abs()));
+        if is_self_intersecting(&outline) {
+            report.item(&label, "outline crosses itself");
             ok = false;
             continue;
         }
-        if is_self_intersecting(&outline) {
-            report.item(&label, "outline crosses itself");
+        let area = signed_area(&outline);
+        if area.abs() < 0.5 {
+            report.item(&label, format!("floor area {:.2} m² is below 0.5 m²", area.abs()));
             ok = false;
             continue;
         }

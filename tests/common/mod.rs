@@ -1,0 +1,60 @@
+//! Helpers shared by the behaviour tests: small scenes written in the test itself.
+
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use sim::{scene::load_scene_str, Env, EnvConfig, LoadOptions, Scene, SimError};
+
+/// A 3 x 3 m room with the agent in the middle facing +z, plus the given furniture and objects
+/// (RON list items, without the surrounding brackets).
+pub fn room(furniture: &str, objects: &str) -> String {
+    room_with_agent(furniture, objects, "(position: (1.5, 1.5), rotation_deg: 0.0, horizon_deg: 30.0)")
+}
+
+pub fn room_with_agent(furniture: &str, objects: &str, agent: &str) -> String {
+    format!(
+        r#"Scene(
+    version: 1,
+    room_type: Kitchen,
+    rooms: [(name: "test", outline: [(0.0, 0.0), (3.0, 0.0), (3.0, 3.0), (0.0, 3.0)])],
+    furniture: [{furniture}],
+    objects: [{objects}],
+    agent: {agent},
+)"#
+    )
+}
+
+/// Loads scene text under the name `test.ron`.
+pub fn load(text: &str) -> Result<Scene, SimError> {
+    load_scene_str(text, Path::new("test.ron"), &LoadOptions::default())
+}
+
+/// Loads scene text that must be valid.
+pub fn scene(text: &str) -> Arc<Scene> {
+    Arc::new(load(text).unwrap_or_else(|e| panic!("scene should load:\n{e}")))
+}
+
+/// An environment on scene text that must be valid.
+pub fn env(text: &str) -> Env {
+    Env::new(EnvConfig::default(), scene(text), 0).expect("env")
+}
+
+/// The diagnostics of a scene that must fail, one per line.
+pub fn problems(text: &str) -> String {
+    match load(text) {
+        Ok(_) => panic!("scene should have been rejected"),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// The repository's root folder.
+pub fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).to_path_buf()
+}
+
+/// The `hearth` binary built for these tests.
+pub fn hearth() -> std::process::Command {
+    std::process::Command::new(env!("CARGO_BIN_EXE_hearth"))
+}
