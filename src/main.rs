@@ -23,6 +23,8 @@ enum Command {
     Scene(commands::scene::SceneCommand),
     /// Step through a scene with a list of actions, printing each step's result.
     Play(commands::play::PlayArgs),
+    /// Time navigation steps with physics and rendering; prints one JSON object.
+    Bench(commands::bench::BenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -31,6 +33,7 @@ fn main() -> ExitCode {
         Command::Run(args) => commands::run::run(args),
         Command::Scene(cmd) => commands::scene::run(cmd),
         Command::Play(args) => commands::play::run(args),
+        Command::Bench(args) => commands::bench::run(args),
     };
     match result {
         Ok(code) => code,

@@ -17,6 +17,12 @@ pub enum SimError {
     /// A scene failed to load or validate; every problem found is listed.
     #[error("{}", format_diagnostics(.0))]
     Scene(Vec<Diagnostic>),
+    /// A configuration value is out of range.
+    #[error("config: {0}")]
+    Config(String),
+    /// The renderer could not start or draw.
+    #[error("render: {0}")]
+    Render(String),
     /// An action string could not be parsed.
     #[error("bad action {text:?}: {message}")]
     ActionSyntax { text: String, message: String },

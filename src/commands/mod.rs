@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod bench;
 pub mod play;
 pub mod run;
 pub mod scene;

@@ -20,12 +20,40 @@ pub struct PlayArgs {
     /// Reset seed.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Write every step's frame as DIR/frame_0000.png (step 0 is the start).
+    #[arg(long)]
+    pub frames: Option<PathBuf>,
+    /// Write the episode as an animated GIF.
+    #[arg(long)]
+    pub gif: Option<PathBuf>,
+    /// Backend: auto, gpu or cpu.
+    #[arg(long, default_value = "auto")]
+    pub renderer: sim::render::RendererKind,
 }
 
 pub fn run(args: PlayArgs) -> anyhow::Result<ExitCode> {
     let actions = Action::parse_list(&args.actions)?;
     let scene = Arc::new(load_scene(&args.scene, &LoadOptions::default())?);
-    let mut env = Env::new(EnvConfig::default(), scene, args.seed)?;
+    let mut config = EnvConfig::default();
+    config.render.renderer = args.renderer;
+    let mut env = Env::new(config, scene, args.seed)?;
+    if let Some(dir) = &args.frames {
+        std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("{}: {e}", dir.display()))?;
+    }
+    let mut gif_frames = Vec::new();
+    let mut keep = |env: &Env, step: usize| -> anyhow::Result<()> {
+        if let Some(frame) = env.frame() {
+            let image = sim::output::rgb_image(frame);
+            if let Some(dir) = &args.frames {
+                sim::output::write_png(&dir.join(format!("frame_{step:04}.png")), &image)?;
+            }
+            if args.gif.is_some() {
+                gif_frames.push(image);
+            }
+        }
+        Ok(())
+    };
+    keep(&env, 0)?;
     let initial = env.metadata();
     if args.json {
         println!("{}", serde_json::json!({"step": 0, "metadata": initial}));
@@ -44,6 +72,7 @@ pub fn run(args: PlayArgs) -> anyhow::Result<ExitCode> {
     let mut failures = 0;
     for (i, action) in actions.iter().enumerate() {
         let result = env.step(action);
+        keep(&env, i + 1)?;
         if !result.success {
             failures += 1;
         }
@@ -53,8 +82,17 @@ pub fn run(args: PlayArgs) -> anyhow::Result<ExitCode> {
             print_step(i + 1, &result);
         }
     }
+    if let Some(path) = &args.gif {
+        sim::output::write_atomic(path, &sim::output::encode_gif(&gif_frames, 40)?)?;
+    }
     if !args.json {
         println!("{} actions, {} failed", actions.len(), failures);
+        if let Some(dir) = &args.frames {
+            println!("wrote {} frames to {}", actions.len() + 1, dir.display());
+        }
+        if let Some(path) = &args.gif {
+            println!("wrote {}", path.display());
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -10,6 +10,29 @@ use sim::{load_scene, LoadOptions, SimError};
 pub enum SceneCommand {
     /// Validate scene files: syntax, types, overlaps, settling, a free start and reachable receptacles.
     Check(CheckArgs),
+    /// Render a scene to rgb.png, depth.png and instances.png (and map.png with --map).
+    Render(RenderArgs),
+}
+
+#[derive(Args)]
+pub struct RenderArgs {
+    /// The scene file.
+    pub scene: PathBuf,
+    /// Camera pose `x,z,rotation_deg,horizon_deg`. Default: the scene's agent start.
+    #[arg(long, allow_hyphen_values = true)]
+    pub pose: Option<String>,
+    /// Output folder (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Also write a labelled top-down map (floor, reachable grid, furniture, objects, agent).
+    #[arg(long)]
+    pub map: bool,
+    /// Backend: auto, gpu or cpu.
+    #[arg(long, default_value = "auto")]
+    pub renderer: sim::render::RendererKind,
+    /// Frame width and height in pixels.
+    #[arg(long, default_value_t = 300)]
+    pub size: u32,
 }
 
 #[derive(Args)]
@@ -25,6 +48,7 @@ pub struct CheckArgs {
 pub fn run(cmd: SceneCommand) -> anyhow::Result<ExitCode> {
     match cmd {
         SceneCommand::Check(args) => check(args),
+        SceneCommand::Render(args) => render(args),
     }
 }
 
@@ -64,4 +88,54 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
         println!("{} of {} scene files passed", files.len() - failed, files.len());
     }
     Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+}
+
+/// Parses `x,z,rotation_deg,horizon_deg`.
+pub fn parse_pose(text: &str) -> anyhow::Result<sim::Action> {
+    let v: Vec<f32> = text
+        .split(',')
+        .map(|p| p.trim().parse::<f32>().map_err(|_| anyhow::anyhow!("--pose {text:?}: {p:?} is not a number")))
+        .collect::<anyhow::Result<_>>()?;
+    if v.len() != 4 {
+        anyhow::bail!("--pose {text:?}: expected x,z,rotation_deg,horizon_deg");
+    }
+    Ok(sim::Action::Teleport { x: v[0], z: v[1], rotation_deg: Some(v[2]), horizon_deg: Some(v[3]) })
+}
+
+fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
+    use sim::output::{depth_image, instance_image, rgb_image, top_down_map, write_png};
+    let scene = std::sync::Arc::new(load_scene(&args.scene, &LoadOptions::default())?);
+    let mut config = sim::EnvConfig::default();
+    config.render.renderer = args.renderer;
+    config.render.width = args.size;
+    config.render.height = args.size;
+    let mut env = sim::Env::new(config, scene.clone(), 0)?;
+    if let Some(pose) = &args.pose {
+        let r = env.step(&parse_pose(pose)?);
+        if !r.success {
+            anyhow::bail!("--pose {pose}: {}", r.error.unwrap_or_default());
+        }
+    }
+    std::fs::create_dir_all(&args.out).map_err(|e| anyhow::anyhow!("{}: {e}", args.out.display()))?;
+    let frame = env.frame().ok_or_else(|| anyhow::anyhow!("rendering is off"))?.clone();
+    write_png(&args.out.join("rgb.png"), &rgb_image(&frame))?;
+    write_png(&args.out.join("depth.png"), &depth_image(&frame, 6.0))?;
+    write_png(&args.out.join("instances.png"), &instance_image(&frame))?;
+    let mut written = vec!["rgb.png", "depth.png", "instances.png"];
+    if args.map {
+        let metadata = env.metadata();
+        let grid = env.reachable_positions();
+        write_png(&args.out.join("map.png"), &top_down_map(&scene, &metadata, &grid))?;
+        written.push("map.png");
+    }
+    let visible: Vec<String> =
+        env.metadata().objects.iter().zip(0..).filter(|(_, i)| visible_in(&frame, *i)).map(|(o, _)| o.id.to_string()).collect();
+    println!("renderer: {}", env.renderer_name().unwrap_or_default());
+    println!("wrote {} in {}", written.join(", "), args.out.display());
+    println!("in view: {}", visible.join(", "));
+    Ok(ExitCode::SUCCESS)
+}
+
+fn visible_in(frame: &sim::render::Frame, i: usize) -> bool {
+    frame.instance.iter().filter(|&&p| p == sim::render::entity_instance(i)).count() >= 10
 }

@@ -11,6 +11,7 @@ use crate::containment::{parent_chain, resting_on};
 use crate::error::SimError;
 use crate::navigation::{check_move, check_stand, Blocked, NavGraph};
 use crate::physics::{BodyRef, PhysicsWorld};
+use crate::render::{extract, Camera, Frame, MeshLibrary, Renderer};
 use crate::rng::Rng;
 use crate::scene::Scene;
 use crate::state::ObjectState;
@@ -38,15 +39,26 @@ pub struct Env {
     step_count: u64,
     seed: u64,
     nav: Option<NavGraph>,
+    renderer: Option<Renderer>,
+    meshes: MeshLibrary,
+    frame: Option<Frame>,
+    triangles: usize,
+    render_error: Option<String>,
 }
 
 impl Env {
     /// An environment on `scene`, reset with `seed`.
     pub fn new(config: EnvConfig, scene: Arc<Scene>, seed: u64) -> Result<Env, SimError> {
-        config.agent.validate().map_err(|message| SimError::ActionSyntax { text: "config".into(), message })?;
+        config.agent.validate().map_err(SimError::Config)?;
         let mut physics = PhysicsWorld::build(&scene, &config.physics, config.agent.shape());
         physics.sleep_all();
+        let renderer = if config.render.enabled { Some(Renderer::new(&config.render)?) } else { None };
         let mut env = Env {
+            meshes: MeshLibrary::new(&scene),
+            renderer,
+            frame: None,
+            triangles: 0,
+            render_error: None,
             agent: scene.agent_start,
             states: scene.entities.iter().map(|e| e.initial_state).collect(),
             config,
@@ -64,6 +76,9 @@ impl Env {
     /// Starts a new episode on `scene`: everything back to the scene's initial state. With
     /// `random_start`, the agent's pose is drawn from `seed`.
     pub fn reset(&mut self, scene: Arc<Scene>, seed: u64) -> Metadata {
+        if !Arc::ptr_eq(&scene, &self.scene) {
+            self.meshes = MeshLibrary::new(&scene);
+        }
         self.physics = PhysicsWorld::build(&scene, &self.config.physics, self.config.agent.shape());
         self.physics.sleep_all();
         self.states = scene.entities.iter().map(|e| e.initial_state).collect();
@@ -87,7 +102,7 @@ impl Env {
                 self.agent = AgentPose { position: p, rotation_deg: wrap_deg(rotation), horizon_deg: self.agent.horizon_deg };
             }
         }
-        self.metadata()
+        self.observe()
     }
 
     /// The scene being simulated.
@@ -134,7 +149,92 @@ impl Env {
             Err(message) => Some(message),
         };
         self.physics.settle();
-        StepResult { action: action.clone(), success: error.is_none(), error, metadata: self.metadata() }
+        let metadata = self.observe();
+        StepResult { action: action.clone(), success: error.is_none(), error, metadata }
+    }
+
+    /// Snapshot → render → observation: the metadata, with visibility from the new frame.
+    fn observe(&mut self) -> Metadata {
+        let mut metadata = self.metadata();
+        let camera = self.camera();
+        let recycled: Vec<Frame> = self.frame.take().into_iter().collect();
+        if let Some(frame) = self.render_views(&metadata, &[camera], recycled).and_then(|mut f| f.pop()) {
+            let counts = frame.entity_pixel_counts(self.scene.entities.len());
+            let min_pixels = self.config.render.min_visible_pixels;
+            let reach = self.config.agent.visibility_distance_m;
+            for (o, &n) in metadata.objects.iter_mut().zip(&counts) {
+                o.visible = Some(n >= min_pixels && o.distance_m <= reach);
+            }
+            self.frame = Some(frame);
+        }
+        metadata
+    }
+
+    fn render_views(&mut self, metadata: &Metadata, cameras: &[Camera], recycled: Vec<Frame>) -> Option<Vec<Frame>> {
+        let renderer = self.renderer.as_mut()?;
+        let frame_scene = extract(&self.scene, &self.meshes, metadata);
+        self.triangles = frame_scene.triangles(&self.meshes);
+        match renderer.render(&frame_scene, &self.meshes, cameras, recycled) {
+            Ok(frames) => Some(frames),
+            Err(e) => {
+                self.render_error = Some(e.to_string());
+                None
+            }
+        }
+    }
+
+    /// The last rendering failure, if a frame could not be drawn (a lost GPU device, say).
+    pub fn render_error(&self) -> Option<&str> {
+        self.render_error.as_deref()
+    }
+
+    /// The agent's egocentric camera.
+    pub fn camera(&self) -> Camera {
+        let r = &self.config.render;
+        Camera {
+            position: self.camera_position(),
+            yaw_deg: self.agent.rotation_deg,
+            horizon_deg: self.agent.horizon_deg,
+            fov_deg: r.fov_deg,
+            width: r.width,
+            height: r.height,
+        }
+    }
+
+    /// The frame of the last step or reset (RGB, depth, instances); `None` when rendering is off.
+    pub fn frame(&self) -> Option<&Frame> {
+        self.frame.as_ref()
+    }
+
+    /// Triangles drawn for the last frame.
+    pub fn triangles_drawn(&self) -> usize {
+        self.triangles
+    }
+
+    /// The renderer in use, described (`cpu (2 threads)`, `gpu (...)`), or `None` when off.
+    pub fn renderer_name(&self) -> Option<String> {
+        self.renderer.as_ref().map(Renderer::describe)
+    }
+
+    /// The four surround views MCR-Agent perceives, as if after RotateLeft, RotateRight, LookUp
+    /// and LookDown, rendered without changing any state. Empty when rendering is off.
+    pub fn surround_views(&mut self) -> Vec<Frame> {
+        let a = &self.config.agent;
+        let c = self.camera();
+        let cameras = [
+            c.turned(-a.rotate_step_deg, 0.0),
+            c.turned(a.rotate_step_deg, 0.0),
+            c.turned(0.0, -a.horizon_step_deg),
+            c.turned(0.0, a.horizon_step_deg),
+        ];
+        let metadata = self.metadata();
+        self.render_views(&metadata, &cameras, Vec::new()).unwrap_or_default()
+    }
+
+    /// Renders the world from any camera, without changing state (for maps, debugging, tests).
+    pub fn render_from(&mut self, cameras: &[Camera]) -> Vec<Frame> {
+        let metadata = self.metadata();
+        self.render_views(&metadata, cameras, Vec::new()).unwrap_or_default()
     }
 
     fn blocked_message(&self, action: &str, blocked: Blocked) -> String {
@@ -232,6 +332,7 @@ impl Env {
                     rotation_deg: poses[i].yaw_deg,
                     size_m: e.size_m,
                     distance_m: boxes[i].distance(camera),
+                    visible: None,
                     pickupable: t.pickupable,
                     receptacle: t.is_receptacle(),
                     openable: t.openable,

@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::navigation::AgentConfig;
 use crate::physics::PhysicsConfig;
+use crate::render::RenderConfig;
 
 /// Everything an [`Env`](crate::Env) is configured by. Read from RON or JSON; unknown fields are refused.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -13,6 +14,8 @@ pub struct EnvConfig {
     pub agent: AgentConfig,
     /// Physics settings. Default: 1/60 s steps.
     pub physics: PhysicsConfig,
+    /// Rendering: frame size, field of view, backend. Default: 300 x 300, 90°, auto.
+    pub render: RenderConfig,
     /// Start each episode at a reachable grid position and heading drawn from the reset seed
     /// instead of the scene's start pose. Default: false.
     pub random_start: bool,

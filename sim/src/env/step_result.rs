@@ -36,6 +36,9 @@ pub struct ObjectMetadata {
     pub size_m: Vec3,
     /// Distance from the camera to the nearest point of the object's box, metres.
     pub distance_m: f32,
+    /// Visible as AI2-THOR defines it: at least `min_visible_pixels` pixels in the instance mask
+    /// and within the visibility distance. `None` when rendering is off.
+    pub visible: Option<bool>,
     pub pickupable: bool,
     pub receptacle: bool,
     pub openable: bool,

@@ -1,0 +1,9 @@
+//! Output people look at: PNG frames, colour-mapped depth, instance masks, top-down maps, GIFs.
+
+mod files;
+mod image;
+mod map;
+
+pub use files::{encode_gif, encode_png, read_png, write_atomic, write_png};
+pub use image::{depth_image, instance_colour, instance_image, mask_image, rgb_image, RgbImage};
+pub use map::top_down_map;

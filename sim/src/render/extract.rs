@@ -1,0 +1,163 @@
+//! The extract step: from the simulation's snapshot (scene + metadata) to plain draw data.
+//! Rendering reads this and never writes simulation state.
+
+use std::collections::HashMap;
+
+use glam::{Mat3, Mat4, Quat, Vec3};
+
+use super::frame::{entity_instance, STRUCTURE_INSTANCE};
+use super::mesh::Mesh;
+use crate::catalogue::Shape;
+use crate::env::Metadata;
+use crate::scene::Scene;
+
+/// One mesh instance to draw.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DrawItem {
+    /// Index into [`MeshLibrary::meshes`].
+    pub mesh: u32,
+    /// Mesh space → world.
+    pub model: Mat4,
+    /// Normal transform (inverse transpose of the model's linear part).
+    pub normal: Mat3,
+    /// Base colour, linear RGB.
+    pub albedo: Vec3,
+    /// Instance id written to the instance buffer.
+    pub instance: u32,
+    /// 1 when the object is switched on: its glowing parts light up.
+    pub glow: f32,
+}
+
+/// A point light, colour already scaled by intensity (linear RGB).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointLight {
+    pub position: Vec3,
+    pub colour: Vec3,
+}
+
+/// Everything one frame draws.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FrameScene {
+    pub items: Vec<DrawItem>,
+    pub lights: Vec<PointLight>,
+}
+
+impl FrameScene {
+    /// Triangles submitted for drawing.
+    pub fn triangles(&self, meshes: &MeshLibrary) -> usize {
+        self.items.iter().map(|i| meshes.meshes[i.mesh as usize].triangles()).sum()
+    }
+}
+
+/// The meshes of one scene: one per shape, plus each room's floor and ceiling. Built once per
+/// scene and shared by every frame (and uploaded once by the GPU backend).
+#[derive(Clone, Debug)]
+pub struct MeshLibrary {
+    pub meshes: Vec<Mesh>,
+    shapes: HashMap<Shape, u32>,
+    /// (floor, ceiling) mesh per room.
+    rooms: Vec<(u32, u32)>,
+}
+
+const ALL_SHAPES: [Shape; 18] = [
+    Shape::Box, Shape::Sphere, Shape::Cylinder, Shape::Bottle, Shape::Mug, Shape::Bowl, Shape::Plate, Shape::Utensil,
+    Shape::Basin, Shape::Table, Shape::Chair, Shape::Sofa, Shape::Bed, Shape::Cabinet, Shape::Shelf, Shape::Lamp,
+    Shape::Laptop, Shape::Plant,
+];
+
+impl MeshLibrary {
+    /// The meshes `scene` needs.
+    pub fn new(scene: &Scene) -> MeshLibrary {
+        let mut meshes = Vec::new();
+        let mut shapes = HashMap::new();
+        for s in ALL_SHAPES {
+            shapes.insert(s, meshes.len() as u32);
+            meshes.push(Mesh::for_shape(s));
+        }
+        let mut rooms = Vec::new();
+        for r in &scene.rooms {
+            let floor = meshes.len() as u32;
+            meshes.push(Mesh::polygon(&r.outline, 0.0, true));
+            meshes.push(Mesh::polygon(&r.outline, r.wall_height_m, false));
+            rooms.push((floor, floor + 1));
+        }
+        MeshLibrary { meshes, shapes, rooms }
+    }
+
+    fn shape(&self, s: Shape) -> u32 {
+        self.shapes[&s]
+    }
+}
+
+/// sRGB byte colour → linear.
+pub fn linear(c: (u8, u8, u8)) -> Vec3 {
+    let f = |v: u8| (v as f32 / 255.0).powf(2.2);
+    Vec3::new(f(c.0), f(c.1), f(c.2))
+}
+
+fn item(mesh: u32, model: Mat4, albedo: Vec3, instance: u32, glow: f32) -> DrawItem {
+    let normal = Mat3::from_mat4(model).inverse().transpose();
+    DrawItem { mesh, model, normal, albedo, instance, glow }
+}
+
+/// Colour of a dirty object: darkened and browned.
+fn dirtied(c: Vec3) -> Vec3 {
+    c * Vec3::new(0.45, 0.36, 0.25) + Vec3::new(0.03, 0.02, 0.0)
+}
+
+/// Builds the draw list for the world as `metadata` describes it.
+pub fn extract(scene: &Scene, meshes: &MeshLibrary, metadata: &Metadata) -> FrameScene {
+    let mut out = FrameScene::default();
+    let unit_box = meshes.shape(Shape::Box);
+    for (r, room) in scene.rooms.iter().enumerate() {
+        let (floor, ceiling) = meshes.rooms[r];
+        out.items.push(item(floor, Mat4::IDENTITY, linear(room.floor_colour), STRUCTURE_INSTANCE, 0.0));
+        out.items.push(item(ceiling, Mat4::IDENTITY, linear(room.wall_colour) * 0.9, STRUCTURE_INSTANCE, 0.0));
+    }
+    for (w, wall) in scene.walls.iter().enumerate() {
+        let b = &wall.bounds;
+        let model = Mat4::from_scale_rotation_translation(
+            b.half_extents * 2.0,
+            Quat::from_rotation_y(b.yaw_deg.to_radians()),
+            b.center - Vec3::new(0.0, b.half_extents.y, 0.0),
+        );
+        out.items.push(item(unit_box, model, linear(wall.colour), STRUCTURE_INSTANCE + 1 + w as u32, 0.0));
+    }
+    for l in &scene.lights {
+        out.lights.push(PointLight { position: l.position, colour: linear(l.colour) * l.intensity });
+    }
+    for (i, (e, o)) in scene.entities.iter().zip(&metadata.objects).enumerate() {
+        let t = scene.object_type(i);
+        let rot = Quat::from_rotation_y(o.rotation_deg.to_radians());
+        let base = Mat4::from_rotation_translation(rot, o.position);
+        let size = e.size_m;
+        let mut albedo = linear(e.colour);
+        if o.state.is_dirty {
+            albedo = dirtied(albedo);
+        }
+        let glow = if o.state.is_on { 1.0 } else { 0.0 };
+        let id = entity_instance(i);
+        out.items.push(item(meshes.shape(t.shape), base * Mat4::from_scale(size), albedo, id, glow));
+        if t.openable && t.shape == Shape::Cabinet {
+            // A door on the front face, hinged at its left edge; swung 100° out when open.
+            // Drawers slide out instead.
+            let door = Vec3::new(size.x * 0.96, size.y * 0.94, 0.02);
+            let local = if t.name == "Drawer" {
+                let out_m = if o.state.is_open { size.z * 0.6 } else { 0.0 };
+                Mat4::from_translation(Vec3::new(0.0, size.y * 0.03, size.z * 0.5 + out_m - 0.01)) * Mat4::from_scale(Vec3::new(door.x, door.y, 0.02))
+            } else {
+                let angle = if o.state.is_open { -100f32.to_radians() } else { 0.0 };
+                Mat4::from_translation(Vec3::new(-size.x * 0.5, size.y * 0.03, size.z * 0.5))
+                    * Mat4::from_rotation_y(angle)
+                    * Mat4::from_translation(Vec3::new(door.x * 0.5, 0.0, 0.01))
+                    * Mat4::from_scale(door)
+            };
+            out.items.push(item(unit_box, base * local, albedo * 0.85, id, 0.0));
+        }
+        if o.state.is_on && matches!(t.shape, Shape::Lamp) {
+            let top = o.position + Vec3::new(0.0, size.y * 0.85, 0.0);
+            out.lights.push(PointLight { position: top, colour: Vec3::new(1.0, 0.85, 0.6) * 1.6 });
+        }
+    }
+    out
+}

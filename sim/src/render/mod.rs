@@ -1,0 +1,19 @@
+//! Headless rendering of RGB, depth and instance masks: an extract step from the snapshot, a CPU
+//! rasterizer and a wgpu backend that draw the same meshes with the same shading.
+
+mod camera;
+mod cpu_renderer;
+mod extract;
+mod frame;
+#[cfg(feature = "gpu")]
+mod gpu_renderer;
+mod lighting;
+mod mesh;
+mod renderer;
+
+pub use camera::{Camera, FAR_M, NEAR_M};
+pub use cpu_renderer::CpuRenderer;
+pub use extract::{extract, linear, DrawItem, FrameScene, MeshLibrary, PointLight};
+pub use frame::{entity_instance, instance_entity, Frame, NO_INSTANCE, STRUCTURE_INSTANCE};
+pub use mesh::{Mesh, Vertex};
+pub use renderer::{RenderConfig, Renderer, RendererKind};
