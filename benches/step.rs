@@ -7,6 +7,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use sim::render::RenderConfig;
 use sim::{Action, Env, EnvConfig, LoadOptions};
 
 fn bench_navigation(c: &mut Criterion) {
@@ -15,7 +16,8 @@ fn bench_navigation(c: &mut Criterion) {
     for name in ["kitchen_1", "living_room_1"] {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{name}.ron"));
         let scene = Arc::new(sim::load_scene(&path, &LoadOptions::default()).expect("bundled scene"));
-        let mut env = Env::new(EnvConfig::default(), scene.clone(), 0).expect("env");
+        let physics_only = EnvConfig { render: RenderConfig { enabled: false, ..Default::default() }, ..Default::default() };
+        let mut env = Env::new(physics_only, scene.clone(), 0).expect("env");
         // A loop of moves and turns that keeps the agent inside the free floor: some moves
         // succeed, some are blocked, as in a real episode.
         let cycle = [Action::MoveAhead, Action::MoveAhead, Action::RotateRight, Action::MoveAhead, Action::LookDown, Action::LookUp, Action::RotateLeft, Action::MoveBack];

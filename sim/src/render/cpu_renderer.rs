@@ -10,7 +10,7 @@ use super::frame::Frame;
 use super::lighting::shade;
 
 /// Rows per band of parallel work.
-const BAND_ROWS: usize = 16;
+const BAND_ROWS: usize = 32;
 /// Entries of the linear → sRGB table.
 const GAMMA_LUT: usize = 16384;
 
@@ -117,25 +117,40 @@ impl CpuRenderer {
         let s = 1.0 / (camera.fov_deg.to_radians() * 0.5).tan();
         let aspect = camera.width as f32 / camera.height as f32;
         let (w, h) = (camera.width as f32, camera.height as f32);
+        // Side planes of the view frustum in view space, as unit normals pointing outwards.
+        let planes = [Vec3::new(s / aspect, 0.0, -1.0), Vec3::new(-s / aspect, 0.0, -1.0), Vec3::new(0.0, s, -1.0), Vec3::new(0.0, -s, -1.0)]
+            .map(|n| n.normalize());
         let project = |v: &ViewVertex| {
             let iz = 1.0 / v.view.z;
             let x = (v.view.x * iz * s / aspect + 1.0) * 0.5 * w;
             let y = (1.0 - v.view.y * iz * s) * 0.5 * h;
             (x, y, iz, v.colour * iz)
         };
-        let mut out = Vec::new();
-        let mut verts: Vec<ViewVertex> = Vec::new();
-        for item in &scene.items {
+        let per_item = |item: &super::extract::DrawItem| -> Vec<ScreenTriangle> {
             let mesh = &meshes.meshes[item.mesh as usize];
-            verts.clear();
+            // Skip items whose bounding sphere lies wholly outside the view frustum.
+            let (centre, radius) = meshes.bounding_sphere(item.mesh);
+            let c = (view * item.model.transform_point3(centre).extend(1.0)).xyz();
+            let scale = item.model.x_axis.truncate().length().max(item.model.y_axis.truncate().length()).max(item.model.z_axis.truncate().length());
+            let r = radius * scale;
+            if c.z < NEAR_M - r || planes.iter().any(|p| p.dot(c) > r) {
+                return Vec::new();
+            }
+            let mut verts = Vec::with_capacity(mesh.vertices.len());
+            // For meshes of flat faces, whether each vertex's face is turned away from the camera.
+            let mut facing_away = Vec::with_capacity(mesh.vertices.len());
             for v in &mesh.vertices {
                 let world = item.model.transform_point3(Vec3::from(v.position));
                 let n = (item.normal * Vec3::from(v.normal)).normalize_or_zero();
+                facing_away.push(n.dot(world - camera.position) > 0.0);
                 let colour = shade(item.albedo * v.shade, world, n, &scene.lights, item.glow * v.glow);
-                let view4 = view * world.extend(1.0);
-                verts.push(ViewVertex { view: view4.xyz(), colour });
+                verts.push(ViewVertex { view: (view * world.extend(1.0)).xyz(), colour });
             }
+            let mut out = Vec::new();
             for tri in mesh.indices.chunks_exact(3) {
+                if mesh.cull_back_faces && facing_away[tri[0] as usize] {
+                    continue;
+                }
                 let corners = [verts[tri[0] as usize], verts[tri[1] as usize], verts[tri[2] as usize]];
                 let mut poly = [corners[0]; 4];
                 let n = clip_near(&corners, &mut poly);
@@ -146,8 +161,11 @@ impl CpuRenderer {
                     }
                 }
             }
-        }
-        out
+            out
+        };
+        // Items in parallel; the concatenation keeps draw order, so the result is the same.
+        let lists: Vec<Vec<ScreenTriangle>> = self.pool.install(|| scene.items.par_iter().map(per_item).collect());
+        lists.concat()
     }
 }
 
@@ -199,72 +217,72 @@ fn screen_triangle(p: [(f32, f32, f32, Vec3); 3], instance: u32, w: f32, h: f32)
 }
 
 /// Rasterizes rows `y0..y1` of one triangle into a band's buffers (which start at row `y0`).
+///
+/// Edge k (opposite corner k) is E_k(x, y) = a_k·x + b_k·y + c_k, positive inside. Each row's
+/// span comes from the edges' x-intercepts, which move linearly down the rows, widened by a pixel
+/// against rounding; the exact sign test then decides each pixel, with the top-left rule
+/// breaking ties on shared edges.
 fn raster(t: &ScreenTriangle, w: i32, y0: i32, y1: i32, col: &mut [Vec3], iz: &mut [f32], inst: &mut [u32]) {
     let (x, y) = (t.x, t.y);
-    // Edge i is opposite corner i: it runs from corner i+1 to corner i+2.
-    let edge = |i: usize, px: f32, py: f32| {
-        let (a, b) = ((i + 1) % 3, (i + 2) % 3);
-        (x[b] - x[a]) * (py - y[a]) - (y[b] - y[a]) * (px - x[a])
-    };
-    // Top-left rule: pixels exactly on an edge belong to it only if it is a top or left edge.
-    let bias = |i: usize| {
-        let (a, b) = ((i + 1) % 3, (i + 2) % 3);
-        let (dx, dy) = (x[b] - x[a], y[b] - y[a]);
+    let mut a = [0.0f32; 3];
+    let mut b = [0.0f32; 3];
+    let mut c = [0.0f32; 3];
+    for k in 0..3 {
+        let (p, q) = ((k + 1) % 3, (k + 2) % 3);
+        let (dx, dy) = (x[q] - x[p], y[q] - y[p]);
+        a[k] = -dy;
+        b[k] = dx;
         let top_left = (dy == 0.0 && dx < 0.0) || dy > 0.0;
-        if top_left { 0.0 } else { -f32::EPSILON }
-    };
-    let area = edge(0, x[0], y[0]);
+        c[k] = dy * x[p] - dx * y[p] + if top_left { 0.0 } else { -f32::EPSILON };
+    }
+    let area = a[0] * x[0] + b[0] * y[0] + c[0];
+    if area <= 0.0 {
+        return;
+    }
     let inv_area = 1.0 / area;
-    let (b0, b1, b2) = (bias(0), bias(1), bias(2));
-    let x_lo = (x[0].min(x[1]).min(x[2]) - 0.5).ceil().max(0.0) as i32;
+    let x_lo = ((x[0].min(x[1]).min(x[2]) - 0.5).ceil().max(0.0)) as i32;
     let x_hi = ((x[0].max(x[1]).max(x[2]) - 0.5).floor() as i32).min(w - 1);
     if x_lo > x_hi {
         return;
     }
-    // Edge values step by constant amounts along a row.
-    let dx = [-(y[2] - y[1]), -(y[0] - y[2]), -(y[1] - y[0])];
-    let dz = (dx[0] * t.inv_z[0] + dx[1] * t.inv_z[1] + dx[2] * t.inv_z[2]) * inv_area;
+    // 1/z and colour/z are affine in screen space.
+    let dz_dx = (a[0] * t.inv_z[0] + a[1] * t.inv_z[1] + a[2] * t.inv_z[2]) * inv_area;
     for py in t.y_min.max(y0)..=t.y_max.min(y1 - 1) {
         let cy = py as f32 + 0.5;
-        // The span of this row inside all three edges, widened by a pixel against rounding;
-        // the exact test below decides each pixel.
-        let mut start = x_lo;
-        let mut end = x_hi;
-        let base = x_lo as f32 + 0.5;
-        for (k, &d) in dx.iter().enumerate() {
-            let e0 = edge(k, base, cy);
-            // In f32 and clamped before converting: huge triangles must not overflow i32.
-            if d > 0.0 {
-                let from = x_lo as f32 + (-e0 / d).floor() - 1.0;
-                start = start.max(from.clamp(x_lo as f32, x_hi as f32 + 1.0) as i32);
-            } else if d < 0.0 {
-                let to = x_lo as f32 + (e0 / -d).ceil() + 1.0;
-                end = end.min(to.clamp(x_lo as f32 - 1.0, x_hi as f32) as i32);
-            } else if e0 < 0.0 {
-                end = start - 1;
+        let mut lo = x_lo as f32;
+        let mut hi = x_hi as f32;
+        for k in 0..3 {
+            let row_c = b[k] * cy + c[k];
+            // Truncation instead of floor/ceil (not inlined on baseline x86-64): the bound is
+            // widened by two pixels either way and the exact test decides.
+            if a[k] > 0.0 {
+                lo = lo.max((-row_c / a[k] - 0.5).max(-1.0e9) as i32 as f32 - 2.0);
+            } else if a[k] < 0.0 {
+                hi = hi.min((-row_c / a[k] - 0.5).min(1.0e9) as i32 as f32 + 2.0);
+            } else if row_c < 0.0 {
+                hi = lo - 1.0;
             }
         }
-        if start > end {
+        let (lo, hi) = (lo.max(x_lo as f32), hi.min(x_hi as f32));
+        if lo > hi {
             continue;
         }
+        let (start, end) = (lo as i32, hi as i32);
         let cx = start as f32 + 0.5;
-        // Edge values carry the top-left bias, so the inside test is a plain sign test.
-        let mut e = [edge(0, cx, cy) + b0, edge(1, cx, cy) + b1, edge(2, cx, cy) + b2];
-        // 1/z is affine in screen space: step it along the row.
+        let mut e = [a[0] * cx + b[0] * cy + c[0], a[1] * cx + b[1] * cy + c[1], a[2] * cx + b[2] * cy + c[2]];
         let mut z = (e[0] * t.inv_z[0] + e[1] * t.inv_z[1] + e[2] * t.inv_z[2]) * inv_area;
         let row = ((py - y0) * w) as usize;
-        let (start, end) = (start as usize, end as usize);
-        for (k, (slot, id)) in iz[row + start..=row + end].iter_mut().zip(&mut inst[row + start..=row + end]).enumerate() {
+        let (s0, s1) = (row + start as usize, row + end as usize);
+        for (k, (slot, id)) in iz[s0..=s1].iter_mut().zip(&mut inst[s0..=s1]).enumerate() {
             if e[0] >= 0.0 && e[1] >= 0.0 && e[2] >= 0.0 && z > *slot {
                 *slot = z;
                 *id = t.instance;
-                let (l0, l1, l2) = (e[0] * inv_area, e[1] * inv_area, e[2] * inv_area);
-                col[row + start + k] = (t.c[0] * l0 + t.c[1] * l1 + t.c[2] * l2) / z;
+                col[s0 + k] = (t.c[0] * e[0] + t.c[1] * e[1] + t.c[2] * e[2]) * (inv_area / z);
             }
-            e[0] += dx[0];
-            e[1] += dx[1];
-            e[2] += dx[2];
-            z += dz;
+            e[0] += a[0];
+            e[1] += a[1];
+            e[2] += a[2];
+            z += dz_dx;
         }
     }
 }

@@ -54,6 +54,8 @@ impl FrameScene {
 #[derive(Clone, Debug)]
 pub struct MeshLibrary {
     pub meshes: Vec<Mesh>,
+    /// Bounding sphere (centre, radius) of each mesh, in mesh space.
+    spheres: Vec<(Vec3, f32)>,
     shapes: HashMap<Shape, u32>,
     /// (floor, ceiling) mesh per room.
     rooms: Vec<(u32, u32)>,
@@ -81,7 +83,24 @@ impl MeshLibrary {
             meshes.push(Mesh::polygon(&r.outline, r.wall_height_m, false));
             rooms.push((floor, floor + 1));
         }
-        MeshLibrary { meshes, shapes, rooms }
+        let spheres = meshes
+            .iter()
+            .map(|m: &Mesh| {
+                let (lo, hi) = m.vertices.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), v| {
+                    let p = Vec3::from(v.position);
+                    (lo.min(p), hi.max(p))
+                });
+                let centre = (lo + hi) * 0.5;
+                let radius = m.vertices.iter().map(|v| Vec3::from(v.position).distance(centre)).fold(0.0, f32::max);
+                (centre, radius)
+            })
+            .collect();
+        MeshLibrary { meshes, spheres, shapes, rooms }
+    }
+
+    /// Bounding sphere (centre, radius) of mesh `i` in mesh space.
+    pub fn bounding_sphere(&self, i: u32) -> (Vec3, f32) {
+        self.spheres[i as usize]
     }
 
     fn shape(&self, s: Shape) -> u32 {

@@ -76,7 +76,12 @@ impl GpuRenderer {
     /// Opens the first adapter `WGPU_BACKEND` allows (all backends when unset). With
     /// `hardware_only`, software adapters (lavapipe, llvmpipe) are refused.
     pub fn new(hardware_only: bool) -> Result<GpuRenderer, SimError> {
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        if hardware_only && std::env::var_os("WGPU_BACKEND").is_none() {
+            // Probing for a real GPU: the native APIs only, not GL (whose EGL probe is slow and noisy).
+            desc.backends = wgpu::Backends::PRIMARY;
+        }
+        let instance = wgpu::Instance::new(desc);
         let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
             power_preference: wgpu::PowerPreference::HighPerformance,
             force_fallback_adapter: false,
@@ -165,6 +170,12 @@ impl GpuRenderer {
         });
         let adapter = format!("{}, {:?}", info.name, info.backend);
         Ok(GpuRenderer { device, queue, pipeline, globals, bind_group, adapter, meshes: HashMap::new(), targets: None })
+    }
+
+    /// Whether a hardware GPU adapter exists, probed once per process.
+    pub fn hardware_available() -> bool {
+        static PROBE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        *PROBE.get_or_init(|| GpuRenderer::new(true).is_ok())
     }
 
     /// The adapter's name and API.

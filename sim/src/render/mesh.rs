@@ -21,6 +21,10 @@ pub struct Vertex {
 pub struct Mesh {
     pub vertices: Vec<Vertex>,
     pub indices: Vec<u32>,
+    /// Every face is flat (its vertex normals are its face normal) and either part of a closed
+    /// convex piece or a one-sided plane seen from its front: faces turned away from the camera
+    /// are hidden, so a renderer may skip them without changing the image.
+    pub cull_back_faces: bool,
 }
 
 impl Mesh {
@@ -124,7 +128,13 @@ impl Mesh {
 
     /// The mesh for a catalogue shape.
     pub fn for_shape(shape: Shape) -> Mesh {
-        let mut m = Mesh::default();
+        let mut m = Mesh {
+            cull_back_faces: matches!(
+                shape,
+                Shape::Box | Shape::Utensil | Shape::Basin | Shape::Table | Shape::Chair | Shape::Sofa | Shape::Bed | Shape::Cabinet | Shape::Shelf | Shape::Laptop
+            ),
+            ..Mesh::default()
+        };
         let v = Vec3::new;
         let half = Vec2::splat(0.5);
         match shape {
@@ -203,7 +213,7 @@ impl Mesh {
     /// A flat polygon at height `y` facing up (or down), triangulated by ear clipping. `outline`
     /// runs counter-clockwise in (x, z).
     pub fn polygon(outline: &[Vec2], y: f32, facing_up: bool) -> Mesh {
-        let mut m = Mesh::default();
+        let mut m = Mesh { cull_back_faces: true, ..Mesh::default() };
         let n = if facing_up { Vec3::Y } else { Vec3::NEG_Y };
         let ids: Vec<u32> = outline.iter().map(|p| m.vertex(Vec3::new(p.x, y, p.y), n, 1.0, 0.0)).collect();
         for [a, b, c] in ear_clip(outline) {

@@ -92,8 +92,10 @@ impl Renderer {
             RendererKind::Gpu => Err(SimError::Render("this build has no GPU backend (build with the `gpu` feature)".into())),
             RendererKind::Auto => {
                 #[cfg(feature = "gpu")]
-                if let Ok(gpu) = super::gpu_renderer::GpuRenderer::new(true) {
-                    return Ok(Renderer::Gpu(Box::new(gpu)));
+                if super::gpu_renderer::GpuRenderer::hardware_available() {
+                    if let Ok(gpu) = super::gpu_renderer::GpuRenderer::new(true) {
+                        return Ok(Renderer::Gpu(Box::new(gpu)));
+                    }
                 }
                 Ok(Renderer::Cpu(CpuRenderer::new(config.threads)))
             }
