@@ -89,16 +89,16 @@ impl CpuRenderer {
                         raster(t, w as i32, y0, y1, col, iz, inst);
                     }
                     // Resolve: depth from 1/z, colour through the gamma table.
-                    for (i, (&c, &z)) in col.iter().zip(iz.iter()).enumerate() {
+                    let lut = |v: f32| gamma[((v.clamp(0.0, 1.0) * GAMMA_LUT as f32) as usize).min(GAMMA_LUT - 1)];
+                    for (((&c, &z), d), px) in col.iter().zip(iz.iter()).zip(depth.iter_mut()).zip(rgb.chunks_exact_mut(3)) {
                         if z > 0.0 {
-                            depth[i] = 1.0 / z;
-                            for k in 0..3 {
-                                let v = c[k].clamp(0.0, 1.0);
-                                rgb[i * 3 + k] = gamma[((v * GAMMA_LUT as f32) as usize).min(GAMMA_LUT - 1)];
-                            }
+                            *d = 1.0 / z;
+                            px[0] = lut(c.x);
+                            px[1] = lut(c.y);
+                            px[2] = lut(c.z);
                         } else {
-                            depth[i] = 0.0;
-                            rgb[i * 3..i * 3 + 3].fill(0);
+                            *d = 0.0;
+                            px.fill(0);
                         }
                     }
                 });
@@ -205,15 +205,13 @@ fn screen_triangle(p: [(f32, f32, f32, Vec3); 3], instance: u32, w: f32, h: f32)
     if x_max < 0.0 || y_max < 0.0 || x_min >= w || y_min >= h {
         return None;
     }
-    Some(ScreenTriangle {
-        x,
-        y,
-        inv_z: [p[0].2, p[1].2, p[2].2],
-        c: [p[0].3, p[1].3, p[2].3],
-        instance,
-        y_min: (y_min - 0.5).ceil().max(0.0) as i32,
-        y_max: ((y_max - 0.5).floor() as i32).min(h as i32 - 1),
-    })
+    let (row_min, row_max) = ((y_min - 0.5).ceil().max(0.0) as i32, ((y_max - 0.5).floor() as i32).min(h as i32 - 1));
+    let (col_min, col_max) = ((x_min - 0.5).ceil().max(0.0) as i32, ((x_max - 0.5).floor() as i32).min(w as i32 - 1));
+    if row_min > row_max || col_min > col_max {
+        // Covers no pixel centre.
+        return None;
+    }
+    Some(ScreenTriangle { x, y, inv_z: [p[0].2, p[1].2, p[2].2], c: [p[0].3, p[1].3, p[2].3], instance, y_min: row_min, y_max: row_max })
 }
 
 /// Rasterizes rows `y0..y1` of one triangle into a band's buffers (which start at row `y0`).
@@ -253,12 +251,14 @@ fn raster(t: &ScreenTriangle, w: i32, y0: i32, y1: i32, col: &mut [Vec3], iz: &m
         let mut hi = x_hi as f32;
         for k in 0..3 {
             let row_c = b[k] * cy + c[k];
-            // Truncation instead of floor/ceil (not inlined on baseline x86-64): the bound is
-            // widened by two pixels either way and the exact test decides.
+            // The first pixel inside is ceil(bound - 0.5), the last floor(bound - 0.5).
+            // Truncation (floor/ceil are not inlined on baseline x86-64) widens each end by at
+            // most one pixel, which also absorbs rounding; the exact test decides. Negative
+            // bounds truncate upwards but are clamped to x_lo = 0 below.
             if a[k] > 0.0 {
-                lo = lo.max((-row_c / a[k] - 0.5).max(-1.0e9) as i32 as f32 - 2.0);
+                lo = lo.max((-row_c / a[k] - 0.5).max(-1.0e9) as i32 as f32);
             } else if a[k] < 0.0 {
-                hi = hi.min((-row_c / a[k] - 0.5).min(1.0e9) as i32 as f32 + 2.0);
+                hi = hi.min((-row_c / a[k] - 0.5).min(1.0e9) as i32 as f32 + 1.0);
             } else if row_c < 0.0 {
                 hi = lo - 1.0;
             }
@@ -274,7 +274,9 @@ fn raster(t: &ScreenTriangle, w: i32, y0: i32, y1: i32, col: &mut [Vec3], iz: &m
         let row = ((py - y0) * w) as usize;
         let (s0, s1) = (row + start as usize, row + end as usize);
         for (k, (slot, id)) in iz[s0..=s1].iter_mut().zip(&mut inst[s0..=s1]).enumerate() {
-            if e[0] >= 0.0 && e[1] >= 0.0 && e[2] >= 0.0 && z > *slot {
+            // Inside when no edge value is negative: one test of the three sign bits.
+            let outside = (e[0].to_bits() | e[1].to_bits() | e[2].to_bits()) >> 31 != 0;
+            if !outside && z > *slot {
                 *slot = z;
                 *id = t.instance;
                 col[s0 + k] = (t.c[0] * e[0] + t.c[1] * e[1] + t.c[2] * e[2]) * (inv_area / z);
