@@ -19,7 +19,7 @@ fn bench_render(c: &mut Criterion) {
             .expect("env");
         let metadata = env.metadata();
         let meshes = MeshLibrary::new(&scene);
-        let frame_scene = extract(&scene, &meshes, &metadata);
+        let frame_scene = extract(&scene, &scene.entities, &meshes, &metadata);
         let camera = Camera {
             position: metadata.agent.camera_position,
             yaw_deg: metadata.agent.rotation_deg,

@@ -153,6 +153,8 @@ TOGGLEABLE = set(
 DIRTYABLE = set("Bed Bowl Cloth Cup Mirror Mug Pan Plate Pot".split())
 EXTRA_OPENABLE = set("Laptop".split())
 EXTRA_SLICED = {"EggCracked": "Egg"}
+# Articulated furniture: the URDF model under assets/ each type uses unless a scene names another.
+ASSETS = {"Fridge": "urdf/fridge.urdf", "Cabinet": "urdf/cabinet.urdf", "Microwave": "urdf/microwave.urdf", "Safe": "urdf/safe.urdf", "Drawer": "urdf/drawer.urdf"}
 # Receptacles whose contents are carried with them when picked up come from ALFRED's list.
 
 
@@ -214,6 +216,8 @@ def main():
             out.append("            accepts: Some(%s)," % ron_str_list(accepts[t]))
         if t in sliced:
             out.append('            sliced_from: Some("%s"),' % sliced[t])
+        if t in ASSETS:
+            out.append('            asset: Some("%s"),' % ASSETS[t])
         out.append("        ),")
     out.append("    ],")
     out.append(")")

@@ -39,6 +39,70 @@ pub enum Action {
     },
     /// Do nothing; returns fresh metadata (AI2-THOR's `Done`).
     Done,
+    /// Take the target into the (empty) hand.
+    PickupObject { target: Target },
+    /// Put the held object on or in the target receptacle.
+    PutObject { target: Target },
+    /// Open the target's door, lid or drawer.
+    OpenObject { target: Target },
+    /// Close it.
+    CloseObject { target: Target },
+    /// Switch the target on.
+    ToggleObjectOn { target: Target },
+    /// Switch the target off.
+    ToggleObjectOff { target: Target },
+    /// Cut the target into pieces with the knife in hand.
+    SliceObject { target: Target },
+}
+
+/// What an interaction acts on: an object id (the privileged interface of the expert and of
+/// tests) or a binary mask over the last frame, resolved with ALFRED's IoU rule.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Target {
+    ObjectId(String),
+    Mask(Mask),
+}
+
+/// A binary mask at frame resolution, run-length encoded as ALFRED stores masks: `[start,
+/// length]` runs of set pixels over the row-major image.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Mask {
+    pub width: u32,
+    pub height: u32,
+    pub runs: Vec<[u32; 2]>,
+}
+
+impl Mask {
+    /// Encodes a bitmap (one byte per pixel, nonzero = set).
+    pub fn from_bitmap(bits: &[u8], width: u32, height: u32) -> Mask {
+        let mut runs = Vec::new();
+        let mut i = 0;
+        while i < bits.len() {
+            if bits[i] != 0 {
+                let start = i;
+                while i < bits.len() && bits[i] != 0 {
+                    i += 1;
+                }
+                runs.push([start as u32, (i - start) as u32]);
+            } else {
+                i += 1;
+            }
+        }
+        Mask { width, height, runs }
+    }
+
+    /// Decodes to a bitmap of `width × height` bytes; runs outside the image are clipped.
+    pub fn to_bitmap(&self) -> Vec<u8> {
+        let n = (self.width as usize).saturating_mul(self.height as usize).min(1 << 26);
+        let mut bits = vec![0u8; n];
+        for &[start, len] in &self.runs {
+            let (a, b) = (start as usize, (start as usize).saturating_add(len as usize).min(n));
+            if a < b {
+                bits[a..b].fill(1);
+            }
+        }
+        bits
+    }
 }
 
 impl Action {
@@ -55,7 +119,42 @@ impl Action {
             Action::LookDown => "LookDown",
             Action::Teleport { .. } => "Teleport",
             Action::Done => "Done",
+            Action::PickupObject { .. } => "PickupObject",
+            Action::PutObject { .. } => "PutObject",
+            Action::OpenObject { .. } => "OpenObject",
+            Action::CloseObject { .. } => "CloseObject",
+            Action::ToggleObjectOn { .. } => "ToggleObjectOn",
+            Action::ToggleObjectOff { .. } => "ToggleObjectOff",
+            Action::SliceObject { .. } => "SliceObject",
         }
+    }
+
+    /// The target of an interaction, if this is one.
+    pub fn target(&self) -> Option<&Target> {
+        match self {
+            Action::PickupObject { target }
+            | Action::PutObject { target }
+            | Action::OpenObject { target }
+            | Action::CloseObject { target }
+            | Action::ToggleObjectOn { target }
+            | Action::ToggleObjectOff { target }
+            | Action::SliceObject { target } => Some(target),
+            _ => None,
+        }
+    }
+
+    /// An interaction of the given name on `target`.
+    pub fn interaction(name: &str, target: Target) -> Option<Action> {
+        Some(match name {
+            "PickupObject" => Action::PickupObject { target },
+            "PutObject" => Action::PutObject { target },
+            "OpenObject" => Action::OpenObject { target },
+            "CloseObject" => Action::CloseObject { target },
+            "ToggleObjectOn" => Action::ToggleObjectOn { target },
+            "ToggleObjectOff" => Action::ToggleObjectOff { target },
+            "SliceObject" => Action::SliceObject { target },
+            _ => return None,
+        })
     }
 
     /// Parses a comma-separated list such as `MoveAhead,RotateLeft,Teleport:1.5:2:90`.
@@ -77,7 +176,11 @@ impl fmt::Display for Action {
                 }
                 Ok(())
             }
-            other => f.write_str(other.name()),
+            other => match other.target() {
+                Some(Target::ObjectId(id)) => write!(f, "{}:{id}", other.name()),
+                Some(Target::Mask(m)) => write!(f, "{}:<mask {} px>", other.name(), m.runs.iter().map(|r| r[1] as u64).sum::<u64>()),
+                None => f.write_str(other.name()),
+            },
         }
     }
 }
@@ -115,9 +218,17 @@ impl FromStr for Action {
         if let Some(a) = simple {
             return if args.is_empty() { Ok(a) } else { Err(bad("this action takes no arguments")) };
         }
+        if let Some(a) = Action::interaction(base, Target::ObjectId(String::new())) {
+            return match args.as_slice() {
+                [id] if !id.is_empty() => Ok(Action::interaction(base, Target::ObjectId(id.to_string())).unwrap_or(a)),
+                _ => Err(bad("interactions take one target: an object id (PickupObject:Mug_1) or a mask PNG")),
+            };
+        }
         if base != "Teleport" {
-            const NAMES: [&str; 10] =
-                ["MoveAhead", "MoveBack", "MoveLeft", "MoveRight", "RotateLeft", "RotateRight", "LookUp", "LookDown", "Teleport", "Done"];
+            const NAMES: [&str; 17] = [
+                "MoveAhead", "MoveBack", "MoveLeft", "MoveRight", "RotateLeft", "RotateRight", "LookUp", "LookDown", "Teleport", "Done",
+                "PickupObject", "PutObject", "OpenObject", "CloseObject", "ToggleObjectOn", "ToggleObjectOff", "SliceObject",
+            ];
             let hint = crate::catalogue::suggest(base, NAMES.into_iter()).map(|s| format!(" (did you mean {s}?)")).unwrap_or_default();
             return Err(bad(&format!("unknown action{hint}")));
         }
@@ -154,6 +265,23 @@ mod tests {
         assert!("Teleport:1".parse::<Action>().is_err());
         assert!("Teleport:a:b".parse::<Action>().is_err());
         assert!("RotateLeft:3".parse::<Action>().is_err());
+    }
+
+    #[test]
+    fn interactions_parse_with_their_target() {
+        assert_eq!("PickupObject:Mug_3".parse::<Action>().unwrap(), Action::PickupObject { target: Target::ObjectId("Mug_3".into()) });
+        assert!("PickupObject".parse::<Action>().is_err());
+        assert_eq!(Action::parse_list("OpenObject:Fridge_1").unwrap()[0].to_string(), "OpenObject:Fridge_1");
+    }
+
+    #[test]
+    fn masks_round_trip_through_runs() {
+        let bits = [0, 1, 1, 0, 0, 1, 1, 1, 0];
+        let m = Mask::from_bitmap(&bits, 3, 3);
+        assert_eq!(m.runs, vec![[1, 2], [5, 3]]);
+        assert_eq!(m.to_bitmap(), bits);
+        let wild = Mask { width: 2, height: 2, runs: vec![[3, 1_000_000], [u32::MAX, u32::MAX]] };
+        assert_eq!(wild.to_bitmap(), vec![0, 0, 0, 1]);
     }
 
     #[test]

@@ -7,23 +7,21 @@ use crate::geometry::OrientedBox;
 /// How far an object's bottom may sit from a receptacle's top and still rest on it, metres.
 pub const REST_TOLERANCE_M: f32 = 0.03;
 
-/// For every box, the index of the receptacle it rests on: the highest receptacle whose top lies
-/// within [`REST_TOLERANCE_M`] of the box's bottom and whose footprint holds the box's centre.
-pub fn resting_on(boxes: &[OrientedBox], is_receptacle: &[bool]) -> Vec<Option<usize>> {
-    boxes
+/// For every object box, the owner of the surface it rests on: of the `surfaces` (owner, box)
+/// whose top lies within [`REST_TOLERANCE_M`] of the object's bottom and whose footprint holds
+/// the object's centre, the highest; never the object itself.
+pub fn resting_on(objects: &[OrientedBox], surfaces: &[(usize, OrientedBox)]) -> Vec<Option<usize>> {
+    objects
         .iter()
         .enumerate()
         .map(|(i, b)| {
             let centre = Vec2::new(b.center.x, b.center.z);
             let bottom = b.bottom();
-            boxes
+            surfaces
                 .iter()
-                .enumerate()
-                .filter(|&(j, r)| {
-                    j != i && is_receptacle[j] && (r.top() - bottom).abs() <= REST_TOLERANCE_M && r.footprint_contains(centre)
-                })
+                .filter(|(owner, s)| *owner != i && (s.top() - bottom).abs() <= REST_TOLERANCE_M && s.footprint_contains(centre))
                 .max_by(|a, b| a.1.top().total_cmp(&b.1.top()).then(b.0.cmp(&a.0)))
-                .map(|(j, _)| j)
+                .map(|(owner, _)| *owner)
         })
         .collect()
 }
@@ -57,7 +55,8 @@ mod tests {
         let plate = bx(0.1, 0.9, Vec3::new(0.24, 0.02, 0.24));
         let apple = bx(0.12, 0.92, Vec3::new(0.08, 0.08, 0.08));
         let far = bx(3.0, 0.9, Vec3::new(0.1, 0.1, 0.1));
-        let parents = resting_on(&[counter, plate, apple, far], &[true, true, false, false]);
+        let surfaces = [(0, counter), (1, plate)];
+        let parents = resting_on(&[counter, plate, apple, far], &surfaces);
         assert_eq!(parents, vec![None, Some(0), Some(1), None]);
         assert_eq!(parent_chain(&parents, 2), vec![1, 0]);
     }

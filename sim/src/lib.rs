@@ -6,6 +6,7 @@
 //! [`Action`], applies it, advances physics and returns a [`StepResult`] with metadata.
 
 pub mod action;
+pub mod articulation;
 pub mod catalogue;
 pub mod containment;
 pub mod env;

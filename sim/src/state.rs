@@ -26,4 +26,10 @@ pub struct ObjectState {
     pub temperature: Temperature,
     /// In the agent's hand.
     pub is_picked_up: bool,
+    /// Washed under a running faucet since the episode began (ALFRED's "cleaned" condition).
+    pub was_cleaned: bool,
+    /// Heated since the episode began (ALFRED's "heated" condition).
+    pub was_heated: bool,
+    /// Cooled since the episode began (ALFRED's "cooled" condition).
+    pub was_cooled: bool,
 }

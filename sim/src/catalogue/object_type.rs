@@ -98,6 +98,9 @@ pub struct ObjectType {
     /// For sliced pieces, the type they are cut from. Default: None.
     #[serde(default)]
     pub sliced_from: Option<String>,
+    /// URDF model (relative to `assets/`) of articulated furniture. Default: None.
+    #[serde(default)]
+    pub asset: Option<String>,
 }
 
 impl ObjectType {

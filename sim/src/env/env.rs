@@ -13,16 +13,27 @@ use crate::navigation::{check_move, check_stand, Blocked, NavGraph};
 use crate::physics::{BodyRef, PhysicsWorld};
 use crate::render::{extract, Camera, Frame, MeshLibrary, Renderer};
 use crate::rng::Rng;
-use crate::scene::Scene;
+use crate::catalogue::ObjectType;
+use crate::scene::{Entity, Scene};
 use crate::state::ObjectState;
-use crate::types::{wrap_deg, AgentPose};
+use crate::types::{wrap_deg, AgentPose, Pose};
 
 /// What a validated action will change.
-enum Effect {
+pub(super) enum Effect {
     /// Move or turn the agent.
     Agent(AgentPose),
     /// Nothing changes.
     Nothing,
+    /// Take entity i into the hand, with the objects it carries.
+    Pickup(usize),
+    /// Put the held object down at this pose.
+    Put(Pose),
+    /// Open (true) or close entity i.
+    Open(usize, bool),
+    /// Switch entity i on (true) or off.
+    Toggle(usize, bool),
+    /// Slice entity i.
+    Slice(usize),
 }
 
 /// One simulated household and one agent in it.
@@ -30,15 +41,28 @@ enum Effect {
 /// A step reads top to bottom: validate the action → apply it → advance physics → snapshot
 /// into metadata. A refused action changes nothing and returns `success: false` with a message.
 pub struct Env {
-    config: EnvConfig,
-    scene: Arc<Scene>,
-    physics: PhysicsWorld,
-    agent: AgentPose,
-    states: Vec<ObjectState>,
-    held: Option<usize>,
+    pub(super) config: EnvConfig,
+    pub(super) scene: Arc<Scene>,
+    pub(super) physics: PhysicsWorld,
+    pub(super) agent: AgentPose,
+    /// The episode's entities: the scene's, then pieces made by slicing.
+    pub(super) entities: Vec<Entity>,
+    pub(super) states: Vec<ObjectState>,
+    /// Entities taken out of the world by slicing.
+    pub(super) removed: Vec<bool>,
+    pub(super) held: Option<usize>,
+    /// Objects carried along with the held one (the contents of a bowl, say), with their pose in
+    /// the held object's frame.
+    pub(super) carried: Vec<(usize, Pose)>,
+    /// The held object's yaw relative to the agent's heading, degrees.
+    pub(super) held_yaw_deg: f32,
+    /// Which burner each stove knob drives.
+    pub(super) knob_burner: Vec<(usize, usize)>,
+    /// Visibility of every entity in the current frame.
+    pub(super) visible: Vec<bool>,
     step_count: u64,
     seed: u64,
-    nav: Option<NavGraph>,
+    pub(super) nav: Option<NavGraph>,
     renderer: Option<Renderer>,
     meshes: MeshLibrary,
     frame: Option<Frame>,
@@ -60,7 +84,13 @@ impl Env {
             triangles: 0,
             render_error: None,
             agent: scene.agent_start,
+            entities: scene.entities.clone(),
             states: scene.entities.iter().map(|e| e.initial_state).collect(),
+            removed: vec![false; scene.entities.len()],
+            carried: Vec::new(),
+            held_yaw_deg: 0.0,
+            knob_burner: Vec::new(),
+            visible: Vec::new(),
             config,
             scene,
             physics,
@@ -79,14 +109,20 @@ impl Env {
         if !Arc::ptr_eq(&scene, &self.scene) {
             self.meshes = MeshLibrary::new(&scene);
         }
-        self.physics = PhysicsWorld::build(&scene, &self.config.physics, self.config.agent.shape());
-        self.physics.sleep_all();
-        self.states = scene.entities.iter().map(|e| e.initial_state).collect();
         self.scene = scene;
         self.reset_in_place(seed)
     }
 
     fn reset_in_place(&mut self, seed: u64) -> Metadata {
+        let scene = self.scene.clone();
+        // Interactions may have moved, sliced or opened things: start from the scene again.
+        self.physics = PhysicsWorld::build(&scene, &self.config.physics, self.config.agent.shape());
+        self.physics.sleep_all();
+        self.entities = scene.entities.clone();
+        self.states = scene.entities.iter().map(|e| e.initial_state).collect();
+        self.removed = vec![false; scene.entities.len()];
+        self.carried.clear();
+        self.knob_burner = pair_knobs(&scene);
         self.seed = seed;
         self.held = None;
         self.step_count = 0;
@@ -127,8 +163,8 @@ impl Env {
 
     /// The reachable grid from the scene's start, built on first use and kept until something moves.
     pub fn nav_graph(&mut self) -> &NavGraph {
-        let (physics, scene, step, held) = (&self.physics, &self.scene, self.config.agent.step_m, self.held);
-        self.nav.get_or_insert_with(|| NavGraph::build(physics, scene, scene.agent_start.position, step, held))
+        let (physics, scene, step) = (&self.physics, &self.scene, self.config.agent.step_m);
+        self.nav.get_or_insert_with(|| NavGraph::build(physics, scene, scene.agent_start.position, step, None))
     }
 
     /// Grid positions the agent can walk to from the scene's start, sorted by (x, z)
@@ -149,8 +185,29 @@ impl Env {
             Err(message) => Some(message),
         };
         self.physics.settle();
+        self.apply_state_rules();
         let metadata = self.observe();
         StepResult { action: action.clone(), success: error.is_none(), error, metadata }
+    }
+
+    /// The catalogue entry of entity `i`.
+    pub fn object_type(&self, i: usize) -> &ObjectType {
+        self.scene.catalogue.get(self.entities[i].type_index)
+    }
+
+    /// The episode's entities (the scene's, then any sliced pieces).
+    pub fn entities(&self) -> &[Entity] {
+        &self.entities
+    }
+
+    /// Entity index of an object id.
+    pub fn entity_index(&self, id: &str) -> Option<usize> {
+        self.entities.iter().position(|e| e.id.as_str() == id)
+    }
+
+    /// The object in the hand, if any.
+    pub fn held(&self) -> Option<usize> {
+        self.held
     }
 
     /// Snapshot → render → observation: the metadata, with visibility from the new frame.
@@ -159,11 +216,14 @@ impl Env {
         let camera = self.camera();
         let recycled: Vec<Frame> = self.frame.take().into_iter().collect();
         if let Some(frame) = self.render_views(&metadata, &[camera], recycled).and_then(|mut f| f.pop()) {
-            let counts = frame.entity_pixel_counts(self.scene.entities.len());
+            let counts = frame.entity_pixel_counts(self.entities.len());
             let min_pixels = self.config.render.min_visible_pixels;
             let reach = self.config.agent.visibility_distance_m;
+            self.visible.clear();
             for (o, &n) in metadata.objects.iter_mut().zip(&counts) {
-                o.visible = Some(n >= min_pixels && o.distance_m <= reach);
+                let v = n >= min_pixels && o.distance_m <= reach;
+                o.visible = Some(v);
+                self.visible.push(v);
             }
             self.frame = Some(frame);
         }
@@ -172,7 +232,7 @@ impl Env {
 
     fn render_views(&mut self, metadata: &Metadata, cameras: &[Camera], recycled: Vec<Frame>) -> Option<Vec<Frame>> {
         let renderer = self.renderer.as_mut()?;
-        let frame_scene = extract(&self.scene, &self.meshes, metadata);
+        let frame_scene = extract(&self.scene, &self.entities, &self.meshes, metadata);
         self.triangles = frame_scene.triangles(&self.meshes);
         match renderer.render(&frame_scene, &self.meshes, cameras, recycled) {
             Ok(frames) => Some(frames),
@@ -240,7 +300,7 @@ impl Env {
     fn blocked_message(&self, action: &str, blocked: Blocked) -> String {
         match blocked {
             Blocked::NoFloor => format!("{action} failed: there is no floor there"),
-            Blocked::By(BodyRef::Entity(i)) => format!("{action} blocked by {}", self.scene.entities[i].id),
+            Blocked::By(BodyRef::Entity(i)) => format!("{action} blocked by {}", self.entities[i].id),
             Blocked::By(BodyRef::Wall(w)) => {
                 format!("{action} blocked by a wall of room {:?}", self.scene.rooms[self.scene.walls[w].room].name)
             }
@@ -254,7 +314,7 @@ impl Env {
         let cfg = &self.config.agent;
         let step_to = |dir: Vec2| -> Result<Effect, String> {
             let to = a.position + dir * cfg.step_m;
-            check_move(&self.physics, &self.scene, a.position, to, self.held)
+            check_move(&self.physics, &self.scene, a.position, to, None)
                 .map(|()| Effect::Agent(AgentPose { position: to, ..a }))
                 .map_err(|b| self.blocked_message(action.name(), b))
         };
@@ -289,7 +349,7 @@ impl Env {
                     return Err(format!("Teleport failed: horizon {h}° outside [{}°, {}°]", cfg.min_horizon_deg, cfg.max_horizon_deg));
                 }
                 let to = Vec2::new(*x, *z);
-                check_stand(&self.physics, &self.scene, to, self.held).map_err(|b| self.blocked_message("Teleport", b))?;
+                check_stand(&self.physics, &self.scene, to, None).map_err(|b| self.blocked_message("Teleport", b))?;
                 Ok(Effect::Agent(AgentPose {
                     position: to,
                     rotation_deg: wrap_deg(rotation_deg.unwrap_or(a.rotation_deg)),
@@ -297,13 +357,18 @@ impl Env {
                 }))
             }
             Action::Done => Ok(Effect::Nothing),
+            other => self.validate_interaction(other),
         }
     }
 
     fn apply(&mut self, effect: Effect) {
         match effect {
-            Effect::Agent(pose) => self.agent = pose,
+            Effect::Agent(pose) => {
+                self.agent = pose;
+                self.move_held();
+            }
             Effect::Nothing => {}
+            other => self.apply_interaction(other),
         }
     }
 
@@ -312,40 +377,66 @@ impl Env {
         Vec3::new(self.agent.position.x, self.config.agent.camera_height_m, self.agent.position.y)
     }
 
+    /// Current pose of entity `i`.
+    pub(super) fn pose(&self, i: usize) -> Pose {
+        self.physics.entity_pose(i)
+    }
+
+    /// For every entity, the receptacle it rests in or on (held and sliced-away objects rest on
+    /// nothing; they are not surfaces either).
+    pub(super) fn parents(&self) -> Vec<Option<usize>> {
+        let n = self.entities.len();
+        let absent = |i: usize| self.removed[i] || Some(i) == self.held || self.carried.iter().any(|c| c.0 == i);
+        let poses: Vec<Pose> = (0..n).map(|i| self.pose(i)).collect();
+        let boxes: Vec<_> = (0..n).map(|i| self.entities[i].bounds_at(&poses[i])).collect();
+        let mut surfaces = Vec::new();
+        for i in 0..n {
+            if self.object_type(i).is_receptacle() && !absent(i) {
+                surfaces.extend(self.entities[i].surfaces_at(&poses[i]).into_iter().map(|b| (i, b)));
+            }
+        }
+        let mut parents = resting_on(&boxes, &surfaces);
+        for (i, p) in parents.iter_mut().enumerate() {
+            if absent(i) {
+                *p = None;
+            }
+        }
+        parents
+    }
+
     /// A snapshot of the world: the agent and every object with its pose, states and containment.
     pub fn metadata(&self) -> Metadata {
-        let scene = &self.scene;
-        let n = scene.entities.len();
-        let poses: Vec<_> = (0..n).map(|i| self.physics.entity_pose(i)).collect();
-        let boxes: Vec<_> = (0..n).map(|i| scene.entities[i].bounds_at(&poses[i])).collect();
-        let receptacle: Vec<bool> = (0..n).map(|i| scene.object_type(i).is_receptacle() && Some(i) != self.held).collect();
-        let parents = resting_on(&boxes, &receptacle);
+        let n = self.entities.len();
+        let poses: Vec<Pose> = (0..n).map(|i| self.pose(i)).collect();
+        let parents = self.parents();
         let camera = self.camera_position();
         let objects = (0..n)
             .map(|i| {
-                let e = &scene.entities[i];
-                let t = scene.object_type(i);
+                let e = &self.entities[i];
+                let t = self.object_type(i);
+                let mut state = self.states[i];
+                state.is_picked_up = Some(i) == self.held;
                 ObjectMetadata {
                     id: e.id.clone(),
                     object_type: t.name.clone(),
                     position: poses[i].position,
                     rotation_deg: poses[i].yaw_deg,
                     size_m: e.size_m,
-                    distance_m: boxes[i].distance(camera),
+                    distance_m: e.bounds_at(&poses[i]).distance(camera),
                     visible: None,
                     pickupable: t.pickupable,
                     receptacle: t.is_receptacle(),
                     openable: t.openable,
                     toggleable: t.toggleable,
                     sliceable: t.sliceable,
-                    state: self.states[i],
-                    parent_receptacles: parent_chain(&parents, i).into_iter().map(|p| scene.entities[p].id.clone()).collect(),
-                    receptacle_object_ids: (0..n).filter(|&j| parents[j] == Some(i)).map(|j| scene.entities[j].id.clone()).collect(),
+                    state,
+                    parent_receptacles: parent_chain(&parents, i).into_iter().map(|p| self.entities[p].id.clone()).collect(),
+                    receptacle_object_ids: (0..n).filter(|&j| parents[j] == Some(i)).map(|j| self.entities[j].id.clone()).collect(),
                 }
             })
             .collect();
         Metadata {
-            scene: scene.name.clone(),
+            scene: self.scene.name.clone(),
             step: self.step_count,
             agent: AgentMetadata {
                 position: Vec3::new(self.agent.position.x, self.config.agent.body_y_m, self.agent.position.y),
@@ -353,8 +444,14 @@ impl Env {
                 horizon_deg: self.agent.horizon_deg,
                 camera_position: camera,
             },
-            held_object: self.held.map(|i| scene.entities[i].id.clone()),
+            held_object: self.held.map(|i| self.entities[i].id.clone()),
             objects,
         }
     }
+}
+
+/// Pairs each StoveKnob with a StoveBurner, in file order.
+fn pair_knobs(scene: &Scene) -> Vec<(usize, usize)> {
+    let of = |name: &str| -> Vec<usize> { (0..scene.entities.len()).filter(|&i| scene.object_type(i).name == name).collect() };
+    of("StoveKnob").into_iter().zip(of("StoveBurner")).collect()
 }

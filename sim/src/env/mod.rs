@@ -3,6 +3,8 @@
 #[allow(clippy::module_inception)]
 mod env;
 mod env_config;
+mod interaction;
+mod state_rules;
 mod step_result;
 
 pub use env::Env;

@@ -58,7 +58,12 @@ pub struct PhysicsWorld {
     world: rp::PhysicsWorld,
     config: PhysicsConfig,
     bodies: Vec<rp::RigidBodyHandle>,
-    colliders: Vec<rp::ColliderHandle>,
+    /// Every collider of each entity (one for plain entities, one per box for articulated ones).
+    colliders: Vec<Vec<rp::ColliderHandle>>,
+    /// For articulated entities, the kinematic body of each joint's moving link.
+    joint_bodies: Vec<Vec<rp::RigidBodyHandle>>,
+    /// Set by any pose change: the next settle steps at least once so scene queries see it.
+    dirty: bool,
     /// Half heights of entity boxes, to convert between body centres and bottom-centre poses.
     half_heights: Vec<f32>,
     dynamic: Vec<usize>,
@@ -100,27 +105,18 @@ impl PhysicsWorld {
         }
         let mut bodies = Vec::new();
         let mut colliders = Vec::new();
+        let mut joint_bodies = Vec::new();
         let mut half_heights = Vec::new();
         let mut dynamic = Vec::new();
         for (i, e) in scene.entities.iter().enumerate() {
-            let b = e.bounds();
-            let h = b.half_extents;
-            let builder = match e.kind {
-                EntityKind::Furniture => rp::RigidBodyBuilder::fixed(),
-                EntityKind::Object => {
-                    dynamic.push(i);
-                    rp::RigidBodyBuilder::dynamic().enabled_rotations(false, true, false).can_sleep(true)
-                }
-            };
-            let collider = rp::ColliderBuilder::cuboid(h.x, h.y, h.z)
-                .friction(friction)
-                .restitution(0.0)
-                .density(300.0)
-                .user_data(BodyRef::Entity(i).to_user_data());
-            let (body, col) = world.insert(builder.pose(to_rp_pose(&b)), collider);
+            let (body, cols, joints) = insert_entity(&mut world, i, e, e.initial_state.is_open, friction);
+            if e.kind == EntityKind::Object {
+                dynamic.push(i);
+            }
             bodies.push(body);
-            colliders.push(col);
-            half_heights.push(h.y);
+            colliders.push(cols);
+            joint_bodies.push(joints);
+            half_heights.push(e.size_m.y * 0.5);
         }
         // Scene queries read the broad phase, which only a collision pass fills. That pass
         // skips the island manager, so dynamic bodies are marked modified again afterwards
@@ -137,6 +133,8 @@ impl PhysicsWorld {
             config: config.clone(),
             bodies,
             colliders,
+            joint_bodies,
+            dirty: false,
             half_heights,
             dynamic,
             agent: Capsule::new_y(half_span, agent.radius_m),
@@ -150,6 +148,11 @@ impl PhysicsWorld {
     pub fn settle(&mut self) -> SettleOutcome {
         let mut calm = 0;
         let mut steps = 0;
+        if self.dirty {
+            self.world.step();
+            steps += 1;
+            self.dirty = false;
+        }
         if self.all_asleep() {
             return SettleOutcome { steps, at_rest: true };
         }
@@ -205,18 +208,91 @@ impl PhysicsWorld {
     /// Entities whose boxes, shrunk by `tolerance_m` on every side, intersect entity `i`'s
     /// box or a wall: what "inside a wall" and "inside each other" mean.
     pub fn penetrations(&self, i: usize, tolerance_m: f32) -> Vec<BodyRef> {
-        let collider = &self.world.colliders[self.colliders[i]];
-        let Some(cuboid) = collider.shape().as_cuboid() else { return Vec::new() };
-        let shrunk = Cuboid::new((cuboid.half_extents - Vec3::splat(tolerance_m)).max(Vec3::splat(0.001)));
-        let filter = rp::QueryFilter::default().exclude_collider(self.colliders[i]);
+        let own = &self.colliders[i];
+        let keep = |h: rp::ColliderHandle, c: &rp::Collider| c.is_enabled() && !own.contains(&h);
+        let filter = rp::QueryFilter::default().predicate(&keep);
         let qp = self.world.query_pipeline_with_filter(filter);
-        let mut hits: Vec<BodyRef> = qp
-            .intersect_shape(*collider.position(), &shrunk)
-            .map(|(_, c)| BodyRef::from_user_data(c.user_data))
-            .filter(|b| *b != BodyRef::Floor)
-            .collect();
+        let mut hits = Vec::new();
+        for &h in own {
+            let collider = &self.world.colliders[h];
+            let Some(cuboid) = collider.shape().as_cuboid() else { continue };
+            let shrunk = Cuboid::new((cuboid.half_extents - Vec3::splat(tolerance_m)).max(Vec3::splat(0.001)));
+            hits.extend(qp.intersect_shape(*collider.position(), &shrunk).map(|(_, c)| BodyRef::from_user_data(c.user_data)).filter(|b| *b != BodyRef::Floor));
+        }
         hits.sort();
+        hits.dedup();
         hits
+    }
+
+    /// What a box (shrunk by `tolerance_m`) would intersect, ignoring the colliders of `ignore`.
+    pub fn box_blockers(&self, b: &OrientedBox, tolerance_m: f32, ignore: &[usize]) -> Vec<BodyRef> {
+        let skip: Vec<rp::ColliderHandle> = ignore.iter().flat_map(|&i| self.colliders[i].iter().copied()).collect();
+        let keep = |h: rp::ColliderHandle, c: &rp::Collider| c.is_enabled() && !skip.contains(&h);
+        let filter = rp::QueryFilter::default().predicate(&keep);
+        let shrunk = Cuboid::new((b.half_extents - Vec3::splat(tolerance_m)).max(Vec3::splat(0.001)));
+        let mut hits: Vec<BodyRef> =
+            self.world.query_pipeline_with_filter(filter).intersect_shape(to_rp_pose(b), &shrunk).map(|(_, c)| BodyRef::from_user_data(c.user_data)).collect();
+        hits.sort();
+        hits.dedup();
+        hits
+    }
+
+    /// Moves entity `i` to `pose` (its bottom-face centre and yaw) and wakes it.
+    pub fn set_entity_pose(&mut self, i: usize, pose: &Pose) {
+        let centre = pose.position + Vec3::new(0.0, self.half_heights[i], 0.0);
+        let p = rp::Pose::from_parts(centre, Quat::from_rotation_y(pose.yaw_deg.to_radians()));
+        if let Some(b) = self.world.bodies.get_mut(self.bodies[i]) {
+            b.set_position(p, true);
+            b.set_linvel(Vec3::ZERO, true);
+            b.set_angvel(Vec3::ZERO, true);
+        }
+        self.dirty = true;
+    }
+
+    /// Takes entity `i` out of the simulation (held in the hand, or sliced away): its body stops
+    /// moving and its colliders stop colliding and answering queries. `false` puts it back.
+    pub fn set_detached(&mut self, i: usize, detached: bool) {
+        let kind = if detached { rp::RigidBodyType::KinematicPositionBased } else { rp::RigidBodyType::Dynamic };
+        if let Some(b) = self.world.bodies.get_mut(self.bodies[i]) {
+            if b.body_type() != rp::RigidBodyType::Fixed {
+                b.set_body_type(kind, true);
+            }
+        }
+        for &h in &self.colliders[i] {
+            if let Some(c) = self.world.colliders.get_mut(h) {
+                c.set_enabled(!detached);
+            }
+        }
+        self.dirty = true;
+    }
+
+    /// Adds a new dynamic object (a sliced piece) at its pose; returns its entity index, which
+    /// must be the next one after the entities already there.
+    pub fn add_object(&mut self, e: &crate::scene::Entity) -> usize {
+        let i = self.bodies.len();
+        let (body, cols, joints) = insert_entity(&mut self.world, i, e, false, self.config.friction);
+        self.bodies.push(body);
+        self.colliders.push(cols);
+        self.joint_bodies.push(joints);
+        self.half_heights.push(e.size_m.y * 0.5);
+        self.dynamic.push(i);
+        self.dirty = true;
+        i
+    }
+
+    /// Poses the moving links of articulated entity `e` (index `i`) with its joints at `openness`.
+    pub fn set_openness(&mut self, i: usize, e: &crate::scene::Entity, openness: f32) {
+        let Some(model) = &e.model else { return };
+        let pose = self.entity_pose(i);
+        for (k, j) in model.joints.iter().enumerate() {
+            let frame = joint_frame(&pose, model, j, e.size_m, openness);
+            if let Some(b) = self.world.bodies.get_mut(self.joint_bodies[i][k]) {
+                b.set_position(frame, true);
+            }
+        }
+        // Objects the door now touches must wake up to be pushed clear.
+        self.world.wake_up_all(true);
+        self.dirty = true;
     }
 
     fn agent_pose_at(&self, p: Vec2) -> rp::Pose {
@@ -226,10 +302,9 @@ impl PhysicsWorld {
 
     /// What the agent's body would intersect standing at `p` (x, z), ignoring `ignore`.
     pub fn agent_blocker_at(&self, p: Vec2, ignore: Option<usize>) -> Option<BodyRef> {
-        let mut filter = rp::QueryFilter::default();
-        if let Some(i) = ignore {
-            filter = filter.exclude_collider(self.colliders[i]);
-        }
+        let skip: &[rp::ColliderHandle] = ignore.map_or(&[], |i| &self.colliders[i]);
+        let keep = |h: rp::ColliderHandle, c: &rp::Collider| c.is_enabled() && !skip.contains(&h);
+        let filter = rp::QueryFilter::default().predicate(&keep);
         let qp = self.world.query_pipeline_with_filter(filter);
         let mut hits: Vec<BodyRef> =
             qp.intersect_shape(self.agent_pose_at(p), &self.agent).map(|(_, c)| BodyRef::from_user_data(c.user_data)).collect();
@@ -240,10 +315,9 @@ impl PhysicsWorld {
     /// The first thing the agent's body hits sliding in a straight line from `from` to `to`,
     /// or what it would intersect at `to`. `None` means the whole move is free.
     pub fn agent_sweep(&self, from: Vec2, to: Vec2, ignore: Option<usize>) -> Option<BodyRef> {
-        let mut filter = rp::QueryFilter::default();
-        if let Some(i) = ignore {
-            filter = filter.exclude_collider(self.colliders[i]);
-        }
+        let skip: &[rp::ColliderHandle] = ignore.map_or(&[], |i| &self.colliders[i]);
+        let keep = |h: rp::ColliderHandle, c: &rp::Collider| c.is_enabled() && !skip.contains(&h);
+        let filter = rp::QueryFilter::default().predicate(&keep);
         let start = self.agent_pose_at(from);
         let delta = to - from;
         let options = ShapeCastOptions {
@@ -261,4 +335,57 @@ impl PhysicsWorld {
         }
         self.agent_blocker_at(to, ignore)
     }
+}
+
+/// The pose of joint `j`'s frame (its moving link's body) for an entity at `pose`.
+fn joint_frame(pose: &Pose, model: &crate::articulation::ArticulatedModel, j: &crate::articulation::ModelJoint, size_m: Vec3, openness: f32) -> rp::Pose {
+    let scale = model.scale_for(size_m);
+    let (offset, yaw) = match j.kind {
+        crate::articulation::JointKind::Revolute => (j.origin * scale, (j.axis.y.signum() * j.open * openness).to_degrees()),
+        crate::articulation::JointKind::Prismatic => (j.origin * scale + j.axis * (j.open * openness) * scale, 0.0),
+    };
+    rp::Pose::from_parts(pose.transform_point(offset), Quat::from_rotation_y((pose.yaw_deg + yaw).to_radians()))
+}
+
+/// Inserts entity `i`: a fixed body for furniture (with one collider per box of an articulated
+/// model's root link, and a kinematic body per joint), a dynamic one for objects.
+fn insert_entity(
+    world: &mut rp::PhysicsWorld,
+    i: usize,
+    e: &crate::scene::Entity,
+    open: bool,
+    friction: f32,
+) -> (rp::RigidBodyHandle, Vec<rp::ColliderHandle>, Vec<rp::RigidBodyHandle>) {
+    let tag = BodyRef::Entity(i).to_user_data();
+    let cuboid = |half: Vec3| rp::ColliderBuilder::cuboid(half.x, half.y, half.z).friction(friction).restitution(0.0).density(300.0).user_data(tag);
+    let Some(model) = &e.model else {
+        let b = e.bounds();
+        let builder = match e.kind {
+            EntityKind::Furniture => rp::RigidBodyBuilder::fixed(),
+            EntityKind::Object => rp::RigidBodyBuilder::dynamic().enabled_rotations(false, true, false).can_sleep(true),
+        };
+        let (body, col) = world.insert(builder.pose(to_rp_pose(&b)), cuboid(b.half_extents));
+        return (body, vec![col], Vec::new());
+    };
+    // The body's frame is the entity's pose (bottom centre); box offsets are local to it.
+    let scale = model.scale_for(e.size_m);
+    let half_y = e.size_m.y * 0.5;
+    let base = rp::Pose::from_parts(e.pose.position + Vec3::new(0.0, half_y, 0.0), Quat::from_rotation_y(e.pose.yaw_deg.to_radians()));
+    let body = world.insert_body(rp::RigidBodyBuilder::fixed().pose(base));
+    let mut cols = Vec::new();
+    for b in &model.links[0].boxes {
+        let local = rp::Pose::from_translation(b.centre * scale - Vec3::new(0.0, half_y, 0.0));
+        cols.push(world.insert_collider(cuboid(b.half_extents * scale).position(local), Some(body)));
+    }
+    let mut joints = Vec::new();
+    for j in &model.joints {
+        let frame = joint_frame(&e.pose, model, j, e.size_m, if open { 1.0 } else { 0.0 });
+        let jb = world.insert_body(rp::RigidBodyBuilder::kinematic_position_based().pose(frame));
+        for b in &model.links[j.child].boxes {
+            let local = rp::Pose::from_translation(b.centre * scale);
+            cols.push(world.insert_collider(cuboid(b.half_extents * scale).position(local), Some(jb)));
+        }
+        joints.push(jb);
+    }
+    (body, cols, joints)
 }

@@ -125,7 +125,7 @@ fn dirtied(c: Vec3) -> Vec3 {
 }
 
 /// Builds the draw list for the world as `metadata` describes it.
-pub fn extract(scene: &Scene, meshes: &MeshLibrary, metadata: &Metadata) -> FrameScene {
+pub fn extract(scene: &Scene, entities: &[crate::scene::Entity], meshes: &MeshLibrary, metadata: &Metadata) -> FrameScene {
     let mut out = FrameScene::default();
     let unit_box = meshes.shape(Shape::Box);
     for (r, room) in scene.rooms.iter().enumerate() {
@@ -145,8 +145,12 @@ pub fn extract(scene: &Scene, meshes: &MeshLibrary, metadata: &Metadata) -> Fram
     for l in &scene.lights {
         out.lights.push(PointLight { position: l.position, colour: linear(l.colour) * l.intensity });
     }
-    for (i, (e, o)) in scene.entities.iter().zip(&metadata.objects).enumerate() {
-        let t = scene.object_type(i);
+    for (i, (e, o)) in entities.iter().zip(&metadata.objects).enumerate() {
+        if o.state.is_sliced {
+            // Cut into pieces: the pieces are drawn instead.
+            continue;
+        }
+        let t = scene.catalogue.get(e.type_index);
         let rot = Quat::from_rotation_y(o.rotation_deg.to_radians());
         let base = Mat4::from_rotation_translation(rot, o.position);
         let size = e.size_m;
@@ -156,22 +160,21 @@ pub fn extract(scene: &Scene, meshes: &MeshLibrary, metadata: &Metadata) -> Fram
         }
         let glow = if o.state.is_on { 1.0 } else { 0.0 };
         let id = entity_instance(i);
-        out.items.push(item(meshes.shape(t.shape), base * Mat4::from_scale(size), albedo, id, glow));
-        if t.openable && t.shape == Shape::Cabinet {
-            // A door on the front face, hinged at its left edge; swung 100° out when open.
-            // Drawers slide out instead.
-            let door = Vec3::new(size.x * 0.96, size.y * 0.94, 0.02);
-            let local = if t.name == "Drawer" {
-                let out_m = if o.state.is_open { size.z * 0.6 } else { 0.0 };
-                Mat4::from_translation(Vec3::new(0.0, size.y * 0.03, size.z * 0.5 + out_m - 0.01)) * Mat4::from_scale(Vec3::new(door.x, door.y, 0.02))
-            } else {
-                let angle = if o.state.is_open { -100f32.to_radians() } else { 0.0 };
-                Mat4::from_translation(Vec3::new(-size.x * 0.5, size.y * 0.03, size.z * 0.5))
-                    * Mat4::from_rotation_y(angle)
-                    * Mat4::from_translation(Vec3::new(door.x * 0.5, 0.0, 0.01))
-                    * Mat4::from_scale(door)
-            };
-            out.items.push(item(unit_box, base * local, albedo * 0.85, id, 0.0));
+        if e.model.is_some() {
+            // Articulated furniture is drawn as its boxes, doors and drawers where the joints put them.
+            let pose = crate::types::Pose { position: o.position, yaw_deg: o.rotation_deg };
+            let openness = if o.state.is_open { 1.0 } else { 0.0 };
+            for (link, b) in e.parts_at(&pose, openness) {
+                let model = Mat4::from_scale_rotation_translation(
+                    b.half_extents * 2.0,
+                    Quat::from_rotation_y(b.yaw_deg.to_radians()),
+                    b.center - Vec3::new(0.0, b.half_extents.y, 0.0),
+                );
+                let shade = if link == 0 { 1.0 } else { 0.88 };
+                out.items.push(item(unit_box, model, albedo * shade, id, 0.0));
+            }
+        } else {
+            out.items.push(item(meshes.shape(t.shape), base * Mat4::from_scale(size), albedo, id, glow));
         }
         if o.state.is_on && matches!(t.shape, Shape::Lamp) {
             let top = o.position + Vec3::new(0.0, size.y * 0.85, 0.0);

@@ -9,6 +9,7 @@ use glam::{Vec2, Vec3};
 use super::diagnostic::Diagnostic;
 use super::scene::{Entity, EntityKind, Light, Room, Scene, Wall, WALL_THICKNESS_M};
 use super::scene_file::{ItemDesc, SceneFile};
+use crate::articulation::ArticulatedModel;
 use crate::catalogue::Catalogue;
 use crate::geometry::{distance_to_segment, is_self_intersecting, signed_area, OrientedBox};
 use crate::state::ObjectState;
@@ -313,10 +314,11 @@ fn resolve_entities(file: &SceneFile, catalogue: &Arc<Catalogue>, assets_dir: &P
     let mut explicit: HashSet<String> =
         file.furniture.iter().chain(&file.objects).filter_map(|i| i.id.clone()).collect();
     let mut seen: HashSet<String> = HashSet::new();
+    let mut models: HashMap<String, Arc<ArticulatedModel>> = HashMap::new();
     let lists = [("furniture", EntityKind::Furniture, &file.furniture), ("objects", EntityKind::Object, &file.objects)];
     for (list_name, kind, items) in lists {
         for (i, item) in items.iter().enumerate() {
-            if let Some(e) = resolve_item(list_name, i, kind, item, catalogue, assets_dir, &mut counters, &mut explicit, report) {
+            if let Some(e) = resolve_item(list_name, i, kind, item, catalogue, assets_dir, &mut counters, &mut explicit, &mut models, report) {
                 if !seen.insert(e.id.0.clone()) {
                     report.item(&e.label, format!("id {:?} is used twice", e.id.0));
                     continue;
@@ -338,6 +340,7 @@ fn resolve_item(
     assets_dir: &Path,
     counters: &mut HashMap<String, usize>,
     explicit: &mut HashSet<String>,
+    models: &mut HashMap<String, Arc<ArticulatedModel>>,
     report: &mut Report,
 ) -> Option<Entity> {
     let Some(type_index) = catalogue.index_of(&item.kind) else {
@@ -392,10 +395,29 @@ fn resolve_item(
             ok = false;
         }
     }
-    if let Some(asset) = &item.asset {
-        if let Err(problem) = check_asset_path(asset, assets_dir) {
+    let asset = item.asset.clone().or_else(|| t.asset.clone());
+    let mut model = None;
+    if let Some(asset) = &asset {
+        if kind == EntityKind::Object {
+            report.item(&label, format!("asset {asset:?}: articulated models are for furniture, not pickupable objects"));
+            ok = false;
+        } else if let Err(problem) = check_asset_path(asset, assets_dir) {
             report.item(&label, problem);
             ok = false;
+        } else if let Some(m) = models.get(asset) {
+            model = Some(m.clone());
+        } else {
+            match ArticulatedModel::load(&assets_dir.join(asset)) {
+                Ok(m) => {
+                    let m = Arc::new(m);
+                    models.insert(asset.clone(), m.clone());
+                    model = Some(m);
+                }
+                Err(problem) => {
+                    report.item(&label, format!("asset {asset:?}: {problem}"));
+                    ok = false;
+                }
+            }
         }
     }
     ok.then(|| Entity {
@@ -406,7 +428,8 @@ fn resolve_item(
         pose: Pose { position: Vec3::new(x, y, z), yaw_deg: wrap_deg(item.rotation_deg) },
         size_m: Vec3::new(size.0, size.1, size.2),
         colour: item.colour.unwrap_or(t.colour),
-        asset: item.asset.clone(),
+        asset,
+        model,
         initial_state: ObjectState { is_open: item.open, is_on: item.on, is_dirty: item.dirty, ..Default::default() },
     })
 }

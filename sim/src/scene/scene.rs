@@ -6,6 +6,7 @@ use glam::{Vec2, Vec3};
 use serde::Serialize;
 
 use super::scene_file::RoomType;
+use crate::articulation::ArticulatedModel;
 use crate::catalogue::{Catalogue, ObjectType, TypeIndex};
 use crate::geometry::{point_in_polygon, OrientedBox};
 use crate::state::ObjectState;
@@ -61,6 +62,8 @@ pub struct Entity {
     pub colour: (u8, u8, u8),
     /// URDF model path relative to the assets folder, for articulated furniture.
     pub asset: Option<String>,
+    /// The articulated model that path names, loaded and checked.
+    pub model: Option<Arc<ArticulatedModel>>,
     pub initial_state: ObjectState,
 }
 
@@ -74,6 +77,30 @@ impl Entity {
     /// The entity's box at its initial pose.
     pub fn bounds(&self) -> OrientedBox {
         self.bounds_at(&self.pose)
+    }
+
+    /// The boxes an articulated entity is made of at `pose` with its joints at `openness`
+    /// (0 closed, 1 open), each with the link it belongs to; a plain entity is its one box.
+    pub fn parts_at(&self, pose: &Pose, openness: f32) -> Vec<(usize, OrientedBox)> {
+        let Some(model) = &self.model else { return vec![(0, self.bounds_at(pose))] };
+        model
+            .place(model.scale_for(self.size_m), openness)
+            .into_iter()
+            .map(|p| {
+                let b = OrientedBox { center: pose.transform_point(p.centre), half_extents: p.half_extents, yaw_deg: pose.yaw_deg + p.yaw_deg };
+                (p.link, b)
+            })
+            .collect()
+    }
+
+    /// The surfaces objects can rest on in or on this entity at `pose`: for articulated
+    /// furniture its inner floors and shelves (closed), for others its top.
+    pub fn surfaces_at(&self, pose: &Pose) -> Vec<OrientedBox> {
+        if self.model.is_none() {
+            return vec![self.bounds_at(pose)];
+        }
+        let top = pose.position.y + self.size_m.y - 0.01;
+        self.parts_at(pose, 0.0).into_iter().filter(|(link, b)| *link == 0 && b.top() < top && b.half_extents.y < 0.05).map(|(_, b)| b).collect()
     }
 }
 

@@ -1,0 +1,5 @@
+//! Articulated furniture: URDF models of doors and drawers on joints.
+
+mod articulated_model;
+
+pub use articulated_model::{ArticulatedModel, JointKind, LinkBox, ModelJoint, ModelLink, PlacedBox, MAX_BOXES, MAX_LINKS, MAX_URDF_BYTES};

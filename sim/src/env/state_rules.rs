@@ -1,0 +1,70 @@
+//! The state rules ALFRED's tasks count on, applied after physics every step.
+
+use super::env::Env;
+use crate::containment::parent_chain;
+use crate::state::Temperature;
+
+/// How far a faucet reaches to the sink basin it fills, metres (horizontal).
+const FAUCET_REACH_M: f32 = 1.0;
+
+impl Env {
+    /// Microwave on and closed → contents hot; a lit burner (or toaster) → what is on it, and in
+    /// a pan or pot on it, hot; fridge closed → contents cold; faucet on → contents of its sink
+    /// basin clean.
+    pub(super) fn apply_state_rules(&mut self) {
+        let parents = self.parents();
+        let n = self.entities.len();
+        let name = |env: &Env, i: usize| env.object_type(i).name.clone();
+        let mut heat = Vec::new();
+        let mut cool = Vec::new();
+        let mut wash = Vec::new();
+        for r in 0..n {
+            if self.removed[r] {
+                continue;
+            }
+            let kind = name(self, r);
+            let s = self.states[r];
+            let contents = || contents_of(&parents, n, r);
+            match kind.as_str() {
+                "Microwave" if s.is_on && !s.is_open => heat.extend(contents()),
+                "StoveBurner" | "Toaster" if s.is_on => heat.extend(contents()),
+                "Fridge" if !s.is_open => cool.extend(contents()),
+                "Faucet" if s.is_on => {
+                    let at = self.pose(r).position;
+                    let basin = (0..n)
+                        .filter(|&b| name(self, b) == "SinkBasin")
+                        .map(|b| (glam::Vec2::new(self.pose(b).position.x - at.x, self.pose(b).position.z - at.z).length(), b))
+                        .filter(|(d, _)| *d <= FAUCET_REACH_M)
+                        .min_by(|a, b| a.0.total_cmp(&b.0));
+                    if let Some((_, b)) = basin {
+                        wash.extend(contents_of(&parents, n, b));
+                    }
+                }
+                _ => {}
+            }
+        }
+        for j in heat {
+            if self.object_type(j).heatable {
+                self.states[j].temperature = Temperature::Hot;
+                self.states[j].was_heated = true;
+            }
+        }
+        for j in cool {
+            if self.object_type(j).coolable {
+                self.states[j].temperature = Temperature::Cold;
+                self.states[j].was_cooled = true;
+            }
+        }
+        for j in wash {
+            let t = self.object_type(j);
+            if t.cleanable || t.dirtyable {
+                self.states[j].is_dirty = false;
+                self.states[j].was_cleaned = true;
+            }
+        }
+    }
+}
+
+fn contents_of(parents: &[Option<usize>], n: usize, r: usize) -> Vec<usize> {
+    (0..n).filter(|&j| parent_chain(parents, j).contains(&r)).collect()
+}
