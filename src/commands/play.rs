@@ -32,7 +32,7 @@ pub struct PlayArgs {
 }
 
 pub fn run(args: PlayArgs) -> anyhow::Result<ExitCode> {
-    let actions = Action::parse_list(&args.actions)?;
+    let actions = Action::parse_list(&args.actions)?.into_iter().map(load_mask_target).collect::<anyhow::Result<Vec<_>>>()?;
     let scene = Arc::new(load_scene(&args.scene, &LoadOptions::default())?);
     let mut config = EnvConfig::default();
     config.render.renderer = args.renderer;
@@ -112,4 +112,16 @@ fn print_step(n: usize, r: &StepResult) {
         Some(e) => println!("  {e}"),
         None => println!(),
     }
+}
+
+/// An interaction whose target names a `.png` file acts on that file's mask (nonzero pixels).
+fn load_mask_target(action: Action) -> anyhow::Result<Action> {
+    let Some(sim::action::Target::ObjectId(name)) = action.target() else { return Ok(action) };
+    if !name.to_ascii_lowercase().ends_with(".png") {
+        return Ok(action);
+    }
+    let image = sim::output::read_png(std::path::Path::new(name))?;
+    let bits: Vec<u8> = image.pixels.chunks_exact(3).map(|p| u8::from(p.iter().any(|&v| v > 127))).collect();
+    let mask = sim::action::Mask::from_bitmap(&bits, image.width, image.height);
+    Ok(Action::interaction(action.name(), sim::action::Target::Mask(mask)).unwrap_or(action))
 }

@@ -205,6 +205,16 @@ impl Env {
         self.entities.iter().position(|e| e.id.as_str() == id)
     }
 
+    /// The metadata with visibility from the current frame (`visible` is filled in only by a
+    /// step; this reads it back without stepping).
+    pub fn metadata_with_visibility(&self) -> Metadata {
+        let mut m = self.metadata();
+        for (o, v) in m.objects.iter_mut().zip(&self.visible) {
+            o.visible = Some(*v);
+        }
+        m
+    }
+
     /// The object in the hand, if any.
     pub fn held(&self) -> Option<usize> {
         self.held
