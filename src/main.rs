@@ -28,6 +28,13 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // Mesa's Vulkan and EGL drivers probe for a Wayland display and complain on stderr when
+    // XDG_RUNTIME_DIR is unset, as on headless machines; Hearth renders off-screen and needs no
+    // display, so point it at the temporary folder. This runs before any thread exists.
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        // SAFETY: single-threaded here; nothing else reads or writes the environment yet.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => commands::run::run(args),
