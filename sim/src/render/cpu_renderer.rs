@@ -36,7 +36,7 @@ struct ScreenTriangle {
 
 /// The CPU backend. Deterministic: every pixel is written by one thread, in draw order.
 pub struct CpuRenderer {
-    pool: rayon::ThreadPool,
+    pool: std::sync::Arc<rayon::ThreadPool>,
     threads: usize,
     gamma: Vec<u8>,
     /// Per-pixel scratch reused across frames: linear colour and 1/z.
@@ -48,7 +48,7 @@ impl CpuRenderer {
     /// A renderer using `threads` worker threads (0: one per core).
     pub fn new(threads: usize) -> CpuRenderer {
         let threads = if threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { threads };
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool");
+        let pool = std::sync::Arc::new(rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool"));
         let gamma = (0..GAMMA_LUT).map(|i| super::lighting::to_byte((i as f32 + 0.5) / GAMMA_LUT as f32)).collect();
         CpuRenderer { pool, threads, gamma, colour: Vec::new(), inv_z: Vec::new() }
     }
@@ -60,6 +60,13 @@ impl CpuRenderer {
 
     /// Draws `scene` from `camera` into `frame`, reusing its buffers when the size matches.
     pub fn render_into(&mut self, scene: &FrameScene, meshes: &MeshLibrary, camera: &Camera, frame: &mut Frame) {
+        // One trip into the pool per frame: waking its threads costs more than small stages.
+        // (Inside the pool, the stages' own `install` calls run inline.)
+        let pool = std::sync::Arc::clone(&self.pool);
+        pool.install(|| self.render_in_pool(scene, meshes, camera, frame));
+    }
+
+    fn render_in_pool(&mut self, scene: &FrameScene, meshes: &MeshLibrary, camera: &Camera, frame: &mut Frame) {
         let (w, h) = (camera.width as usize, camera.height as usize);
         let triangles = self.triangles(scene, meshes, camera);
         if frame.width != camera.width || frame.height != camera.height {
