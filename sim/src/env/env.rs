@@ -185,8 +185,10 @@ impl Env {
             Err(message) => Some(message),
         };
         self.physics.settle();
-        self.apply_state_rules();
-        let metadata = self.observe();
+        // State rules change states, not poses: one containment pass serves them and the snapshot.
+        let parents = self.parents();
+        self.apply_state_rules(&parents);
+        let metadata = self.observe_with(&parents);
         StepResult { action: action.clone(), success: error.is_none(), error, metadata }
     }
 
@@ -222,7 +224,12 @@ impl Env {
 
     /// Snapshot → render → observation: the metadata, with visibility from the new frame.
     fn observe(&mut self) -> Metadata {
-        let mut metadata = self.metadata();
+        let parents = self.parents();
+        self.observe_with(&parents)
+    }
+
+    fn observe_with(&mut self, parents: &[Option<usize>]) -> Metadata {
+        let mut metadata = self.metadata_with(parents);
         let camera = self.camera();
         let recycled: Vec<Frame> = self.frame.take().into_iter().collect();
         if let Some(frame) = self.render_views(&metadata, &[camera], recycled).and_then(|mut f| f.pop()) {
@@ -416,9 +423,12 @@ impl Env {
 
     /// A snapshot of the world: the agent and every object with its pose, states and containment.
     pub fn metadata(&self) -> Metadata {
+        self.metadata_with(&self.parents())
+    }
+
+    fn metadata_with(&self, parents: &[Option<usize>]) -> Metadata {
         let n = self.entities.len();
         let poses: Vec<Pose> = (0..n).map(|i| self.pose(i)).collect();
-        let parents = self.parents();
         let camera = self.camera_position();
         let objects = (0..n)
             .map(|i| {
@@ -440,7 +450,7 @@ impl Env {
                     toggleable: t.toggleable,
                     sliceable: t.sliceable,
                     state,
-                    parent_receptacles: parent_chain(&parents, i).into_iter().map(|p| self.entities[p].id.clone()).collect(),
+                    parent_receptacles: parent_chain(parents, i).into_iter().map(|p| self.entities[p].id.clone()).collect(),
                     receptacle_object_ids: (0..n).filter(|&j| parents[j] == Some(i)).map(|j| self.entities[j].id.clone()).collect(),
                 }
             })

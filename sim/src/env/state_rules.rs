@@ -11,8 +11,7 @@ impl Env {
     /// Microwave on and closed → contents hot; a lit burner (or toaster) → what is on it, and in
     /// a pan or pot on it, hot; fridge closed → contents cold; faucet on → contents of its sink
     /// basin clean.
-    pub(super) fn apply_state_rules(&mut self) {
-        let parents = self.parents();
+    pub(super) fn apply_state_rules(&mut self, parents: &[Option<usize>]) {
         let n = self.entities.len();
         let name = |env: &Env, i: usize| env.object_type(i).name.clone();
         let mut heat = Vec::new();
@@ -24,7 +23,7 @@ impl Env {
             }
             let kind = name(self, r);
             let s = self.states[r];
-            let contents = || contents_of(&parents, n, r);
+            let contents = || contents_of(parents, n, r);
             match kind.as_str() {
                 "Microwave" if s.is_on && !s.is_open => heat.extend(contents()),
                 "StoveBurner" | "Toaster" if s.is_on => heat.extend(contents()),
@@ -37,7 +36,7 @@ impl Env {
                         .filter(|(d, _)| *d <= FAUCET_REACH_M)
                         .min_by(|a, b| a.0.total_cmp(&b.0));
                     if let Some((_, b)) = basin {
-                        wash.extend(contents_of(&parents, n, b));
+                        wash.extend(contents_of(parents, n, b));
                     }
                 }
                 _ => {}
