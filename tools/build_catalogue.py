@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Builds assets/catalogue.ron from ALFRED's facts (shared/reference/alfred-catalog.json).
 
-ALFRED's data gives the type list, the receptacle relations and the heat/cool/clean/slice
-affordances. What ALFRED does not list (pickupable, toggleable, dirtyable, default sizes,
+ALFRED's data gives the type list, the receptacle relations, the heat/cool/clean/slice
+affordances and how often each type appears in each room type's floor plans. What ALFRED does not list (pickupable, toggleable, dirtyable, default sizes,
 shapes, colours, where a type is placed) comes from AI2-THOR's object documentation and is
 written in the table below. Run from the repository root:
 
@@ -218,6 +218,9 @@ def main():
             out.append('            sliced_from: Some("%s"),' % sliced[t])
         if t in ASSETS:
             out.append('            asset: Some("%s"),' % ASSETS[t])
+        freq = {room: f[t] for room, f in sorted(d["object_type_frequency_by_room"].items()) if t in f}
+        if freq:
+            out.append("            room_frequency: {%s}," % ", ".join('"%s": %g' % kv for kv in freq.items()))
         out.append("        ),")
     out.append("    ],")
     out.append(")")

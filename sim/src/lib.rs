@@ -11,6 +11,7 @@ pub mod catalogue;
 pub mod containment;
 pub mod env;
 pub mod error;
+pub mod generate;
 pub mod geometry;
 pub mod navigation;
 pub mod output;

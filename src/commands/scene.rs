@@ -12,6 +12,21 @@ pub enum SceneCommand {
     Check(CheckArgs),
     /// Render a scene to rgb.png, depth.png and instances.png (and map.png with --map).
     Render(RenderArgs),
+    /// Generate a room from a seed: deterministic, and it passes `scene check`.
+    Generate(GenerateArgs),
+}
+
+#[derive(Args)]
+pub struct GenerateArgs {
+    /// Room type: kitchen, living_room, bedroom or bathroom.
+    #[arg(long)]
+    pub room: String,
+    /// Seed; the same seed gives the same bytes.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Output file (.ron).
+    #[arg(long)]
+    pub out: PathBuf,
 }
 
 #[derive(Args)]
@@ -49,6 +64,7 @@ pub fn run(cmd: SceneCommand) -> anyhow::Result<ExitCode> {
     match cmd {
         SceneCommand::Check(args) => check(args),
         SceneCommand::Render(args) => render(args),
+        SceneCommand::Generate(args) => generate(args),
     }
 }
 
@@ -138,4 +154,24 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
 
 fn visible_in(frame: &sim::render::Frame, i: usize) -> bool {
     frame.instance.iter().filter(|&&p| p == sim::render::entity_instance(i)).count() >= 10
+}
+
+/// Parses a room type as the command line spells it.
+pub fn parse_room(text: &str) -> anyhow::Result<sim::scene::RoomType> {
+    use sim::scene::RoomType::*;
+    Ok(match text {
+        "kitchen" | "Kitchen" => Kitchen,
+        "living_room" | "livingroom" | "LivingRoom" => LivingRoom,
+        "bedroom" | "Bedroom" => Bedroom,
+        "bathroom" | "Bathroom" => Bathroom,
+        other => anyhow::bail!("unknown room type {other:?} (kitchen, living_room, bedroom or bathroom)"),
+    })
+}
+
+fn generate(args: GenerateArgs) -> anyhow::Result<ExitCode> {
+    let room = parse_room(&args.room)?;
+    let (text, scene) = sim::generate::generate(room, args.seed, &LoadOptions::default())?;
+    sim::output::write_atomic(&args.out, text.as_bytes())?;
+    println!("wrote {} ({}, {} objects; passes scene check)", args.out.display(), scene.name, scene.entities.len());
+    Ok(ExitCode::SUCCESS)
 }

@@ -101,6 +101,10 @@ pub struct ObjectType {
     /// URDF model (relative to `assets/`) of articulated furniture. Default: None.
     #[serde(default)]
     pub asset: Option<String>,
+    /// Share of ALFRED's floor plans of each room type (`"Kitchen"`, `"LivingRoom"`,
+    /// `"Bedroom"`, `"Bathroom"`) that contain this type. Default: empty.
+    #[serde(default)]
+    pub room_frequency: std::collections::BTreeMap<String, f32>,
 }
 
 impl ObjectType {

@@ -118,15 +118,13 @@ impl PhysicsWorld {
             joint_bodies.push(joints);
             half_heights.push(e.size_m.y * 0.5);
         }
-        // Scene queries read the broad phase, which only a collision pass fills. That pass
-        // skips the island manager, so dynamic bodies are marked modified again afterwards
-        // for the first physics step to activate them.
-        world.detect_collisions(&(), &());
-        for &i in &dynamic {
-            let body = &mut world.bodies[bodies[i]];
-            let pose = *body.position();
-            body.set_position(pose, true);
-        }
+        // Scene queries read the broad phase, which only a physics step fills (a collision-only
+        // pass leaves new bodies out of the island manager, which rapier later trips over).
+        // Without gravity, one step moves nothing that rests where it was placed.
+        let gravity = world.gravity;
+        world.gravity = Vec3::ZERO;
+        world.step();
+        world.gravity = gravity;
         let half_span = ((agent.height_m - agent.clearance_m) * 0.5 - agent.radius_m).max(0.0);
         PhysicsWorld {
             world,
