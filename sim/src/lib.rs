@@ -19,6 +19,7 @@ pub mod physics;
 pub mod render;
 pub mod rng;
 pub mod scene;
+pub mod splits;
 pub mod state;
 pub mod types;
 

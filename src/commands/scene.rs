@@ -100,8 +100,37 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
             Err(e) => return Err(e.into()),
         }
     }
+    // A folder's split manifest is checked too: its rules and that each scene it names loads.
+    for dir in args.paths.iter().filter(|p| p.is_dir()) {
+        let manifest = dir.join("splits.ron");
+        if !manifest.is_file() {
+            continue;
+        }
+        let outcome = sim::splits::Splits::load(&manifest).and_then(|splits| {
+            let mut count = 0;
+            for name in sim::splits::SPLIT_NAMES {
+                for r in splits.scenes(name) {
+                    splits.load_scene(r, &options).map_err(|e| sim::SimError::Config(format!("{name}: {}: {e}", r.name())))?;
+                    count += 1;
+                }
+            }
+            Ok(count)
+        });
+        match outcome {
+            Ok(count) if !args.json => println!("ok    {}  ({count} scenes in 4 splits)", manifest.display()),
+            Ok(count) => println!("{}", serde_json::json!({"file": manifest.display().to_string(), "ok": true, "scenes": count})),
+            Err(e) => {
+                failed += 1;
+                if args.json {
+                    println!("{}", serde_json::json!({"file": manifest.display().to_string(), "ok": false, "problems": [e.to_string()]}));
+                } else {
+                    println!("FAIL  {}\n  {e}", manifest.display());
+                }
+            }
+        }
+    }
     if !args.json {
-        println!("{} of {} scene files passed", files.len() - failed, files.len());
+        println!("{} of {} scene files passed", files.len() - failed.min(files.len()), files.len());
     }
     Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
 }

@@ -368,7 +368,7 @@ impl Gen<'_> {
 }
 
 /// One attempt at a scene of `room` from `seed`; `None` when the furniture did not fit.
-fn attempt(cat: &Catalogue, room: RoomType, seed: u64, name: &str) -> Option<SceneFile> {
+fn attempt(cat: &Catalogue, room: RoomType, seed: u64, variant: u64, name: &str) -> Option<SceneFile> {
     let mut rng = Rng::new(seed ^ (room as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
     let (min_w, min_d) = match room {
         RoomType::Kitchen => (4.0, 3.5),
@@ -398,6 +398,11 @@ fn attempt(cat: &Catalogue, room: RoomType, seed: u64, name: &str) -> Option<Sce
     };
     if !g.furnish() {
         return None;
+    }
+    // The floor plan comes from the seed alone; the objects and the start from the variant too,
+    // so that variants are other layouts of the same floor plan.
+    if variant != 0 {
+        g.rng = Rng::new(seed ^ variant.wrapping_mul(0xD6E8_FEB8_6659_FD93));
     }
     if !g.stock() {
         return None;
@@ -433,11 +438,17 @@ pub fn to_ron(file: &SceneFile) -> Result<String, SimError> {
 /// A scene of `room` from `seed` that passes every check of `scene check`: attempts derived from
 /// the seed are tried in order until one validates. Same seed, same bytes.
 pub fn generate(room: RoomType, seed: u64, options: &LoadOptions) -> Result<(String, Scene), SimError> {
-    let name = format!("gen_{}_{seed}", room_slug(room));
+    generate_layout(room, seed, 0, options)
+}
+
+/// Layout `variant` of the floor plan `seed` gives: the same room and furniture, other objects
+/// and start (variant 0 is [`generate`]'s scene).
+pub fn generate_layout(room: RoomType, seed: u64, variant: u64, options: &LoadOptions) -> Result<(String, Scene), SimError> {
+    let name = if variant == 0 { format!("gen_{}_{seed}", room_slug(room)) } else { format!("gen_{}_{seed}_v{variant}", room_slug(room)) };
     let mut last = None;
     for k in 0..MAX_ATTEMPTS {
         let derived = seed.wrapping_mul(0x1000_0000_01B3).wrapping_add(k);
-        let Some(file) = attempt(&options.catalogue, room, derived, &name) else { continue };
+        let Some(file) = attempt(&options.catalogue, room, derived, variant, &name) else { continue };
         let text = to_ron(&file)?;
         match load_scene_str(&text, Path::new(&format!("{name}.ron")), options) {
             Ok(scene) => return Ok((text, scene)),

@@ -3,4 +3,4 @@
 mod generator;
 mod layout;
 
-pub use generator::{generate, room_key, room_slug, to_ron, MAX_ATTEMPTS};
+pub use generator::{generate, generate_layout, room_key, room_slug, to_ron, MAX_ATTEMPTS};

@@ -79,7 +79,24 @@ pub fn load_scene_str(text: &str, path: &Path, options: &LoadOptions) -> Result<
         .and_then(|file| resolve(file, path, &options.catalogue, &options.assets_dir, &mut report));
     match scene {
         Some(mut scene) if report.list.is_empty() => {
-            physical_checks(&mut scene, options, &mut report);
+            // Untrusted input must never take the process down: should the physics engine
+            // itself panic on some geometry, that becomes one more problem in the report.
+            let checked = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                let mut inner = Report::new(&report.file);
+                physical_checks(&mut scene, options, &mut inner);
+                (scene, inner.list)
+            }));
+            let scene = match checked {
+                Ok((scene, problems)) => {
+                    report.list.extend(problems);
+                    scene
+                }
+                Err(panic) => {
+                    let what = panic.downcast_ref::<String>().cloned().or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default();
+                    report.at(None, format!("the physics engine failed on this scene: {what}"));
+                    return Err(SimError::Scene(report.list));
+                }
+            };
             if report.list.is_empty() { Ok(scene) } else { Err(SimError::Scene(report.list)) }
         }
         _ => Err(SimError::Scene(report.list)),

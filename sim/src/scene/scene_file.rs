@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 /// The room types of ALFRED's floor plans.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 pub enum RoomType {
     Kitchen,
     LivingRoom,

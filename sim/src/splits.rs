@@ -1,0 +1,169 @@
+//! The benchmark's scene splits: which scenes train, valid_seen, valid_unseen and test_unseen
+//! use, as `scenes/splits.ron` lists them.
+//!
+//! A scene is a bundled file or a generated floor plan (room type and seed) with a layout
+//! variant. Unseen splits use floor plans that never appear in train; valid_seen uses other
+//! layouts of train's floor plans; no layout appears in two splits.
+
+use std::collections::{BTreeMap, HashMap};
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::SimError;
+use crate::scene::{load_scene, load_scene_str, LoadOptions, RoomType, Scene};
+
+/// One scene of a split.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub enum SceneRef {
+    /// A file beside the manifest, e.g. `File("kitchen_1.ron")`.
+    File(String),
+    /// A generated floor plan and layout: `Generated(room: Kitchen, seed: 12, variant: 0)`.
+    Generated { room: RoomType, seed: u64, #[serde(default)] variant: u64 },
+}
+
+impl SceneRef {
+    /// The floor plan this layout belongs to (files are their own floor plan).
+    pub fn floor_plan(&self) -> SceneRef {
+        match self {
+            SceneRef::Generated { room, seed, .. } => SceneRef::Generated { room: *room, seed: *seed, variant: 0 },
+            other => other.clone(),
+        }
+    }
+
+    /// A short readable name: the file stem or `gen_kitchen_12[_v1]`.
+    pub fn name(&self) -> String {
+        match self {
+            SceneRef::File(f) => Path::new(f).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
+            SceneRef::Generated { room, seed, variant: 0 } => format!("gen_{}_{seed}", crate::generate::room_slug(*room)),
+            SceneRef::Generated { room, seed, variant } => format!("gen_{}_{seed}_v{variant}", crate::generate::room_slug(*room)),
+        }
+    }
+}
+
+/// The manifest.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Splits", deny_unknown_fields)]
+pub struct Splits {
+    /// Format version; must be 1.
+    pub version: u32,
+    /// Split name → its scenes.
+    pub splits: BTreeMap<String, Vec<SceneRef>>,
+    /// Folder of the manifest, for `File` references (set on load).
+    #[serde(skip)]
+    pub dir: PathBuf,
+}
+
+/// The split names Hearth knows, seen ones first.
+pub const SPLIT_NAMES: [&str; 4] = ["train", "valid_seen", "valid_unseen", "test_unseen"];
+
+impl Splits {
+    /// Reads and checks a manifest.
+    pub fn load(path: &Path) -> Result<Splits, SimError> {
+        let text = std::fs::read_to_string(path).map_err(|e| SimError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        let bad = |message: String| SimError::Config(format!("{}: {message}", path.display()));
+        let mut splits: Splits = ron::Options::default().from_str(&text).map_err(|e| bad(format!("{}: {}", e.span.start, e.code)))?;
+        if splits.version != 1 {
+            return Err(bad(format!("unsupported splits version {}", splits.version)));
+        }
+        splits.dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        splits.validate().map_err(bad)?;
+        Ok(splits)
+    }
+
+    /// The rules: known split names, no layout in two splits, unseen floor plans never in train,
+    /// valid_seen only on train's floor plans.
+    pub fn validate(&self) -> Result<(), String> {
+        for name in self.splits.keys() {
+            if !SPLIT_NAMES.contains(&name.as_str()) {
+                return Err(format!("unknown split {name:?} (expected one of {SPLIT_NAMES:?})"));
+            }
+        }
+        let mut owner: HashMap<&SceneRef, &str> = HashMap::new();
+        for (split, scenes) in &self.splits {
+            for s in scenes {
+                if let Some(other) = owner.insert(s, split) {
+                    return Err(format!("{} is in both {other} and {split}", s.name()));
+                }
+            }
+        }
+        let train: Vec<SceneRef> = self.scenes("train").iter().map(SceneRef::floor_plan).collect();
+        for split in ["valid_unseen", "test_unseen"] {
+            for s in self.scenes(split) {
+                if train.contains(&s.floor_plan()) {
+                    return Err(format!("{split} scene {} uses a floor plan that train uses", s.name()));
+                }
+            }
+        }
+        for s in self.scenes("valid_seen") {
+            if !train.contains(&s.floor_plan()) {
+                return Err(format!("valid_seen scene {} is not a layout of a train floor plan", s.name()));
+            }
+        }
+        Ok(())
+    }
+
+    /// The scenes of `split` (empty when it is not listed).
+    pub fn scenes(&self, split: &str) -> &[SceneRef] {
+        self.splits.get(split).map(Vec::as_slice).unwrap_or_default()
+    }
+
+    /// Loads (or generates) a scene of the manifest.
+    pub fn load_scene(&self, r: &SceneRef, options: &LoadOptions) -> Result<Scene, SimError> {
+        match r {
+            SceneRef::File(f) => load_scene(&self.dir.join(f), options),
+            SceneRef::Generated { room, seed, variant } => {
+                let (text, _) = crate::generate::generate_layout(*room, *seed, *variant, options)?;
+                load_scene_str(&text, Path::new(&format!("{}.ron", r.name())), options)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn manifest(body: &str) -> Result<(), String> {
+        let splits: Splits = ron::from_str(&format!("Splits(version: 1, splits: {{{body}}})")).map_err(|e| e.to_string())?;
+        splits.validate()
+    }
+
+    #[test]
+    fn a_sound_manifest_passes() {
+        manifest(
+            r#""train": [File("kitchen_1.ron"), Generated(room: Kitchen, seed: 1)],
+               "valid_seen": [Generated(room: Kitchen, seed: 1, variant: 1)],
+               "valid_unseen": [Generated(room: Kitchen, seed: 2)],
+               "test_unseen": [Generated(room: Kitchen, seed: 3)]"#,
+        )
+        .unwrap();
+    }
+
+    #[test]
+    fn unseen_floor_plans_must_not_be_trained_on() {
+        let e = manifest(r#""train": [Generated(room: Kitchen, seed: 1)], "test_unseen": [Generated(room: Kitchen, seed: 1, variant: 2)]"#).unwrap_err();
+        assert!(e.contains("uses a floor plan that train uses"), "{e}");
+    }
+
+    #[test]
+    fn a_layout_belongs_to_one_split_and_valid_seen_to_train_floor_plans() {
+        let e = manifest(r#""train": [File("a.ron")], "valid_seen": [File("a.ron")]"#).unwrap_err();
+        assert!(e.contains("in both"), "{e}");
+        let e = manifest(r#""train": [File("a.ron")], "valid_seen": [Generated(room: Bedroom, seed: 4, variant: 1)]"#).unwrap_err();
+        assert!(e.contains("not a layout of a train floor plan"), "{e}");
+        let e = manifest(r#""training": []"#).unwrap_err();
+        assert!(e.contains("unknown split"), "{e}");
+    }
+
+    #[test]
+    fn the_bundled_manifest_holds_120_floor_plans_30_per_room_type() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/splits.ron");
+        let s = Splits::load(&path).unwrap();
+        let mut plans: Vec<SceneRef> = SPLIT_NAMES.iter().flat_map(|n| s.scenes(n).iter().map(SceneRef::floor_plan)).collect();
+        plans.sort();
+        plans.dedup();
+        assert_eq!(plans.len(), 120);
+        assert_eq!(s.scenes("valid_unseen").len() + s.scenes("test_unseen").len(), 12);
+    }
+}
