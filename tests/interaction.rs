@@ -410,3 +410,34 @@ fn rests_on_something(m: &sim::Metadata, o: &sim::env::ObjectMetadata) -> bool {
             && (Vec2::new(other.position.x, other.position.z) - Vec2::new(o.position.x, o.position.z)).length() < (other.size_m.x.max(other.size_m.z) + o.size_m.x.max(o.size_m.z)) * 0.5
     })
 }
+
+#[test]
+fn every_articulated_type_has_a_urdf_model_whose_joints_move_its_parts() {
+    let catalogue = sim::Catalogue::bundled();
+    let assets = sim::scene::default_assets_dir();
+    let mut names = Vec::new();
+    for t in catalogue.types().iter().filter(|t| t.asset.is_some()) {
+        let model = sim::articulation::ArticulatedModel::load(&assets.join(t.asset.as_ref().unwrap())).unwrap();
+        assert!(!model.joints.is_empty(), "{}", t.name);
+        let (closed, open) = (model.place(Vec3::ONE, 0.0), model.place(Vec3::ONE, 1.0));
+        assert!(closed.iter().zip(&open).any(|(a, b)| a.centre.distance(b.centre) > 0.05), "{}: opening moves nothing", t.name);
+        assert!(t.openable, "{}", t.name);
+        names.push(t.name.as_str());
+    }
+    names.sort();
+    assert_eq!(names, ["Box", "Cabinet", "Drawer", "Fridge", "Laptop", "Microwave", "Safe"]);
+}
+
+#[test]
+fn a_laptop_opens_and_shows_its_screen() {
+    let path = common::repo().join("scenes/living_room_1.ron");
+    let mut e = Env::new(EnvConfig::default(), Arc::new(sim::load_scene(&path, &sim::LoadOptions::default()).unwrap()), 0).unwrap();
+    teleport(&mut e, 2.25, 2.5, 270.0, 45.0);
+    let closed = e.frame().unwrap().clone();
+    must(&mut e, Action::OpenObject { target: id("Laptop_1") });
+    let open = e.frame().unwrap().clone();
+    let i = e.entity_index("Laptop_1").unwrap();
+    let pixels = |f: &sim::render::Frame| f.entity_pixel_counts(e.entities().len())[i];
+    assert!(pixels(&open) * 2 > pixels(&closed) * 3, "the raised screen covers more of the view: {} vs {}", pixels(&open), pixels(&closed));
+    must(&mut e, Action::PickupObject { target: id("Laptop_1") });
+}

@@ -154,7 +154,7 @@ DIRTYABLE = set("Bed Bowl Cloth Cup Mirror Mug Pan Plate Pot".split())
 EXTRA_OPENABLE = set("Laptop".split())
 EXTRA_SLICED = {"EggCracked": "Egg"}
 # Articulated furniture: the URDF model under assets/ each type uses unless a scene names another.
-ASSETS = {"Fridge": "urdf/fridge.urdf", "Cabinet": "urdf/cabinet.urdf", "Microwave": "urdf/microwave.urdf", "Safe": "urdf/safe.urdf", "Drawer": "urdf/drawer.urdf"}
+ASSETS = {"Fridge": "urdf/fridge.urdf", "Cabinet": "urdf/cabinet.urdf", "Microwave": "urdf/microwave.urdf", "Safe": "urdf/safe.urdf", "Drawer": "urdf/drawer.urdf", "Box": "urdf/box.urdf", "Laptop": "urdf/laptop.urdf"}
 # Receptacles whose contents are carried with them when picked up come from ALFRED's list.
 
 

@@ -88,6 +88,34 @@ def drawer(name, w, h, d, t):
 """
 
 
+def lidded(name, w, h, d, t, lid_t, open_rad, walls=True):
+    """A body with a lid (or screen) hinged along its back top edge, turning up about -x."""
+    x, z = w / 2, d / 2
+    body = [("bottom", (-x, 0, -z), (x, t if walls else h - lid_t, z))]
+    if walls:
+        body += [
+            ("back", (-x, t, -z), (x, h - lid_t, -z + t)),
+            ("front", (-x, t, z - t), (x, h - lid_t, z)),
+            ("left", (-x, t, -z + t), (-x + t, h - lid_t, z - t)),
+            ("right", (x - t, t, -z + t), (x, h - lid_t, z - t)),
+        ]
+    lid = [("lid", (-x, -lid_t, 0), (x, 0, d))]
+    return f"""<?xml version="1.0"?>
+<!-- Hearth {name}: {w} x {h} x {d} m. Frame: y up, +z front, origin at the bottom centre. -->
+<robot name="{name}">
+{link("body", body)}
+{link("lid", lid)}
+  <joint name="hinge" type="revolute">
+    <parent link="body"/>
+    <child link="lid"/>
+    <origin xyz="0 {h} {-z}"/>
+    <axis xyz="-1 0 0"/>
+    <limit lower="0" upper="{open_rad}" effort="10" velocity="1"/>
+  </joint>
+</robot>
+"""
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     models = {
@@ -96,6 +124,8 @@ def main():
         "microwave": cabinet_like("microwave", 0.5, 0.3, 0.38, 0.02, []),
         "safe": cabinet_like("safe", 0.45, 0.45, 0.45, 0.04, [], 0.05),
         "drawer": drawer("drawer", 0.5, 0.18, 0.5, 0.015),
+        "box": lidded("box", 0.35, 0.25, 0.3, 0.015, 0.015, 1.75),
+        "laptop": lidded("laptop", 0.34, 0.02, 0.24, 0.012, 0.008, 1.92, walls=False),
     }
     for name, text in models.items():
         with open(os.path.join(OUT, name + ".urdf"), "w") as f:

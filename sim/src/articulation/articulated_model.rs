@@ -8,7 +8,7 @@
 
 use std::path::Path;
 
-use glam::Vec3;
+use glam::{Quat, Vec3};
 
 /// Largest URDF file read, bytes.
 pub const MAX_URDF_BYTES: u64 = 1024 * 1024;
@@ -27,7 +27,7 @@ pub struct LinkBox {
 /// How a joint moves its link.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum JointKind {
-    /// Turns about `axis` through `origin` by up to `open` radians.
+    /// Turns about `axis` through `origin` by up to `open` radians (doors about ±y, lids about x).
     Revolute,
     /// Slides along `axis` by up to `open` metres.
     Prismatic,
@@ -41,10 +41,21 @@ pub struct ModelJoint {
     pub kind: JointKind,
     /// Joint frame origin in the root frame.
     pub origin: Vec3,
-    /// Unit axis, ±y for revolute joints.
+    /// Unit axis.
     pub axis: Vec3,
     /// The open position: the limit of largest magnitude (radians or metres).
     pub open: f32,
+}
+
+impl ModelJoint {
+    /// The joint frame at `openness` for a model scaled by `scale`: its origin in the root
+    /// frame and its rotation.
+    pub fn frame(&self, scale: Vec3, openness: f32) -> (Vec3, Quat) {
+        match self.kind {
+            JointKind::Revolute => (self.origin * scale, Quat::from_axis_angle(self.axis, self.open * openness)),
+            JointKind::Prismatic => (self.origin * scale + self.axis * (self.open * openness) * scale, Quat::IDENTITY),
+        }
+    }
 }
 
 /// A link: its name and boxes (in the frame of the joint that moves it, or the root frame).
@@ -61,8 +72,16 @@ pub struct PlacedBox {
     pub link: usize,
     pub centre: Vec3,
     pub half_extents: Vec3,
-    /// Rotation about +y relative to the entity, degrees.
-    pub yaw_deg: f32,
+    /// Rotation relative to the entity.
+    pub rotation: Quat,
+}
+
+impl PlacedBox {
+    /// The rotation's turn about +y, degrees (all of it for doors and drawers).
+    pub fn yaw_deg(&self) -> f32 {
+        let f = self.rotation * Vec3::Z;
+        f.x.atan2(f.z).to_degrees()
+    }
 }
 
 /// A loaded model. Link 0 is the root (the fixed body).
@@ -139,12 +158,7 @@ impl ArticulatedModel {
             let (lo, hi) = (j.limit.lower as f32, j.limit.upper as f32);
             let open = if hi.abs() >= lo.abs() { hi } else { lo };
             let kind = match &j.joint_type {
-                urdf_rs::JointType::Revolute => {
-                    if (axis.y.abs() - 1.0).abs() > 1e-4 {
-                        return Err(format!("joint {:?}: revolute joints must turn about the vertical (y) axis", j.name));
-                    }
-                    JointKind::Revolute
-                }
+                urdf_rs::JointType::Revolute => JointKind::Revolute,
                 urdf_rs::JointType::Prismatic => JointKind::Prismatic,
                 urdf_rs::JointType::Fixed => continue,
                 other => return Err(format!("joint {:?}: type {other:?} is not supported", j.name)),
@@ -171,22 +185,14 @@ impl ArticulatedModel {
         for (li, link) in self.links.iter().enumerate() {
             let joint = self.joints.iter().find(|j| j.child == li);
             for b in &link.boxes {
-                let (centre, yaw_deg) = match joint {
-                    None => (b.centre * scale, 0.0),
+                let (centre, rotation) = match joint {
+                    None => (b.centre * scale, Quat::IDENTITY),
                     Some(j) => {
-                        let origin = j.origin * scale;
-                        let local = b.centre * scale;
-                        match j.kind {
-                            JointKind::Revolute => {
-                                // A turn of θ about (0, s, 0) is a yaw of s·θ.
-                                let yaw = (j.axis.y.signum() * j.open * openness).to_degrees();
-                                (origin + crate::types::Pose { position: Vec3::ZERO, yaw_deg: yaw }.transform_point(local), yaw)
-                            }
-                            JointKind::Prismatic => (origin + local + j.axis * (j.open * openness) * scale, 0.0),
-                        }
+                        let (offset, rotation) = j.frame(scale, openness);
+                        (offset + rotation * (b.centre * scale), rotation)
                     }
                 };
-                out.push(PlacedBox { link: li, centre, half_extents: b.half_extents * scale, yaw_deg });
+                out.push(PlacedBox { link: li, centre, half_extents: b.half_extents * scale, rotation });
             }
         }
         out
@@ -215,10 +221,10 @@ mod tests {
         let closed = m.place(Vec3::ONE, 0.0);
         let open = m.place(Vec3::ONE, 1.0);
         let door = |parts: &[PlacedBox]| *parts.iter().find(|p| p.link == 1).unwrap();
-        assert_eq!(door(&closed).yaw_deg, 0.0);
+        assert_eq!(door(&closed).yaw_deg(), 0.0);
         // Open, the door swings out in front of the fridge (+z).
         assert!(door(&open).centre.z > 0.5, "{:?}", door(&open));
-        assert!((door(&open).yaw_deg + 100.27).abs() < 0.1, "{}", door(&open).yaw_deg);
+        assert!((door(&open).yaw_deg() + 100.27).abs() < 0.1, "{}", door(&open).yaw_deg());
     }
 
     #[test]
@@ -227,9 +233,11 @@ mod tests {
         assert!(ArticulatedModel::from_urdf(sphere).unwrap_err().contains("ball"));
         assert!(ArticulatedModel::from_urdf("<robot").is_err());
         assert!(ArticulatedModel::from_urdf("").is_err());
-        let tilted = r#"<robot name="r"><link name="a"><collision><geometry><box size="1 1 1"/></geometry></collision></link>
+        let chained = r#"<robot name="r"><link name="a"><collision><geometry><box size="1 1 1"/></geometry></collision></link>
             <link name="b"><collision><geometry><box size="1 1 1"/></geometry></collision></link>
-            <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="1 0 0"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint></robot>"#;
-        assert!(ArticulatedModel::from_urdf(tilted).unwrap_err().contains("vertical"));
+            <link name="c"><collision><geometry><box size="1 1 1"/></geometry></collision></link>
+            <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="1 0 0"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>
+            <joint name="k" type="revolute"><parent link="b"/><child link="c"/><axis xyz="1 0 0"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint></robot>"#;
+        assert!(ArticulatedModel::from_urdf(chained).unwrap_err().contains("joint \"k\""));
     }
 }

@@ -166,14 +166,14 @@ impl Env {
     /// Whether opening articulated entity `i` would sweep its door through the agent's body.
     fn door_hits_agent(&self, i: usize) -> bool {
         let e = &self.entities[i];
-        if e.model.is_none() {
+        if e.model.is_none() || e.kind != EntityKind::Furniture {
             return false;
         }
         let pose = self.pose(i);
         let a = self.agent.position;
         let cfg = &self.config.agent;
         (1..=4).any(|k| {
-            e.parts_at(&pose, k as f32 / 4.0).iter().filter(|(link, _)| *link != 0).any(|(_, b)| {
+            e.parts_at(&pose, k as f32 / 4.0).iter().filter(|(link, _, _)| *link != 0).any(|(_, b, _)| {
                 let y = b.center.y.clamp(cfg.clearance_m, cfg.height_m);
                 b.distance(Vec3::new(a.x, y, a.y)) < cfg.radius_m
             })

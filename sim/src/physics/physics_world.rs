@@ -280,7 +280,7 @@ impl PhysicsWorld {
 
     /// Poses the moving links of articulated entity `e` (index `i`) with its joints at `openness`.
     pub fn set_openness(&mut self, i: usize, e: &crate::scene::Entity, openness: f32) {
-        let Some(model) = &e.model else { return };
+        let Some(model) = e.model.as_ref().filter(|_| e.kind == EntityKind::Furniture) else { return };
         let pose = self.entity_pose(i);
         for (k, j) in model.joints.iter().enumerate() {
             let frame = joint_frame(&pose, model, j, e.size_m, openness);
@@ -337,12 +337,8 @@ impl PhysicsWorld {
 
 /// The pose of joint `j`'s frame (its moving link's body) for an entity at `pose`.
 fn joint_frame(pose: &Pose, model: &crate::articulation::ArticulatedModel, j: &crate::articulation::ModelJoint, size_m: Vec3, openness: f32) -> rp::Pose {
-    let scale = model.scale_for(size_m);
-    let (offset, yaw) = match j.kind {
-        crate::articulation::JointKind::Revolute => (j.origin * scale, (j.axis.y.signum() * j.open * openness).to_degrees()),
-        crate::articulation::JointKind::Prismatic => (j.origin * scale + j.axis * (j.open * openness) * scale, 0.0),
-    };
-    rp::Pose::from_parts(pose.transform_point(offset), Quat::from_rotation_y((pose.yaw_deg + yaw).to_radians()))
+    let (offset, rotation) = j.frame(model.scale_for(size_m), openness);
+    rp::Pose::from_parts(pose.transform_point(offset), Quat::from_rotation_y(pose.yaw_deg.to_radians()) * rotation)
 }
 
 /// Inserts entity `i`: a fixed body for furniture (with one collider per box of an articulated
@@ -356,7 +352,10 @@ fn insert_entity(
 ) -> (rp::RigidBodyHandle, Vec<rp::ColliderHandle>, Vec<rp::RigidBodyHandle>) {
     let tag = BodyRef::Entity(i).to_user_data();
     let cuboid = |half: Vec3| rp::ColliderBuilder::cuboid(half.x, half.y, half.z).friction(friction).restitution(0.0).density(300.0).user_data(tag);
-    let Some(model) = &e.model else {
+    // Pickupable articulated objects (a box with a lid, a laptop) move as one box; only their
+    // drawing shows the lid.
+    let model = e.model.as_ref().filter(|_| e.kind == EntityKind::Furniture);
+    let Some(model) = model else {
         let b = e.bounds();
         let builder = match e.kind {
             EntityKind::Furniture => rp::RigidBodyBuilder::fixed(),

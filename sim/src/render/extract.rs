@@ -164,12 +164,9 @@ pub fn extract(scene: &Scene, entities: &[crate::scene::Entity], meshes: &MeshLi
             // Articulated furniture is drawn as its boxes, doors and drawers where the joints put them.
             let pose = crate::types::Pose { position: o.position, yaw_deg: o.rotation_deg };
             let openness = if o.state.is_open { 1.0 } else { 0.0 };
-            for (link, b) in e.parts_at(&pose, openness) {
-                let model = Mat4::from_scale_rotation_translation(
-                    b.half_extents * 2.0,
-                    Quat::from_rotation_y(b.yaw_deg.to_radians()),
-                    b.center - Vec3::new(0.0, b.half_extents.y, 0.0),
-                );
+            for (link, b, rotation) in e.parts_at(&pose, openness) {
+                // The unit box's origin is its bottom centre: offset it down from the box centre.
+                let model = Mat4::from_translation(b.center) * Mat4::from_quat(rotation) * Mat4::from_translation(Vec3::new(0.0, -b.half_extents.y, 0.0)) * Mat4::from_scale(b.half_extents * 2.0);
                 let shade = if link == 0 { 1.0 } else { 0.88 };
                 out.items.push(item(unit_box, model, albedo * shade, id, 0.0));
             }

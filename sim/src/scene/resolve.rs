@@ -398,10 +398,7 @@ fn resolve_item(
     let asset = item.asset.clone().or_else(|| t.asset.clone());
     let mut model = None;
     if let Some(asset) = &asset {
-        if kind == EntityKind::Object {
-            report.item(&label, format!("asset {asset:?}: articulated models are for furniture, not pickupable objects"));
-            ok = false;
-        } else if let Err(problem) = check_asset_path(asset, assets_dir) {
+        if let Err(problem) = check_asset_path(asset, assets_dir) {
             report.item(&label, problem);
             ok = false;
         } else if let Some(m) = models.get(asset) {

@@ -80,15 +80,17 @@ impl Entity {
     }
 
     /// The boxes an articulated entity is made of at `pose` with its joints at `openness`
-    /// (0 closed, 1 open), each with the link it belongs to; a plain entity is its one box.
-    pub fn parts_at(&self, pose: &Pose, openness: f32) -> Vec<(usize, OrientedBox)> {
-        let Some(model) = &self.model else { return vec![(0, self.bounds_at(pose))] };
+    /// (0 closed, 1 open): each box's link, its box (turned only about +y) and its full rotation
+    /// in the world (lids turn about a horizontal axis). A plain entity is its one box.
+    pub fn parts_at(&self, pose: &Pose, openness: f32) -> Vec<(usize, OrientedBox, glam::Quat)> {
+        let turn = glam::Quat::from_rotation_y(pose.yaw_deg.to_radians());
+        let Some(model) = &self.model else { return vec![(0, self.bounds_at(pose), turn)] };
         model
             .place(model.scale_for(self.size_m), openness)
             .into_iter()
             .map(|p| {
-                let b = OrientedBox { center: pose.transform_point(p.centre), half_extents: p.half_extents, yaw_deg: pose.yaw_deg + p.yaw_deg };
-                (p.link, b)
+                let b = OrientedBox { center: pose.transform_point(p.centre), half_extents: p.half_extents, yaw_deg: pose.yaw_deg + p.yaw_deg() };
+                (p.link, b, turn * p.rotation)
             })
             .collect()
     }
@@ -96,11 +98,12 @@ impl Entity {
     /// The surfaces objects can rest on in or on this entity at `pose`: for articulated
     /// furniture its inner floors and shelves (closed), for others its top.
     pub fn surfaces_at(&self, pose: &Pose) -> Vec<OrientedBox> {
-        if self.model.is_none() {
+        // Pickupable articulated objects are one solid box to physics: things rest on top.
+        if self.model.is_none() || self.kind == EntityKind::Object {
             return vec![self.bounds_at(pose)];
         }
         let top = pose.position.y + self.size_m.y - 0.01;
-        self.parts_at(pose, 0.0).into_iter().filter(|(link, b)| *link == 0 && b.top() < top && b.half_extents.y < 0.05).map(|(_, b)| b).collect()
+        self.parts_at(pose, 0.0).into_iter().filter(|(link, b, _)| *link == 0 && b.top() < top && b.half_extents.y < 0.05).map(|(_, b, _)| b).collect()
     }
 }
 
