@@ -46,10 +46,6 @@ fn id(s: &str) -> Target {
     Target::ObjectId(s.to_string())
 }
 
-fn act(env: &mut Env, a: Action) -> sim::StepResult {
-    env.step(&a)
-}
-
 fn must(env: &mut Env, a: Action) -> sim::StepResult {
     let r = env.step(&a);
     assert!(r.success, "{a} failed: {:?}", r.error);
