@@ -56,3 +56,19 @@ fn bad_actions_and_missing_files_are_clear_errors() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/scene.ron"));
 }
+
+#[test]
+fn play_reads_an_env_config_and_refuses_unknown_fields() {
+    let dir = std::env::temp_dir().join(format!("hearth-config-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = common::repo().join("scenes/kitchen_1.ron");
+    let good = dir.join("half_metre.ron");
+    std::fs::write(&good, "(agent: (step_m: 0.5), render: (width: 64, height: 64))").unwrap();
+    let out = hearth().arg("play").arg(&scene).args(["--actions", "MoveAhead", "--config"]).arg(&good).output().unwrap();
+    assert!(String::from_utf8_lossy(&out.stdout).contains("pos (3.50, 1.50)"), "{}", String::from_utf8_lossy(&out.stdout));
+    let bad = dir.join("typo.ron");
+    std::fs::write(&bad, "(agent: (stepm: 0.5))").unwrap();
+    let out = hearth().arg("play").arg(&scene).args(["--config"]).arg(&bad).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("typo.ron:1:10: Unexpected field named `stepm`"));
+}

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use clap::Args;
-use sim::{load_scene, Action, Env, EnvConfig, LoadOptions};
+use sim::{load_scene, Action, Env, LoadOptions};
 
 #[derive(Args)]
 pub struct BenchArgs {
@@ -28,6 +28,9 @@ pub struct BenchArgs {
     /// Frame width and height in pixels.
     #[arg(long, default_value_t = 300)]
     pub size: u32,
+    /// Environment configuration (agent, physics, render), RON or JSON; the flags above override it.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
 }
 
 fn percentile(sorted: &[f64], p: f64) -> f64 {
@@ -42,7 +45,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
         anyhow::bail!("--views must be 1 or 5, got {}", args.views);
     }
     let scene = Arc::new(load_scene(&args.scene, &LoadOptions::default())?);
-    let mut config = EnvConfig::default();
+    let mut config = super::env_config(args.config.as_deref())?;
     config.render.renderer = args.renderer;
     config.render.threads = args.threads;
     config.render.width = args.size;

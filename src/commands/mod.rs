@@ -43,3 +43,18 @@ fn is_scene_file(path: &Path) -> bool {
 pub fn bundled_scenes_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
 }
+
+/// Reads an environment configuration (RON, or JSON for `.json` files); the defaults otherwise.
+/// Unknown fields are refused, naming the file and position.
+pub fn env_config(path: Option<&Path>) -> anyhow::Result<sim::EnvConfig> {
+    let Some(path) = path else { return Ok(sim::EnvConfig::default()) };
+    let text = std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    let config: sim::EnvConfig = if path.extension().is_some_and(|e| e == "json") {
+        serde_json::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{}:{}: {e}", path.display(), e.line(), e.column()))?
+    } else {
+        ron::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{}: {}", path.display(), e.span.start, e.code))?
+    };
+    config.agent.validate().map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    config.render.validate().map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    Ok(config)
+}

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use clap::Args;
-use sim::{load_scene, Action, Env, EnvConfig, LoadOptions, StepResult};
+use sim::{load_scene, Action, Env, LoadOptions, StepResult};
 
 #[derive(Args)]
 pub struct PlayArgs {
@@ -29,12 +29,15 @@ pub struct PlayArgs {
     /// Backend: auto, gpu or cpu.
     #[arg(long, default_value = "auto")]
     pub renderer: sim::render::RendererKind,
+    /// Environment configuration (agent, physics, render), RON or JSON; see `EnvConfig`.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
 }
 
 pub fn run(args: PlayArgs) -> anyhow::Result<ExitCode> {
     let actions = Action::parse_list(&args.actions)?.into_iter().map(load_mask_target).collect::<anyhow::Result<Vec<_>>>()?;
     let scene = Arc::new(load_scene(&args.scene, &LoadOptions::default())?);
-    let mut config = EnvConfig::default();
+    let mut config = super::env_config(args.config.as_deref())?;
     config.render.renderer = args.renderer;
     let mut env = Env::new(config, scene, args.seed)?;
     if let Some(dir) = &args.frames {
