@@ -130,3 +130,21 @@ fn metadata_lists_objects_with_their_receptacles() {
     assert_eq!(m.step, 1);
     assert_eq!(m.agent.position.y, 0.9);
 }
+
+#[test]
+fn walls_do_not_poke_into_the_inside_corner_of_an_l_shaped_room() {
+    // Regression: exterior walls were extended past every corner, so at the reflex corner of an
+    // L the wall reached 0.1 m into the room and blocked the passage beside it.
+    let text = r#"Scene(
+        version: 1,
+        room_type: Kitchen,
+        rooms: [(outline: [(0.0, 0.0), (4.0, 0.0), (4.0, 2.0), (2.0, 2.0), (2.0, 4.0), (0.0, 4.0)])],
+        agent: (position: (1.75, 1.0), rotation_deg: 0.0),
+    )"#;
+    let mut e = common::env(text);
+    // Straight north past the inner corner at (2, 2), 0.25 m from it.
+    for _ in 0..8 {
+        assert!(e.step(&Action::MoveAhead).success, "at {:?}", e.agent());
+    }
+    assert_eq!(e.agent().position, Vec2::new(1.75, 3.0));
+}

@@ -270,14 +270,20 @@ fn build_walls(file: &SceneFile, rooms: &Option<Vec<Room>>, report: &mut Report)
             if cursor < len {
                 pieces.push((cursor, len, 0.0, room.wall_height_m));
             }
-            // Exterior walls reach past the corners by one thickness so corners close.
-            let extend = if partition { 0.0 } else { WALL_THICKNESS_M };
+            // Exterior walls reach past convex corners by one thickness so the corners close; at
+            // reflex corners (the inside of an L) that would poke into the room.
+            let convex = |k: usize| {
+                let (p, c, q) = (room.outline[(k + n - 1) % n], room.outline[k], room.outline[(k + 1) % n]);
+                (c - p).perp_dot(q - c) > 0.0
+            };
+            let extend_start = if partition || !convex(e) { 0.0 } else { WALL_THICKNESS_M };
+            let extend_end = if partition || !convex((e + 1) % n) { 0.0 } else { WALL_THICKNESS_M };
             for (from, to, bottom, top) in pieces {
                 if to - from < 1e-3 {
                     continue;
                 }
-                let from = if from <= 0.0 { from - extend } else { from };
-                let to = if to >= len { to + extend } else { to };
+                let from = if from <= 0.0 { from - extend_start } else { from };
+                let to = if to >= len { to + extend_end } else { to };
                 let mid = a + dir * ((from + to) * 0.5);
                 let offset = if partition { 0.0 } else { WALL_THICKNESS_M * 0.5 };
                 let c = mid + outward * offset;
