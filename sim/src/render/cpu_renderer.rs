@@ -3,6 +3,7 @@
 
 use glam::{Vec3, Vec4Swizzles};
 use rayon::prelude::*;
+use wide::f32x8;
 
 use super::camera::{Camera, NEAR_M};
 use super::extract::{FrameScene, MeshLibrary};
@@ -39,8 +40,9 @@ pub struct CpuRenderer {
     pool: std::sync::Arc<rayon::ThreadPool>,
     threads: usize,
     gamma: Vec<u8>,
-    /// Per-pixel scratch reused across frames: linear colour and 1/z.
-    colour: Vec<Vec3>,
+    /// Per-pixel scratch reused across frames: linear colour (one plane per channel, so that
+    /// rows are written eight pixels at a time) and 1/z.
+    colour: [Vec<f32>; 3],
     inv_z: Vec<f32>,
 }
 
@@ -49,8 +51,8 @@ impl CpuRenderer {
     pub fn new(threads: usize) -> CpuRenderer {
         let threads = if threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { threads };
         let pool = std::sync::Arc::new(rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool"));
-        let gamma = (0..GAMMA_LUT).map(|i| super::lighting::to_byte((i as f32 + 0.5) / GAMMA_LUT as f32)).collect();
-        CpuRenderer { pool, threads, gamma, colour: Vec::new(), inv_z: Vec::new() }
+        let gamma = (0..GAMMA_LUT).map(|i| super::lighting::to_byte(i as f32 / (GAMMA_LUT - 1) as f32)).collect();
+        CpuRenderer { pool, threads, gamma, colour: [Vec::new(), Vec::new(), Vec::new()], inv_z: Vec::new() }
     }
 
     /// Worker threads in use.
@@ -72,19 +74,23 @@ impl CpuRenderer {
         if frame.width != camera.width || frame.height != camera.height {
             *frame = Frame::empty(camera.width, camera.height);
         }
-        self.colour.resize(w * h, Vec3::ZERO);
+        for plane in &mut self.colour {
+            plane.resize(w * h, 0.0);
+        }
         self.inv_z.resize(w * h, 0.0);
-        let (colour, inv_z, gamma) = (&mut self.colour, &mut self.inv_z, &self.gamma);
+        let [red, green, blue] = &mut self.colour;
+        let (inv_z, gamma) = (&mut self.inv_z, &self.gamma);
         let band = BAND_ROWS * w;
         self.pool.install(|| {
-            colour
-                .par_chunks_mut(band)
+            red.par_chunks_mut(band)
+                .zip(green.par_chunks_mut(band))
+                .zip(blue.par_chunks_mut(band))
                 .zip(inv_z.par_chunks_mut(band))
                 .zip(frame.instance.par_chunks_mut(band))
                 .zip(frame.depth_m.par_chunks_mut(band))
                 .zip(frame.rgb.par_chunks_mut(band * 3))
                 .enumerate()
-                .for_each(|(b, ((((col, iz), inst), depth), rgb))| {
+                .for_each(|(b, ((((((r, g), bl), iz), inst), depth), rgb))| {
                     iz.fill(0.0);
                     inst.fill(super::frame::NO_INSTANCE);
                     let y0 = (b * BAND_ROWS) as i32;
@@ -93,16 +99,18 @@ impl CpuRenderer {
                         if t.y_max < y0 || t.y_min >= y1 {
                             continue;
                         }
-                        raster(t, w as i32, y0, y1, col, iz, inst);
+                        raster(t, w as i32, y0, y1, [&mut *r, &mut *g, &mut *bl], iz, inst);
                     }
                     // Resolve: depth from 1/z, colour through the gamma table.
-                    let lut = |v: f32| gamma[((v.clamp(0.0, 1.0) * GAMMA_LUT as f32) as usize).min(GAMMA_LUT - 1)];
-                    for (((&c, &z), d), px) in col.iter().zip(iz.iter()).zip(depth.iter_mut()).zip(rgb.chunks_exact_mut(3)) {
+                    // The table index without a float-to-int conversion: adding 2^23 leaves
+                    // round(v · (N - 1)) in the low mantissa bits of the sum.
+                    let lut = |v: f32| gamma[((v.clamp(0.0, 1.0) * (GAMMA_LUT - 1) as f32 + 8_388_608.0).to_bits() as usize) & (GAMMA_LUT - 1)];
+                    for (i, ((&z, d), px)) in iz.iter().zip(depth.iter_mut()).zip(rgb.chunks_exact_mut(3)).enumerate() {
                         if z > 0.0 {
                             *d = 1.0 / z;
-                            px[0] = lut(c.x);
-                            px[1] = lut(c.y);
-                            px[2] = lut(c.z);
+                            px[0] = lut(r[i]);
+                            px[1] = lut(g[i]);
+                            px[2] = lut(bl[i]);
                         } else {
                             *d = 0.0;
                             px.fill(0);
@@ -110,6 +118,7 @@ impl CpuRenderer {
                     }
                 });
         });
+
     }
 
     /// Draws `scene` from `camera` into a new frame.
@@ -227,7 +236,12 @@ fn screen_triangle(p: [(f32, f32, f32, Vec3); 3], instance: u32, w: f32, h: f32)
 /// span comes from the edges' x-intercepts, which move linearly down the rows, widened by a pixel
 /// against rounding; the exact sign test then decides each pixel, with the top-left rule
 /// breaking ties on shared edges.
-fn raster(t: &ScreenTriangle, w: i32, y0: i32, y1: i32, col: &mut [Vec3], iz: &mut [f32], inst: &mut [u32]) {
+fn raster(t: &ScreenTriangle, w: i32, y0: i32, y1: i32, col: [&mut [f32]; 3], iz: &mut [f32], inst: &mut [u32]) {
+    let [col_r, col_g, col_b] = col;
+    let zero = f32x8::ZERO;
+    let lanes = f32x8::from([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]);
+    let channel = |k: usize| [t.c[0][k], t.c[1][k], t.c[2][k]];
+    let (cr, cg, cb) = (channel(0), channel(1), channel(2));
     let (x, y) = (t.x, t.y);
     let mut a = [0.0f32; 3];
     let mut b = [0.0f32; 3];
@@ -276,22 +290,56 @@ fn raster(t: &ScreenTriangle, w: i32, y0: i32, y1: i32, col: &mut [Vec3], iz: &m
         }
         let (start, end) = (lo as i32, hi as i32);
         let cx = start as f32 + 0.5;
-        let mut e = [a[0] * cx + b[0] * cy + c[0], a[1] * cx + b[1] * cy + c[1], a[2] * cx + b[2] * cy + c[2]];
-        let mut z = (e[0] * t.inv_z[0] + e[1] * t.inv_z[1] + e[2] * t.inv_z[2]) * inv_area;
+        let e = [a[0] * cx + b[0] * cy + c[0], a[1] * cx + b[1] * cy + c[1], a[2] * cx + b[2] * cy + c[2]];
+        let z = (e[0] * t.inv_z[0] + e[1] * t.inv_z[1] + e[2] * t.inv_z[2]) * inv_area;
         let row = ((py - y0) * w) as usize;
         let (s0, s1) = (row + start as usize, row + end as usize);
-        for (k, (slot, id)) in iz[s0..=s1].iter_mut().zip(&mut inst[s0..=s1]).enumerate() {
-            // Inside when no edge value is negative: one test of the three sign bits.
-            let outside = (e[0].to_bits() | e[1].to_bits() | e[2].to_bits()) >> 31 != 0;
-            if !outside && z > *slot {
-                *slot = z;
-                *id = t.instance;
-                col[s0 + k] = (t.c[0] * e[0] + t.c[1] * e[1] + t.c[2] * e[2]) * (inv_area / z);
+        // Eight pixels at a time: edge values and 1/z from each pixel's offset, then the nearer
+        // inside pixels written with selects; the last few pixels one by one.
+        let n = s1 - s0 + 1;
+        let mut k = 0;
+        while k + 8 <= n {
+            let f = f32x8::splat(k as f32) + lanes;
+            let ea = f32x8::splat(e[0]) + f32x8::splat(a[0]) * f;
+            let eb = f32x8::splat(e[1]) + f32x8::splat(a[1]) * f;
+            let ec = f32x8::splat(e[2]) + f32x8::splat(a[2]) * f;
+            let zk = f32x8::splat(z) + f32x8::splat(dz_dx) * f;
+            let at = s0 + k;
+            let current = f32x8::from(<[f32; 8]>::try_from(&iz[at..at + 8]).expect("eight"));
+            let write = ea.simd_ge(zero) & eb.simd_ge(zero) & ec.simd_ge(zero) & zk.simd_gt(current);
+            let bits = write.to_bitmask();
+            if bits != 0 {
+                let scale = f32x8::splat(inv_area) / zk;
+                let plane = |c: [f32; 3]| (f32x8::splat(c[0]) * ea + f32x8::splat(c[1]) * eb + f32x8::splat(c[2]) * ec) * scale;
+                let store = |dst: &mut [f32], v: f32x8| {
+                    let old = f32x8::from(<[f32; 8]>::try_from(&dst[at..at + 8]).expect("eight"));
+                    dst[at..at + 8].copy_from_slice(&write.select(v, old).to_array());
+                };
+                store(iz, zk);
+                store(col_r, plane(cr));
+                store(col_g, plane(cg));
+                store(col_b, plane(cb));
+                for lane in 0..8 {
+                    if bits & (1 << lane) != 0 {
+                        inst[at + lane] = t.instance;
+                    }
+                }
             }
-            e[0] += a[0];
-            e[1] += a[1];
-            e[2] += a[2];
-            z += dz_dx;
+            k += 8;
+        }
+        for k in k..n {
+            let f = k as f32;
+            let (ea, eb, ec) = (e[0] + a[0] * f, e[1] + a[1] * f, e[2] + a[2] * f);
+            let zk = z + dz_dx * f;
+            let i = s0 + k;
+            if ea >= 0.0 && eb >= 0.0 && ec >= 0.0 && zk > iz[i] {
+                iz[i] = zk;
+                inst[i] = t.instance;
+                let s = inv_area / zk;
+                col_r[i] = (cr[0] * ea + cr[1] * eb + cr[2] * ec) * s;
+                col_g[i] = (cg[0] * ea + cg[1] * eb + cg[2] * ec) * s;
+                col_b[i] = (cb[0] * ea + cb[1] * eb + cb[2] * ec) * s;
+            }
         }
     }
 }
