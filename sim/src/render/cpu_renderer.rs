@@ -158,8 +158,11 @@ impl CpuRenderer {
             for v in &mesh.vertices {
                 let world = item.model.transform_point3(Vec3::from(v.position));
                 let n = (item.normal * Vec3::from(v.normal)).normalize_or_zero();
-                facing_away.push(n.dot(world - camera.position) > 0.0);
-                let colour = shade(item.albedo * v.shade, world, n, &scene.lights, item.glow * v.glow);
+                let away = n.dot(world - camera.position) > 0.0;
+                facing_away.push(away);
+                // A culled face's vertices are never drawn: skip their shading.
+                let colour =
+                    if mesh.cull_back_faces && away { Vec3::ZERO } else { shade(item.albedo * v.shade, world, n, &scene.lights, item.glow * v.glow) };
                 verts.push(ViewVertex { view: (view * world.extend(1.0)).xyz(), colour });
             }
             let mut out = Vec::new();
@@ -264,6 +267,8 @@ fn raster(t: &ScreenTriangle, w: i32, y0: i32, y1: i32, col: [&mut [f32]; 3], iz
     if x_lo > x_hi {
         return;
     }
+    // Reciprocals once per triangle rather than a division per edge and row.
+    let inv_a = a.map(|v| if v != 0.0 { 1.0 / v } else { 0.0 });
     // 1/z and colour/z are affine in screen space.
     let dz_dx = (a[0] * t.inv_z[0] + a[1] * t.inv_z[1] + a[2] * t.inv_z[2]) * inv_area;
     for py in t.y_min.max(y0)..=t.y_max.min(y1 - 1) {
@@ -277,9 +282,9 @@ fn raster(t: &ScreenTriangle, w: i32, y0: i32, y1: i32, col: [&mut [f32]; 3], iz
             // most one pixel, which also absorbs rounding; the exact test decides. Negative
             // bounds truncate upwards but are clamped to x_lo = 0 below.
             if a[k] > 0.0 {
-                lo = lo.max((-row_c / a[k] - 0.5).max(-1.0e9) as i32 as f32);
+                lo = lo.max((-row_c * inv_a[k] - 0.5).max(-1.0e9) as i32 as f32);
             } else if a[k] < 0.0 {
-                hi = hi.min((-row_c / a[k] - 0.5).min(1.0e9) as i32 as f32 + 1.0);
+                hi = hi.min((-row_c * inv_a[k] - 0.5).min(1.0e9) as i32 as f32 + 1.0);
             } else if row_c < 0.0 {
                 hi = lo - 1.0;
             }
