@@ -27,6 +27,25 @@ def link(name, boxes):
     return f"  <link name=\"{name}\">\n{body}\n  </link>"
 
 
+def robot(name, size, body, child, joint, kind, origin, axis, upper):
+    """The URDF text of a body link and one moving link on a joint from it."""
+    w, h, d = size
+    return f"""<?xml version="1.0"?>
+<!-- Hearth {name}: {w} x {h} x {d} m. Frame: y up, +z front, origin at the bottom centre. -->
+<robot name="{name}">
+{link("body", body)}
+{link(child[0], child[1])}
+  <joint name="{joint}" type="{kind}">
+    <parent link="body"/>
+    <child link="{child[0]}"/>
+    <origin xyz="{origin}"/>
+    <axis xyz="{axis}"/>
+    <limit lower="0" upper="{upper}" effort="10" velocity="1"/>
+  </joint>
+</robot>
+"""
+
+
 def cabinet_like(name, w, h, d, t, shelves, door_t=0.03, open_rad=1.75):
     """A box open at the front, with shelves, and a door hinged on its left front edge."""
     x, z = w / 2, d / 2
@@ -41,20 +60,7 @@ def cabinet_like(name, w, h, d, t, shelves, door_t=0.03, open_rad=1.75):
         body.append((f"shelf{i}", (-x + t, y - 0.01, -z + t), (x - t, y + 0.01, z - door_t - 0.01)))
     door = [("door", (0, 0, -door_t), (w, h, 0))]
     # A positive angle about -y swings the door (which runs along +x from the hinge) outwards.
-    return f"""<?xml version="1.0"?>
-<!-- Hearth {name}: {w} x {h} x {d} m. Frame: y up, +z front, origin at the bottom centre. -->
-<robot name="{name}">
-{link("body", body)}
-{link("door", door)}
-  <joint name="door_hinge" type="revolute">
-    <parent link="body"/>
-    <child link="door"/>
-    <origin xyz="{-x} 0 {z}"/>
-    <axis xyz="0 -1 0"/>
-    <limit lower="0" upper="{open_rad}" effort="10" velocity="1"/>
-  </joint>
-</robot>
-"""
+    return robot(name, (w, h, d), body, ("door", door), "door_hinge", "revolute", f"{-x} 0 {z}", "0 -1 0", open_rad)
 
 
 def drawer(name, w, h, d, t):
@@ -72,20 +78,7 @@ def drawer(name, w, h, d, t):
         ("bottom", (-inner, 0.005, -z + t + 0.01), (inner, 0.02, z - 0.02)),
         ("tray_back", (-inner, 0.02, -z + t + 0.01), (inner, h * 0.6, -z + t + 0.02)),
     ]
-    return f"""<?xml version="1.0"?>
-<!-- Hearth {name}: {w} x {h} x {d} m. Frame: y up, +z front, origin at the bottom centre. -->
-<robot name="{name}">
-{link("body", frame)}
-{link("tray", tray)}
-  <joint name="slide" type="prismatic">
-    <parent link="body"/>
-    <child link="tray"/>
-    <origin xyz="0 0 0"/>
-    <axis xyz="0 0 1"/>
-    <limit lower="0" upper="{d * 0.7:.3g}" effort="10" velocity="1"/>
-  </joint>
-</robot>
-"""
+    return robot(name, (w, h, d), frame, ("tray", tray), "slide", "prismatic", "0 0 0", "0 0 1", f"{d * 0.7:.3g}")
 
 
 def lidded(name, w, h, d, t, lid_t, open_rad, walls=True):
@@ -100,20 +93,7 @@ def lidded(name, w, h, d, t, lid_t, open_rad, walls=True):
             ("right", (x - t, t, -z + t), (x, h - lid_t, z - t)),
         ]
     lid = [("lid", (-x, -lid_t, 0), (x, 0, d))]
-    return f"""<?xml version="1.0"?>
-<!-- Hearth {name}: {w} x {h} x {d} m. Frame: y up, +z front, origin at the bottom centre. -->
-<robot name="{name}">
-{link("body", body)}
-{link("lid", lid)}
-  <joint name="hinge" type="revolute">
-    <parent link="body"/>
-    <child link="lid"/>
-    <origin xyz="0 {h} {-z}"/>
-    <axis xyz="-1 0 0"/>
-    <limit lower="0" upper="{open_rad}" effort="10" velocity="1"/>
-  </joint>
-</robot>
-"""
+    return robot(name, (w, h, d), body, ("lid", lid), "hinge", "revolute", f"0 {h} {-z}", "-1 0 0", open_rad)
 
 
 def main():
