@@ -26,6 +26,11 @@ pub fn resting_on(objects: &[OrientedBox], surfaces: &[(usize, OrientedBox)]) ->
         .collect()
 }
 
+/// Everything resting in or on receptacle `r`, directly or through other receptacles.
+pub fn contents(parents: &[Option<usize>], r: usize) -> Vec<usize> {
+    (0..parents.len()).filter(|&j| parent_chain(parents, j).contains(&r)).collect()
+}
+
 /// The chain of receptacles under `i`, nearest first (a knife in a mug on a counter: mug, counter).
 pub fn parent_chain(parents: &[Option<usize>], i: usize) -> Vec<usize> {
     let mut chain = Vec::new();

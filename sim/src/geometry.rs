@@ -53,15 +53,16 @@ impl OrientedBox {
         })
     }
 
+    fn frame(&self) -> crate::types::Pose {
+        crate::types::Pose { position: self.center, yaw_deg: self.yaw_deg }
+    }
+
     fn to_local(&self, p: Vec3) -> Vec3 {
-        let d = p - self.center;
-        let (s, c) = self.yaw_deg.to_radians().sin_cos();
-        Vec3::new(c * d.x - s * d.z, d.y, s * d.x + c * d.z)
+        self.frame().inverse_transform_point(p)
     }
 
     fn to_world(&self, l: Vec3) -> Vec3 {
-        let (s, c) = self.yaw_deg.to_radians().sin_cos();
-        self.center + Vec3::new(c * l.x + s * l.z, l.y, -s * l.x + c * l.z)
+        self.frame().transform_point(l)
     }
 }
 

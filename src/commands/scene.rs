@@ -101,6 +101,7 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
         }
     }
     // A folder's split manifest is checked too: its rules and that each scene it names loads.
+    let mut manifests_failed = 0;
     for dir in args.paths.iter().filter(|p| p.is_dir()) {
         let manifest = dir.join("splits.ron");
         if !manifest.is_file() {
@@ -120,7 +121,7 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
             Ok(count) if !args.json => println!("ok    {}  ({count} scenes in 4 splits)", manifest.display()),
             Ok(count) => println!("{}", serde_json::json!({"file": manifest.display().to_string(), "ok": true, "scenes": count})),
             Err(e) => {
-                failed += 1;
+                manifests_failed += 1;
                 if args.json {
                     println!("{}", serde_json::json!({"file": manifest.display().to_string(), "ok": false, "problems": [e.to_string()]}));
                 } else {
@@ -130,9 +131,9 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
         }
     }
     if !args.json {
-        println!("{} of {} scene files passed", files.len() - failed.min(files.len()), files.len());
+        println!("{} of {} scene files passed", files.len() - failed, files.len());
     }
-    Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+    Ok(if failed == 0 && manifests_failed == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
 }
 
 /// Parses `x,z,rotation_deg,horizon_deg`.

@@ -109,15 +109,15 @@ impl Env {
         if !Arc::ptr_eq(&scene, &self.scene) {
             self.meshes = MeshLibrary::new(&scene);
         }
+        // Interactions may have moved, sliced or opened things: start from the scene again.
+        self.physics = PhysicsWorld::build(&scene, &self.config.physics, self.config.agent.shape());
+        self.physics.sleep_all();
         self.scene = scene;
         self.reset_in_place(seed)
     }
 
     fn reset_in_place(&mut self, seed: u64) -> Metadata {
         let scene = self.scene.clone();
-        // Interactions may have moved, sliced or opened things: start from the scene again.
-        self.physics = PhysicsWorld::build(&scene, &self.config.physics, self.config.agent.shape());
-        self.physics.sleep_all();
         self.entities = scene.entities.clone();
         self.states = scene.entities.iter().map(|e| e.initial_state).collect();
         self.removed = vec![false; scene.entities.len()];

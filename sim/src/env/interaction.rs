@@ -5,7 +5,7 @@ use glam::Vec3;
 
 use super::env::{Effect, Env};
 use crate::action::{Action, Mask, Target};
-use crate::containment::parent_chain;
+use crate::containment::{contents, parent_chain};
 use crate::physics::BodyRef;
 use crate::render::instance_entity;
 use crate::scene::{Entity, EntityKind};
@@ -233,7 +233,7 @@ impl Env {
             Effect::Pickup(i) => {
                 let parents = self.parents();
                 let pose = self.pose(i);
-                let carried: Vec<usize> = (0..self.entities.len()).filter(|&j| j != i && parent_chain(&parents, j).contains(&i)).collect();
+                let carried = contents(&parents, i);
                 self.carried = carried
                     .into_iter()
                     .map(|j| {

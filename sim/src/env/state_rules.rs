@@ -1,7 +1,7 @@
 //! The state rules ALFRED's tasks count on, applied after physics every step.
 
 use super::env::Env;
-use crate::containment::parent_chain;
+use crate::containment::contents;
 use crate::state::Temperature;
 
 /// How far a faucet reaches to the sink basin it fills, metres (horizontal).
@@ -23,11 +23,11 @@ impl Env {
             }
             let kind = name(self, r);
             let s = self.states[r];
-            let contents = || contents_of(parents, n, r);
+            let inside = || contents(parents, r);
             match kind.as_str() {
-                "Microwave" if s.is_on && !s.is_open => heat.extend(contents()),
-                "StoveBurner" | "Toaster" if s.is_on => heat.extend(contents()),
-                "Fridge" if !s.is_open => cool.extend(contents()),
+                "Microwave" if s.is_on && !s.is_open => heat.extend(inside()),
+                "StoveBurner" | "Toaster" if s.is_on => heat.extend(inside()),
+                "Fridge" if !s.is_open => cool.extend(inside()),
                 "Faucet" if s.is_on => {
                     let at = self.pose(r).position;
                     let basin = (0..n)
@@ -36,7 +36,7 @@ impl Env {
                         .filter(|(d, _)| *d <= FAUCET_REACH_M)
                         .min_by(|a, b| a.0.total_cmp(&b.0));
                     if let Some((_, b)) = basin {
-                        wash.extend(contents_of(parents, n, b));
+                        wash.extend(contents(parents, b));
                     }
                 }
                 _ => {}
@@ -62,8 +62,4 @@ impl Env {
             }
         }
     }
-}
-
-fn contents_of(parents: &[Option<usize>], n: usize, r: usize) -> Vec<usize> {
-    (0..n).filter(|&j| parent_chain(parents, j).contains(&r)).collect()
 }

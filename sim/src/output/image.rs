@@ -71,8 +71,3 @@ pub fn instance_image(frame: &Frame) -> RgbImage {
     let pixels = frame.instance.iter().flat_map(|&id| instance_colour(id)).collect();
     RgbImage { width: frame.width, height: frame.height, pixels }
 }
-
-/// A grey image of a binary mask (one byte per pixel, nonzero inside).
-pub fn mask_image(mask: &[u8], width: u32, height: u32) -> RgbImage {
-    RgbImage { width, height, pixels: mask.iter().flat_map(|&m| if m != 0 { [255u8; 3] } else { [0u8; 3] }).collect() }
-}

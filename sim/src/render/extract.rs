@@ -53,6 +53,8 @@ impl FrameScene {
 /// scene and shared by every frame (and uploaded once by the GPU backend).
 #[derive(Clone, Debug)]
 pub struct MeshLibrary {
+    /// Unique per library made, so uploads can be cached without trusting memory addresses.
+    id: u64,
     pub meshes: Vec<Mesh>,
     /// Bounding sphere (centre, radius) of each mesh, in mesh space.
     spheres: Vec<(Vec3, f32)>,
@@ -95,7 +97,14 @@ impl MeshLibrary {
                 (centre, radius)
             })
             .collect();
-        MeshLibrary { meshes, spheres, shapes, rooms }
+        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+        let id = NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        MeshLibrary { id, meshes, spheres, shapes, rooms }
+    }
+
+    /// This library's identity: distinct for every library made in the process.
+    pub fn id(&self) -> u64 {
+        self.id
     }
 
     /// Bounding sphere (centre, radius) of mesh `i` in mesh space.

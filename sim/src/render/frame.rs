@@ -51,10 +51,4 @@ impl Frame {
         }
         counts
     }
-
-    /// The binary mask (one byte per pixel, 1 inside) of entity `i`.
-    pub fn entity_mask(&self, i: usize) -> Vec<u8> {
-        let id = entity_instance(i);
-        self.instance.iter().map(|&p| u8::from(p == id)).collect()
-    }
 }

@@ -64,7 +64,7 @@ pub struct GpuRenderer {
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     adapter: String,
-    meshes: HashMap<usize, UploadedMeshes>,
+    meshes: HashMap<u64, UploadedMeshes>,
     targets: Option<Targets>,
 }
 
@@ -183,11 +183,10 @@ impl GpuRenderer {
         &self.adapter
     }
 
-    fn upload(&mut self, meshes: &MeshLibrary) -> usize {
-        let key = meshes as *const MeshLibrary as usize;
-        let count: usize = meshes.meshes.iter().map(|m| m.vertices.len()).sum();
-        let fresh = self.meshes.get(&key).is_none_or(|u| u.ranges.len() != meshes.meshes.len() || u.vertices.size() != (count * 32) as u64);
-        if fresh {
+    fn upload(&mut self, meshes: &MeshLibrary) -> u64 {
+        let key = meshes.id();
+        if !self.meshes.contains_key(&key) {
+            let count: usize = meshes.meshes.iter().map(|m| m.vertices.len()).sum();
             let mut vertices: Vec<[f32; 8]> = Vec::with_capacity(count);
             let mut indices: Vec<u32> = Vec::new();
             let mut ranges = Vec::new();
