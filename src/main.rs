@@ -25,6 +25,10 @@ enum Command {
     Play(commands::play::PlayArgs),
     /// Time navigation steps with physics and rendering; prints one JSON object.
     Bench(commands::bench::BenchArgs),
+    /// Generate expert demonstrations of a split as an ALFRED-style dataset.
+    Gen(commands::generate::GenArgs),
+    /// Run an agent closed-loop on a dataset split and score it (SR, GC, PLWSR, PLWGC).
+    Eval(commands::eval::EvalArgs),
 }
 
 fn main() -> ExitCode {
@@ -41,6 +45,8 @@ fn main() -> ExitCode {
         Command::Scene(cmd) => commands::scene::run(cmd),
         Command::Play(args) => commands::play::run(args),
         Command::Bench(args) => commands::bench::run(args),
+        Command::Gen(args) => commands::generate::run(args),
+        Command::Eval(args) => commands::eval::run(args),
     };
     match result {
         Ok(code) => code,

@@ -23,6 +23,12 @@ pub enum SimError {
     /// The renderer could not start or draw.
     #[error("render: {0}")]
     Render(String),
+    /// The expert could not carry out a task (the task is then not emitted).
+    #[error("expert: {0}")]
+    Expert(String),
+    /// A dataset file is malformed or does not match the simulator.
+    #[error("{path}: {message}")]
+    Dataset { path: String, message: String },
     /// An action string could not be parsed.
     #[error("bad action {text:?}: {message}")]
     ActionSyntax { text: String, message: String },

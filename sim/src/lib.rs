@@ -6,13 +6,19 @@
 //! [`Action`], applies it, advances physics and returns a [`StepResult`] with metadata.
 
 pub mod action;
+pub mod agent;
 pub mod articulation;
 pub mod catalogue;
 pub mod containment;
+pub mod dataset;
 pub mod env;
 pub mod error;
+pub mod evaluation;
+pub mod expert;
 pub mod generate;
 pub mod geometry;
+pub mod language;
+pub mod metrics;
 pub mod navigation;
 pub mod output;
 pub mod physics;
@@ -20,6 +26,7 @@ pub mod render;
 pub mod rng;
 pub mod scene;
 pub mod splits;
+pub mod task;
 pub mod state;
 pub mod types;
 

@@ -1,6 +1,9 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod dataset_dir;
+pub mod eval;
+pub mod generate;
 pub mod play;
 pub mod run;
 pub mod scene;

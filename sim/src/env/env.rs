@@ -36,6 +36,15 @@ pub(super) enum Effect {
     Slice(usize),
 }
 
+/// What [`Env::probe`] found.
+#[derive(Clone, Debug)]
+pub struct Probe {
+    /// Whether the action would succeed, or why not.
+    pub outcome: Result<(), String>,
+    /// Pixels of each entity in the view from the probed pose (empty when rendering is off).
+    pub pixels: Vec<u32>,
+}
+
 /// One simulated household and one agent in it.
 ///
 /// A step reads top to bottom: validate the action → apply it → advance physics → snapshot
@@ -60,6 +69,8 @@ pub struct Env {
     pub(super) knob_burner: Vec<(usize, usize)>,
     /// Visibility of every entity in the current frame.
     pub(super) visible: Vec<bool>,
+    /// Whether the world changed since `frame` and `visible` were drawn (on-demand rendering).
+    stale: bool,
     step_count: u64,
     seed: u64,
     pub(super) nav: Option<NavGraph>,
@@ -91,6 +102,7 @@ impl Env {
             held_yaw_deg: 0.0,
             knob_burner: Vec::new(),
             visible: Vec::new(),
+            stale: true,
             config,
             scene,
             physics,
@@ -161,6 +173,20 @@ impl Env {
         self.agent
     }
 
+    /// Puts the agent at `pose` as an episode's start, without taking a step (ALFRED's
+    /// `init_action`). Refused, changing nothing, where the agent cannot stand or the horizon is
+    /// out of range.
+    pub fn place_agent(&mut self, pose: AgentPose) -> Result<Metadata, String> {
+        let cfg = &self.config.agent;
+        if !(pose.horizon_deg >= cfg.min_horizon_deg && pose.horizon_deg <= cfg.max_horizon_deg) || !pose.rotation_deg.is_finite() {
+            return Err(format!("horizon {}° outside [{}°, {}°] or bad rotation", pose.horizon_deg, cfg.min_horizon_deg, cfg.max_horizon_deg));
+        }
+        check_stand(&self.physics, &self.scene, pose.position, None).map_err(|b| self.blocked_message("place_agent", b))?;
+        self.agent = AgentPose { rotation_deg: wrap_deg(pose.rotation_deg), ..pose };
+        self.move_held();
+        Ok(self.observe())
+    }
+
     /// The reachable grid from the scene's start, built on first use and kept until something moves.
     pub fn nav_graph(&mut self) -> &NavGraph {
         let (physics, scene, step) = (&self.physics, &self.scene, self.config.agent.step_m);
@@ -176,6 +202,10 @@ impl Env {
     /// Takes one action.
     pub fn step(&mut self, action: &Action) -> StepResult {
         self.step_count += 1;
+        if action.target().is_some() {
+            // Interactions read visibility: make sure it describes this pose.
+            self.refresh_frame();
+        }
         let outcome = self.validate(action);
         let error = match outcome {
             Ok(effect) => {
@@ -202,14 +232,32 @@ impl Env {
         &self.entities
     }
 
+    /// Current pose of entity `i` (bottom centre and yaw).
+    pub fn object_pose(&self, i: usize) -> Pose {
+        self.pose(i)
+    }
+
+    /// Current states of entity `i`.
+    pub fn object_state(&self, i: usize) -> ObjectState {
+        let mut s = self.states[i];
+        s.is_picked_up = Some(i) == self.held;
+        s
+    }
+
+    /// Whether entity `i` was taken out of the world (sliced into pieces).
+    pub fn is_removed(&self, i: usize) -> bool {
+        self.removed[i]
+    }
+
     /// Entity index of an object id.
     pub fn entity_index(&self, id: &str) -> Option<usize> {
         self.entities.iter().position(|e| e.id.as_str() == id)
     }
 
     /// The metadata with visibility from the current frame (`visible` is filled in only by a
-    /// step; this reads it back without stepping).
-    pub fn metadata_with_visibility(&self) -> Metadata {
+    /// step; this reads it back without stepping, drawing the frame first if it is stale).
+    pub fn metadata_with_visibility(&mut self) -> Metadata {
+        self.refresh_frame();
         let mut m = self.metadata();
         for (o, v) in m.objects.iter_mut().zip(&self.visible) {
             o.visible = Some(*v);
@@ -230,6 +278,16 @@ impl Env {
 
     fn observe_with(&mut self, parents: &[Option<usize>]) -> Metadata {
         let mut metadata = self.metadata_with(parents);
+        self.stale = true;
+        if self.config.render.on_demand {
+            return metadata;
+        }
+        self.draw_current(&mut metadata);
+        metadata
+    }
+
+    /// Draws the agent's view of the world as it is now, and the visibility it implies.
+    fn draw_current(&mut self, metadata: &mut Metadata) {
         let camera = self.camera();
         let recycled: Vec<Frame> = self.frame.take().into_iter().collect();
         if let Some(frame) = self.render_views(&metadata, &[camera], recycled).and_then(|mut f| f.pop()) {
@@ -243,8 +301,45 @@ impl Env {
                 self.visible.push(v);
             }
             self.frame = Some(frame);
+            self.stale = false;
         }
-        metadata
+    }
+
+    /// Draws the current view if the world changed since the last frame (on-demand rendering);
+    /// does nothing when the frame is current or rendering is off.
+    pub fn refresh_frame(&mut self) {
+        if self.stale && self.renderer.is_some() {
+            let mut metadata = self.metadata();
+            self.draw_current(&mut metadata);
+        }
+    }
+
+    /// The frame of the world as it is now, drawn first if it is stale; `None` when rendering is off.
+    pub fn current_frame(&mut self) -> Option<&Frame> {
+        self.refresh_frame();
+        self.frame.as_ref()
+    }
+
+    /// Whether `action` would succeed if the agent stood at `pose`, and why not otherwise, with
+    /// how many pixels each entity covers in the view from there. Renders that view; changes
+    /// nothing (the agent, the held object, the last frame are all as before). For planners:
+    /// AI2-THOR has no such query, so an expert that uses it still acts only through steps.
+    pub fn probe(&mut self, pose: AgentPose, action: &Action) -> Probe {
+        if pose == self.agent {
+            self.refresh_frame();
+            let pixels = self.frame.as_ref().map(|f| f.entity_pixel_counts(self.entities.len())).unwrap_or_default();
+            return Probe { outcome: self.validate(action).map(|_| ()), pixels };
+        }
+        let saved = (self.agent, self.frame.take(), std::mem::take(&mut self.visible), self.stale);
+        self.agent = pose;
+        self.move_held();
+        let mut metadata = self.metadata();
+        self.draw_current(&mut metadata);
+        let pixels = self.frame.as_ref().map(|f| f.entity_pixel_counts(self.entities.len())).unwrap_or_default();
+        let outcome = self.validate(action).map(|_| ());
+        (self.agent, self.frame, self.visible, self.stale) = saved;
+        self.move_held();
+        Probe { outcome, pixels }
     }
 
     fn render_views(&mut self, metadata: &Metadata, cameras: &[Camera], recycled: Vec<Frame>) -> Option<Vec<Frame>> {

@@ -181,23 +181,26 @@ impl Env {
     }
 
     /// A free pose for the held object `h` on a surface of receptacle `r`: the spot nearest the
-    /// agent where its box touches nothing.
+    /// camera where its box touches nothing (so that it stays within reach, on the shelf at eye
+    /// level rather than the one at the floor).
     fn free_spot(&self, r: usize, h: usize) -> Option<Pose> {
         let rpose = self.pose(r);
         let held = &self.entities[h];
         let half = held.size_m * 0.5;
         let ignore: Vec<usize> = std::iter::once(h).chain(self.carried.iter().map(|c| c.0)).collect();
-        let agent = self.agent.position;
+        let camera = self.camera_position();
         let mut candidates: Vec<(f32, Pose)> = Vec::new();
         for s in self.entities[r].surfaces_at(&rpose) {
             let room = (s.half_extents - Vec3::new(half.x.max(half.z), 0.0, half.x.max(half.z))).max(Vec3::ZERO);
-            let steps = |extent: f32| (extent / PUT_SPACING_M).floor() as i32;
-            let (nx, nz) = (steps(room.x).min(40), steps(room.z).min(40));
+            // At most 81 spots along each side: long counters get a coarser grid, not a shorter one.
+            let spacing = |extent: f32| PUT_SPACING_M.max(extent / 40.0);
+            let (sx, sz) = (spacing(room.x), spacing(room.z));
+            let (nx, nz) = ((room.x / sx).floor() as i32, (room.z / sz).floor() as i32);
             for ix in -nx..=nx {
                 for iz in -nz..=nz {
-                    let local = Vec3::new(ix as f32 * PUT_SPACING_M, s.half_extents.y, iz as f32 * PUT_SPACING_M);
+                    let local = Vec3::new(ix as f32 * sx, s.half_extents.y, iz as f32 * sz);
                     let on = Pose { position: s.center, yaw_deg: s.yaw_deg }.transform_point(local) + Vec3::new(0.0, 0.001, 0.0);
-                    let d = (glam::Vec2::new(on.x, on.z) - agent).length();
+                    let d = (on + Vec3::new(0.0, half.y, 0.0)).distance(camera);
                     candidates.push((d, Pose { position: on, yaw_deg: s.yaw_deg }));
                 }
             }

@@ -7,6 +7,6 @@ mod interaction;
 mod state_rules;
 mod step_result;
 
-pub use env::Env;
+pub use env::{Env, Probe};
 pub use env_config::EnvConfig;
 pub use step_result::{AgentMetadata, Metadata, ObjectMetadata, StepResult};

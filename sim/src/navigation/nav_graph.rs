@@ -110,45 +110,79 @@ impl NavGraph {
     /// satisfies `goal(cell, heading)`, heading being 0..4 for 0°, 90°, 180°, 270°. `None` when
     /// `from` is off the grid or not a multiple of 90°, or no goal pose is reachable.
     pub fn plan(&self, from: AgentPose, goal: impl Fn(usize, usize) -> bool) -> Option<Vec<Action>> {
+        let tree = self.search(from)?;
+        let best = (0..self.cells.len() * 4).filter(|&s| tree.cost[s] != u32::MAX && goal(s / 4, s % 4)).min_by_key(|&s| (tree.cost[s], s))?;
+        tree.path_to(best / 4, best % 4)
+    }
+
+    /// Breadth-first search over (cell, heading) from `from`: the cost of reaching every pose and
+    /// the way there. `None` when `from` is off the grid or its heading is not a multiple of 90°.
+    pub fn search(&self, from: AgentPose) -> Option<PathTree> {
         let start_cell = self.cell_at(from.position)?;
         let h = from.rotation_deg / 90.0;
         if (h - h.round()).abs() > 1e-3 {
             return None;
         }
         let start_heading = (h.round() as i64).rem_euclid(4) as usize;
-        let state = |cell: usize, heading: usize| cell * 4 + heading;
-        let mut came: Vec<Option<(usize, Action)>> = vec![None; self.cells.len() * 4];
-        let mut seen = vec![false; self.cells.len() * 4];
-        let s0 = state(start_cell, start_heading);
-        seen[s0] = true;
+        let n = self.cells.len() * 4;
+        let mut tree = PathTree { cost: vec![u32::MAX; n], came: vec![None; n] };
+        let s0 = start_cell * 4 + start_heading;
+        tree.cost[s0] = 0;
         let mut queue = VecDeque::from([s0]);
         while let Some(s) = queue.pop_front() {
             let (cell, heading) = (s / 4, s % 4);
-            if goal(cell, heading) {
-                let mut actions = Vec::new();
-                let mut cur = s;
-                while let Some((prev, a)) = came[cur].clone() {
-                    actions.push(a);
-                    cur = prev;
-                }
-                actions.reverse();
-                return Some(actions);
-            }
+            // Order matters for ties: forward first, then left, then right.
             let next = [
-                (self.edges[cell][heading].map(|n| state(n, heading)), Action::MoveAhead),
-                (Some(state(cell, (heading + 3) % 4)), Action::RotateLeft),
-                (Some(state(cell, (heading + 1) % 4)), Action::RotateRight),
+                (self.edges[cell][heading].map(|n| n * 4 + heading), Step::Ahead),
+                (Some(cell * 4 + (heading + 3) % 4), Step::Left),
+                (Some(cell * 4 + (heading + 1) % 4), Step::Right),
             ];
-            for (n, a) in next {
-                if let Some(n) = n {
-                    if !seen[n] {
-                        seen[n] = true;
-                        came[n] = Some((s, a));
-                        queue.push_back(n);
-                    }
+            for (n, step) in next {
+                if let Some(n) = n.filter(|&n| tree.cost[n] == u32::MAX) {
+                    tree.cost[n] = tree.cost[s] + 1;
+                    tree.came[n] = Some((s as u32, step));
+                    queue.push_back(n);
                 }
             }
         }
-        None
+        Some(tree)
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Step {
+    Ahead,
+    Left,
+    Right,
+}
+
+/// Shortest ways from one pose to every (cell, heading) of a [`NavGraph`].
+#[derive(Clone, Debug)]
+pub struct PathTree {
+    cost: Vec<u32>,
+    came: Vec<Option<(u32, Step)>>,
+}
+
+impl PathTree {
+    /// Actions needed to reach (cell, heading); `None` when unreachable.
+    pub fn cost(&self, cell: usize, heading: usize) -> Option<u32> {
+        self.cost.get(cell * 4 + heading).copied().filter(|&c| c != u32::MAX)
+    }
+
+    /// The actions to (cell, heading); `None` when unreachable.
+    pub fn path_to(&self, cell: usize, heading: usize) -> Option<Vec<Action>> {
+        self.cost(cell, heading)?;
+        let mut actions = Vec::new();
+        let mut cur = cell * 4 + heading;
+        while let Some((prev, step)) = self.came[cur] {
+            actions.push(match step {
+                Step::Ahead => Action::MoveAhead,
+                Step::Left => Action::RotateLeft,
+                Step::Right => Action::RotateRight,
+            });
+            cur = prev as usize;
+        }
+        actions.reverse();
+        Some(actions)
     }
 }

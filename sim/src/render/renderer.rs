@@ -51,11 +51,16 @@ pub struct RenderConfig {
     pub threads: usize,
     /// Pixels an object needs in the instance mask to count as visible. Default: 10.
     pub min_visible_pixels: u32,
+    /// Draw a frame only when one is needed (before an interaction, or when asked for) instead
+    /// of after every step. Outcomes are identical, since a frame is a pure function of the
+    /// world; steps without a frame report visibility as unknown. For dataset generation without
+    /// frames. Default: false.
+    pub on_demand: bool,
 }
 
 impl Default for RenderConfig {
     fn default() -> Self {
-        RenderConfig { enabled: true, width: 300, height: 300, fov_deg: 90.0, renderer: RendererKind::Auto, threads: 0, min_visible_pixels: 10 }
+        RenderConfig { enabled: true, width: 300, height: 300, fov_deg: 90.0, renderer: RendererKind::Auto, threads: 0, min_visible_pixels: 10, on_demand: false }
     }
 }
 

@@ -1,0 +1,9 @@
+//! Expert demonstrations as an ALFRED-style dataset: `traj_data.json` files, frames, a manifest.
+
+mod npy;
+mod recorder;
+mod traj_data;
+
+pub use npy::{read_npy_u8, write_npy_u8};
+pub use recorder::{episode_seed, record_episode, replay_frames, EpisodeRequest, Recording};
+pub use traj_data::{HighPddl, ImageRef, LowActionJson, TrajData};

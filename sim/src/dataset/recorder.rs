@@ -1,0 +1,175 @@
+//! Making one episode: draw a scene, a start pose and a task from the episode's seed, let the
+//! expert solve it, write instructions, and (optionally) replay it to capture its frames.
+
+use std::sync::Arc;
+
+use super::traj_data::{HearthInfo, InitAction, ObjectPose, ObjectToggle, TrajData, TrajScene, Xyz};
+use crate::env::{Env, EnvConfig};
+use crate::error::SimError;
+use crate::expert::{solve, ExpertConfig};
+use crate::language::annotate;
+use crate::render::Frame;
+use crate::rng::Rng;
+use crate::scene::Scene;
+use crate::splits::SceneRef;
+use crate::task::{sample_task, TaskType};
+use crate::types::{wrap_deg, AgentPose};
+
+/// What to make.
+#[derive(Clone, Debug)]
+pub struct EpisodeRequest<'a> {
+    /// The split's name (it is part of the seed).
+    pub split: &'a str,
+    /// The episode's index in the split.
+    pub index: u64,
+    /// The dataset's seed.
+    pub seed: u64,
+    /// The split's scenes, loaded, with the references they came from.
+    pub scenes: &'a [(SceneRef, Arc<Scene>)],
+    /// Capture the frame before every action and after the last.
+    pub frames: bool,
+    /// Annotations per episode (ALFRED has about three).
+    pub annotations: usize,
+    pub expert: &'a ExpertConfig,
+    /// Tasks drawn before giving up on this index.
+    pub max_attempts: usize,
+}
+
+/// A finished episode.
+pub struct Recording {
+    pub traj: TrajData,
+    /// The frames, when asked for: one before each action, then the last.
+    pub frames: Vec<Frame>,
+    /// Tasks drawn until one was solved.
+    pub attempts: usize,
+}
+
+/// The seed of attempt `attempt` of episode `index` of `split`.
+pub fn episode_seed(seed: u64, split: &str, index: u64, attempt: u64) -> u64 {
+    let mut h = seed ^ 0xA076_1D64_78BD_642F;
+    for b in split.bytes().chain(index.to_le_bytes()).chain(attempt.to_le_bytes()) {
+        h = (h ^ b as u64).wrapping_mul(0x1000_0000_01B3);
+    }
+    Rng::new(h).next_u64()
+}
+
+/// Makes episode `req.index`: the task type comes from the index (the seven in turn, so
+/// splits are balanced), the rest from the episode's seed. `env` must be configured with
+/// rendering on; it is reset to the chosen scenes.
+pub fn record_episode(env: &mut Option<Env>, config: &EnvConfig, req: &EpisodeRequest<'_>) -> Result<Recording, SimError> {
+    let task_type = TaskType::ALL[(req.index % TaskType::ALL.len() as u64) as usize];
+    let fitting: Vec<&(SceneRef, Arc<Scene>)> = req.scenes.iter().filter(|(_, s)| task_type.rooms().contains(&s.room_type)).collect();
+    if fitting.is_empty() {
+        return Err(SimError::Expert(format!("split {} has no scene for {task_type}", req.split)));
+    }
+    let mut last_error = String::new();
+    for attempt in 0..req.max_attempts as u64 {
+        let seed = episode_seed(req.seed, req.split, req.index, attempt);
+        let mut rng = Rng::new(seed);
+        let (scene_ref, scene) = fitting[rng.below(fitting.len())];
+        let env = start(env, config, scene.clone(), seed)?;
+        let Some(pose) = draw_start(env, &mut rng) else {
+            last_error = format!("{}: nowhere to start", scene.name);
+            continue;
+        };
+        let Some(task) = sample_task(scene, task_type, &mut rng) else {
+            last_error = format!("{}: no {task_type} task", scene.name);
+            continue;
+        };
+        let start_metadata = env.metadata();
+        let demo = match solve(env, &task, req.expert) {
+            Ok(d) => d,
+            Err(e) => {
+                last_error = format!("{}: {e}", scene.name);
+                continue;
+            }
+        };
+        let scene_info = TrajScene {
+            floor_plan: scene.name.clone(),
+            random_seed: seed,
+            init_action: InitAction {
+                action: "TeleportFull".into(),
+                x: pose.position.x,
+                y: config.agent.body_y_m,
+                z: pose.position.y,
+                rotation: pose.rotation_deg,
+                horizon: pose.horizon_deg,
+            },
+            object_poses: start_metadata
+                .objects
+                .iter()
+                .filter(|o| o.pickupable)
+                .map(|o| ObjectPose {
+                    object_name: o.id.to_string(),
+                    position: Xyz { x: o.position.x, y: o.position.y, z: o.position.z },
+                    rotation: Xyz { x: 0.0, y: o.rotation_deg, z: 0.0 },
+                })
+                .collect(),
+            object_toggles: start_metadata
+                .objects
+                .iter()
+                .filter(|o| o.toggleable && o.state.is_on)
+                .map(|o| ObjectToggle { object_type: o.object_type.clone(), is_on: true })
+                .collect(),
+            dirty_and_empty: false,
+            hearth_scene: scene_ref.clone(),
+        };
+        let info = HearthInfo {
+            version: env!("CARGO_PKG_VERSION").into(),
+            split: req.split.into(),
+            index: req.index,
+            frame_width: config.render.width,
+            frame_height: config.render.height,
+            goal_conditions: task.conditions(),
+            subgoal_contexts: demo.subgoals.iter().map(|s| s.context.clone()).collect(),
+        };
+        let annotations = annotate(&demo, seed, req.annotations);
+        let traj = TrajData::from_demonstration(&demo, info, scene_info, annotations);
+        let frames = if req.frames { replay_frames(env, scene.clone(), &traj)? } else { Vec::new() };
+        return Ok(Recording { traj, frames, attempts: attempt as usize + 1 });
+    }
+    Err(SimError::Expert(format!("episode {} of {}: no solvable {task_type} task in {} attempts (last: {last_error})", req.index, req.split, req.max_attempts)))
+}
+
+/// Resets (or makes) the environment on `scene`.
+fn start<'e>(env: &'e mut Option<Env>, config: &EnvConfig, scene: Arc<Scene>, seed: u64) -> Result<&'e mut Env, SimError> {
+    match env {
+        Some(e) => {
+            e.reset(scene, seed);
+        }
+        None => *env = Some(Env::new(config.clone(), scene, seed)?),
+    }
+    Ok(env.as_mut().expect("just set"))
+}
+
+/// A random reachable cell and heading, at the configured start horizon; places the agent there.
+fn draw_start(env: &mut Env, rng: &mut Rng) -> Option<AgentPose> {
+    let cells = env.reachable_positions();
+    if cells.is_empty() {
+        return None;
+    }
+    let p = cells[rng.below(cells.len())];
+    let turns = (360.0 / env.config().agent.rotate_step_deg).round().max(1.0) as usize;
+    let rotation = wrap_deg(rng.below(turns) as f32 * env.config().agent.rotate_step_deg);
+    let pose = AgentPose { position: p, rotation_deg: rotation, horizon_deg: env.agent().horizon_deg };
+    env.place_agent(pose).ok()?;
+    Some(pose)
+}
+
+/// Replays a recorded episode from its start, collecting the frame before each action and the
+/// last; fails if any action does not succeed as it did for the expert.
+pub fn replay_frames(env: &mut Env, scene: Arc<Scene>, traj: &TrajData) -> Result<Vec<Frame>, SimError> {
+    let demo = traj.demonstration().map_err(SimError::Expert)?;
+    env.reset(scene, traj.scene.random_seed);
+    env.place_agent(traj.start()).map_err(SimError::Expert)?;
+    let mut frames = Vec::with_capacity(demo.actions.len() + 1);
+    for (k, a) in demo.actions.iter().enumerate() {
+        frames.push(env.current_frame().cloned().ok_or_else(|| SimError::Expert("replay needs rendering".into()))?);
+        let r = env.step(&a.action);
+        if !r.success {
+            return Err(SimError::Expert(format!("replay diverged at action {k} ({}): {}", a.action.name(), r.error.unwrap_or_default())));
+        }
+    }
+    frames.extend(env.current_frame().cloned());
+    Ok(frames)
+}

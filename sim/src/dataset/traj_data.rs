@@ -1,0 +1,340 @@
+//! `traj_data.json` in ALFRED 2.1's schema, with Hearth's additions under `hearth`.
+//!
+//! Differences from ALFRED: object ids are Hearth's (`Mug_2`, not `Mug|+01.2|...`); the scene is
+//! named by `scene.hearth_scene` (a bundled file or a generated floor plan) and the floor plan
+//! name is Hearth's; masks are stored uncompressed as `[start, length]` runs, the form ALFRED's
+//! loader decompresses into; `images` lists one frame per low-level action (what the agent saw
+//! before taking it) plus the final frame.
+
+use serde::{Deserialize, Serialize};
+
+use crate::action::{Action, Mask, Target};
+use crate::error::SimError;
+use crate::expert::{Demonstration, LowAction, Subgoal, SubgoalKind};
+use crate::language::Annotation;
+use crate::splits::SceneRef;
+use crate::task::{TaskParams, TaskType};
+use crate::types::{AgentPose, ObjectId};
+
+/// One episode, as ALFRED writes it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrajData {
+    pub task_id: String,
+    pub task_type: TaskType,
+    pub pddl_params: PddlParams,
+    pub scene: TrajScene,
+    pub plan: Plan,
+    pub turk_annotations: TurkAnnotations,
+    /// Frames written for the episode (empty without `--frames`).
+    #[serde(default)]
+    pub images: Vec<ImageRef>,
+    pub hearth: HearthInfo,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PddlParams {
+    pub object_target: String,
+    pub parent_target: String,
+    pub mrecep_target: String,
+    pub toggle_target: String,
+    pub object_sliced: bool,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrajScene {
+    /// The scene's name (`kitchen_1`, `gen_kitchen_27`).
+    pub floor_plan: String,
+    /// The episode's seed (it drew the task and the start pose).
+    pub random_seed: u64,
+    /// Where the agent starts: `{"action": "TeleportFull", x, y, z, rotation, horizon}`.
+    pub init_action: InitAction,
+    /// Every pickupable object's pose at the start.
+    pub object_poses: Vec<ObjectPose>,
+    /// Toggleable objects that start on.
+    pub object_toggles: Vec<ObjectToggle>,
+    /// Whether receptacles were emptied and objects made dirty (never, in Hearth).
+    pub dirty_and_empty: bool,
+    /// The scene to load: a file of the scenes folder or a generated floor plan.
+    pub hearth_scene: SceneRef,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct InitAction {
+    pub action: String,
+    pub x: f32,
+    pub y: f32,
+    pub z: f32,
+    pub rotation: f32,
+    pub horizon: f32,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct ObjectPose {
+    pub object_name: String,
+    pub position: Xyz,
+    pub rotation: Xyz,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct ObjectToggle {
+    pub object_type: String,
+    pub is_on: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Xyz {
+    pub x: f32,
+    pub y: f32,
+    pub z: f32,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Plan {
+    pub high_pddl: Vec<HighPddl>,
+    pub low_actions: Vec<LowActionJson>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HighPddl {
+    pub high_idx: usize,
+    pub discrete_action: DiscreteHigh,
+    pub planner_action: PlannerAction,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DiscreteHigh {
+    pub action: String,
+    /// Lower-cased type names, as ALFRED writes them.
+    pub args: Vec<String>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct PlannerAction {
+    pub action: String,
+    /// The instance acted on or gone to (the receptacle for PutObject).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub object_id: Option<ObjectId>,
+    /// For PutObject, CleanObject, HeatObject, CoolObject: the object in the hand.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub held_object_id: Option<ObjectId>,
+    /// Type arguments in AI2-THOR spelling.
+    #[serde(default)]
+    pub types: Vec<String>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LowActionJson {
+    pub high_idx: usize,
+    pub discrete_action: DiscreteLow,
+    pub api_action: ApiAction,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DiscreteLow {
+    pub action: String,
+    pub args: LowArgs,
+}
+
+/// Interaction arguments: the target's bounding box `[x1, y1, x2, y2]` in the frame and its
+/// mask as `[start, length]` runs over the row-major frame. Empty for navigation.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct LowArgs {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bbox: Option<[u32; 4]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mask: Option<Vec<[u32; 2]>>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct ApiAction {
+    pub action: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub object_id: Option<ObjectId>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TurkAnnotations {
+    pub anns: Vec<Annotation>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ImageRef {
+    pub low_idx: usize,
+    pub high_idx: usize,
+    pub image_name: String,
+}
+
+/// What Hearth adds: enough to replay the episode exactly.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HearthInfo {
+    /// Hearth's version that wrote the file.
+    pub version: String,
+    /// The split the episode belongs to.
+    pub split: String,
+    /// The episode's index in its split.
+    pub index: u64,
+    /// Frame size the masks refer to, pixels.
+    pub frame_width: u32,
+    pub frame_height: u32,
+    /// Goal conditions of the task.
+    pub goal_conditions: u32,
+    /// What the subgoals' instructions refer to, one per subgoal.
+    pub subgoal_contexts: Vec<crate::expert::SubgoalContext>,
+}
+
+impl TrajData {
+    /// ALFRED's record of a demonstration.
+    pub fn from_demonstration(demo: &Demonstration, info: HearthInfo, scene: TrajScene, annotations: Vec<Annotation>) -> TrajData {
+        let t = &demo.task;
+        let mut high_pddl: Vec<HighPddl> = demo
+            .subgoals
+            .iter()
+            .enumerate()
+            .map(|(k, s)| HighPddl {
+                high_idx: k,
+                discrete_action: DiscreteHigh { action: s.kind.name().into(), args: s.args.iter().map(|a| a.to_lowercase()).collect() },
+                planner_action: PlannerAction {
+                    action: s.kind.name().into(),
+                    object_id: Some(s.object_id.clone()),
+                    held_object_id: s.held_id.clone(),
+                    types: s.args.clone(),
+                },
+            })
+            .collect();
+        let end = demo.subgoals.len();
+        high_pddl.push(HighPddl {
+            high_idx: end,
+            discrete_action: DiscreteHigh { action: "NoOp".into(), args: Vec::new() },
+            planner_action: PlannerAction { action: "End".into(), object_id: None, held_object_id: None, types: Vec::new() },
+        });
+        let low_actions = demo.actions.iter().map(|a| low_json(a, info.frame_width)).collect();
+        TrajData {
+            task_id: format!("trial_H{}_{:06}", info.split, info.index),
+            task_type: t.task_type,
+            pddl_params: PddlParams {
+                object_target: t.object_target.clone(),
+                parent_target: t.parent_target.clone(),
+                mrecep_target: t.mrecep_target.clone(),
+                toggle_target: t.toggle_target.clone(),
+                object_sliced: t.object_sliced,
+            },
+            scene,
+            plan: Plan { high_pddl, low_actions },
+            turk_annotations: TurkAnnotations { anns: annotations },
+            images: Vec::new(),
+            hearth: info,
+        }
+    }
+
+    /// ALFRED's task folder name, e.g. `pick_heat_then_place_in_recep-Apple-None-CounterTop-kitchen_1`.
+    pub fn pddl_params_folder(&self) -> String {
+        self.task().folder_name(&self.scene.floor_plan)
+    }
+
+    /// The task.
+    pub fn task(&self) -> TaskParams {
+        let p = &self.pddl_params;
+        TaskParams {
+            task_type: self.task_type,
+            object_target: p.object_target.clone(),
+            parent_target: p.parent_target.clone(),
+            mrecep_target: p.mrecep_target.clone(),
+            toggle_target: p.toggle_target.clone(),
+            object_sliced: p.object_sliced,
+        }
+    }
+
+    /// The start pose.
+    pub fn start(&self) -> AgentPose {
+        let i = &self.scene.init_action;
+        AgentPose { position: glam::Vec2::new(i.x, i.z), rotation_deg: i.rotation, horizon_deg: i.horizon }
+    }
+
+    /// The subgoals, without the final NoOp.
+    pub fn subgoals(&self) -> Result<Vec<Subgoal>, String> {
+        self.plan
+            .high_pddl
+            .iter()
+            .filter(|h| h.discrete_action.action != "NoOp")
+            .enumerate()
+            .map(|(k, h)| {
+                let kind = SubgoalKind::from_name(&h.discrete_action.action).ok_or_else(|| format!("high_pddl[{k}]: unknown subgoal {:?}", h.discrete_action.action))?;
+                let context = self.hearth.subgoal_contexts.get(k).cloned().ok_or_else(|| format!("high_pddl[{k}]: no hearth.subgoal_contexts entry"))?;
+                Ok(Subgoal {
+                    kind,
+                    args: h.planner_action.types.clone(),
+                    object_id: h.planner_action.object_id.clone().ok_or_else(|| format!("high_pddl[{k}]: no objectId"))?,
+                    held_id: h.planner_action.held_object_id.clone(),
+                    context,
+                })
+            })
+            .collect()
+    }
+
+    /// The low-level actions as the agent sent them (interactions with their masks).
+    pub fn actions(&self) -> Result<Vec<LowAction>, String> {
+        let (w, h) = (self.hearth.frame_width, self.hearth.frame_height);
+        self.plan
+            .low_actions
+            .iter()
+            .enumerate()
+            .map(|(k, a)| {
+                let name = a.discrete_action.action.as_str();
+                let action = match &a.discrete_action.args.mask {
+                    Some(runs) => Action::interaction(name, Target::Mask(Mask { width: w, height: h, runs: runs.clone() })),
+                    None => Action::parse_list(name).ok().and_then(|mut v| (v.len() == 1).then(|| v.remove(0))),
+                }
+                .ok_or_else(|| format!("low_actions[{k}]: unknown action {name:?}"))?;
+                Ok(LowAction { high_idx: a.high_idx, action, object_id: a.api_action.object_id.clone() })
+            })
+            .collect()
+    }
+
+    /// The whole demonstration back.
+    pub fn demonstration(&self) -> Result<Demonstration, String> {
+        Ok(Demonstration { task: self.task(), start: self.start(), subgoals: self.subgoals()?, actions: self.actions()? })
+    }
+
+    /// Reads a `traj_data.json`, checking that its plan parses.
+    pub fn load(path: &std::path::Path) -> Result<TrajData, SimError> {
+        let bad = |message: String| SimError::Dataset { path: path.display().to_string(), message };
+        let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
+        let t: TrajData = serde_json::from_str(&text).map_err(|e| bad(format!("line {} column {}: {e}", e.line(), e.column())))?;
+        t.demonstration().map_err(bad)?;
+        Ok(t)
+    }
+}
+
+fn low_json(a: &LowAction, width: u32) -> LowActionJson {
+    let (args, name) = match a.action.target() {
+        Some(Target::Mask(m)) => (LowArgs { bbox: bbox(m, width), mask: Some(m.runs.clone()) }, a.action.name()),
+        _ => (LowArgs::default(), a.action.name()),
+    };
+    LowActionJson {
+        high_idx: a.high_idx,
+        discrete_action: DiscreteLow { action: name.into(), args },
+        api_action: ApiAction { action: name.into(), object_id: a.object_id.clone() },
+    }
+}
+
+/// The box `[x1, y1, x2, y2]` (inclusive) around a mask's pixels.
+fn bbox(m: &Mask, width: u32) -> Option<[u32; 4]> {
+    let w = width.max(1);
+    let mut b: Option<[u32; 4]> = None;
+    for &[start, len] in &m.runs {
+        if len == 0 {
+            continue;
+        }
+        let (y0, y1) = (start / w, (start + len - 1) / w);
+        let (x0, x1) = if y0 == y1 { (start % w, (start + len - 1) % w) } else { (0, w - 1) };
+        b = Some(match b {
+            None => [x0, y0, x1, y1],
+            Some([a, b_, c, d]) => [a.min(x0), b_.min(y0), c.max(x1), d.max(y1)],
+        });
+    }
+    b
+}

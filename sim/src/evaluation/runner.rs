@@ -1,0 +1,167 @@
+//! Running an agent through one episode, or through one subgoal after the expert led up to it.
+
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use super::subgoal_done;
+use crate::action::Action;
+use crate::agent::{Agent, EpisodeInfo, Observation, Privileged};
+use crate::dataset::TrajData;
+use crate::env::Env;
+use crate::error::SimError;
+use crate::expert::Demonstration;
+use crate::metrics::{EpisodeOutcome, StopReason};
+use crate::render::Frame;
+use crate::scene::Scene;
+use crate::task::evaluate;
+
+/// ALFRED's episode limits.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EvalLimits {
+    /// Most actions per episode. Default: 1000.
+    pub max_steps: usize,
+    /// Failed actions that end an episode. Default: 10.
+    pub max_failures: usize,
+}
+
+impl Default for EvalLimits {
+    fn default() -> Self {
+        EvalLimits { max_steps: 1000, max_failures: 10 }
+    }
+}
+
+/// Resets `env` to the episode's start.
+fn start(env: &mut Env, scene: Arc<Scene>, traj: &TrajData) -> Result<(), SimError> {
+    env.reset(scene, traj.scene.random_seed);
+    env.place_agent(traj.start()).map_err(|e| SimError::Dataset { path: traj.task_id.clone(), message: format!("start pose: {e}") })?;
+    Ok(())
+}
+
+/// What happened while an agent was in control.
+struct Control {
+    steps: usize,
+    failures: usize,
+    stop: StopReason,
+    done_early: bool,
+}
+
+/// Lets `agent` act until it stops, a limit is hit or `until` holds after a step.
+fn control(
+    env: &mut Env,
+    agent: &mut dyn Agent,
+    limits: &EvalLimits,
+    mut frames: Option<&mut Vec<Frame>>,
+    until: &dyn Fn(&mut Env) -> bool,
+) -> Control {
+    let (mut steps, mut failures, mut last_success) = (0, 0, true);
+    loop {
+        if steps >= limits.max_steps {
+            return Control { steps, failures, stop: StopReason::MaxSteps, done_early: false };
+        }
+        let want_frame = agent.wants_frame() || frames.is_some();
+        let surround = if agent.wants_surround() { env.surround_views() } else { Vec::new() };
+        let metadata = if agent.privileged() { Some(env.metadata()) } else { None };
+        let frame = if want_frame { env.current_frame().cloned() } else { None };
+        if let (Some(f), Some(store)) = (&frame, frames.as_deref_mut()) {
+            store.push(f.clone());
+        }
+        let (w, h) = (env.config().render.width, env.config().render.height);
+        let obs = Observation {
+            step: steps,
+            last_success,
+            rgb: frame.as_ref().map(|f| f.rgb.as_slice()).unwrap_or(&[]),
+            width: w,
+            height: h,
+            surround: &surround,
+            privileged: match (agent.privileged(), &frame, &metadata) {
+                (true, Some(frame), Some(metadata)) => Some(Privileged { frame, metadata }),
+                _ => None,
+            },
+        };
+        let action = agent.act(&obs);
+        if action == Action::Done {
+            return Control { steps, failures, stop: StopReason::Stop, done_early: false };
+        }
+        let r = env.step(&action);
+        steps += 1;
+        last_success = r.success;
+        if !r.success {
+            failures += 1;
+            if failures >= limits.max_failures {
+                return Control { steps, failures, stop: StopReason::MaxFailures, done_early: false };
+            }
+        }
+        if until(env) {
+            return Control { steps, failures, stop: StopReason::Stop, done_early: true };
+        }
+    }
+}
+
+/// Runs `agent` through the episode of `traj` from its start and scores the final state.
+/// With `frames`, every frame the agent saw and the last one are collected.
+pub fn run_episode(
+    env: &mut Env,
+    scene: Arc<Scene>,
+    traj: &TrajData,
+    demo: &Demonstration,
+    agent: &mut dyn Agent,
+    limits: &EvalLimits,
+    mut frames: Option<&mut Vec<Frame>>,
+) -> Result<EpisodeOutcome, SimError> {
+    start(env, scene, traj)?;
+    let ann = traj.turk_annotations.anns.first();
+    let goal = ann.map(|a| a.task_desc.as_str()).unwrap_or("");
+    let instructions: &[String] = ann.map(|a| a.high_descs.as_slice()).unwrap_or(&[]);
+    agent.reset(&EpisodeInfo { goal, instructions, demonstration: agent.privileged().then_some(demo), start_action: 0 });
+    let c = control(env, agent, limits, frames.as_deref_mut(), &|_| false);
+    let end = env.metadata_with_visibility();
+    if let Some(store) = frames {
+        store.extend(env.current_frame().cloned());
+    }
+    let report = evaluate(&demo.task, &end);
+    Ok(EpisodeOutcome {
+        task_id: traj.task_id.clone(),
+        task_type: traj.task_type,
+        success: report.success,
+        gc_met: report.met,
+        gc_total: report.total,
+        expert_actions: demo.actions.len(),
+        steps: c.steps,
+        failures: c.failures,
+        stop: c.stop,
+        all_closed: report.all_closed,
+    })
+}
+
+/// Leads with the expert's actions up to subgoal `k`, then lets `agent` act until the subgoal
+/// is achieved (true) or it stops or hits a limit (false).
+pub fn run_subgoal(
+    env: &mut Env,
+    scene: Arc<Scene>,
+    traj: &TrajData,
+    demo: &Demonstration,
+    k: usize,
+    agent: &mut dyn Agent,
+    limits: &EvalLimits,
+) -> Result<bool, SimError> {
+    start(env, scene, traj)?;
+    let first = demo.first_action_of(k);
+    for (i, a) in demo.actions[..first].iter().enumerate() {
+        let r = env.step(&a.action);
+        if !r.success {
+            return Err(SimError::Dataset {
+                path: traj.task_id.clone(),
+                message: format!("the expert's action {i} ({}) failed on replay: {}", a.action.name(), r.error.unwrap_or_default()),
+            });
+        }
+    }
+    let ann = traj.turk_annotations.anns.first();
+    let goal = ann.map(|a| a.task_desc.as_str()).unwrap_or("");
+    let instructions: &[String] = ann.map(|a| a.high_descs.as_slice()).unwrap_or(&[]);
+    agent.reset(&EpisodeInfo { goal, instructions, demonstration: agent.privileged().then_some(demo), start_action: first });
+    let subgoal = &demo.subgoals[k];
+    let c = control(env, agent, limits, None, &|env: &mut Env| subgoal_done(subgoal, &env.metadata_with_visibility()));
+    Ok(c.done_early)
+}

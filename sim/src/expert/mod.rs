@@ -1,0 +1,11 @@
+//! The expert planner: a task's subgoals, expanded into low-level actions through masks.
+
+mod demonstration;
+mod expert;
+mod subgoal;
+mod viewpoint;
+
+pub use demonstration::{Demonstration, LowAction};
+pub use expert::{solve, ExpertConfig};
+pub use subgoal::{Subgoal, SubgoalContext, SubgoalKind};
+pub use viewpoint::{find_view, View};

@@ -1,0 +1,87 @@
+//! High-level subgoals, as ALFRED's `high_pddl` names them.
+
+use serde::{Deserialize, Serialize};
+
+use glam::Vec3;
+
+use crate::types::{AgentPose, ObjectId};
+
+/// The eight subgoal types (ALFRED's NoOp/End is implicit at the end of every plan).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub enum SubgoalKind {
+    GotoLocation,
+    PickupObject,
+    PutObject,
+    CleanObject,
+    HeatObject,
+    CoolObject,
+    SliceObject,
+    ToggleObject,
+}
+
+impl SubgoalKind {
+    /// All eight, navigation first.
+    pub const ALL: [SubgoalKind; 8] = [
+        SubgoalKind::GotoLocation,
+        SubgoalKind::PickupObject,
+        SubgoalKind::PutObject,
+        SubgoalKind::CleanObject,
+        SubgoalKind::HeatObject,
+        SubgoalKind::CoolObject,
+        SubgoalKind::SliceObject,
+        SubgoalKind::ToggleObject,
+    ];
+
+    /// ALFRED's name, e.g. `GotoLocation`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SubgoalKind::GotoLocation => "GotoLocation",
+            SubgoalKind::PickupObject => "PickupObject",
+            SubgoalKind::PutObject => "PutObject",
+            SubgoalKind::CleanObject => "CleanObject",
+            SubgoalKind::HeatObject => "HeatObject",
+            SubgoalKind::CoolObject => "CoolObject",
+            SubgoalKind::SliceObject => "SliceObject",
+            SubgoalKind::ToggleObject => "ToggleObject",
+        }
+    }
+
+    /// Parses ALFRED's name.
+    pub fn from_name(name: &str) -> Option<SubgoalKind> {
+        SubgoalKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+}
+
+/// One step of the high-level plan.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Subgoal {
+    pub kind: SubgoalKind,
+    /// Type arguments in AI2-THOR spelling: `[object]`, or `[object, receptacle]` for PutObject,
+    /// or `[location]` for GotoLocation.
+    pub args: Vec<String>,
+    /// The instance the subgoal acts on or goes to (the receptacle for PutObject).
+    pub object_id: ObjectId,
+    /// For PutObject, CleanObject, HeatObject and CoolObject: the object in the hand.
+    pub held_id: Option<ObjectId>,
+    /// What a person describing the subgoal would see, captured when it began.
+    pub context: SubgoalContext,
+}
+
+/// The scene around a subgoal's target when the subgoal began: what instructions refer to.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SubgoalContext {
+    /// The agent's pose.
+    pub agent: AgentPose,
+    /// The target's type.
+    pub target_type: String,
+    /// The target's bottom centre, metres.
+    pub target_position: Vec3,
+    /// The target's colour, sRGB.
+    pub target_colour: (u8, u8, u8),
+    /// The type of the receptacle the target rests on, if any.
+    pub on: Option<String>,
+    /// The nearest large piece of furniture to the target, other than itself and its receptacle.
+    pub landmark: Option<String>,
+    /// How many instances of the target's type the scene holds.
+    pub same_type: usize,
+}

@@ -1,0 +1,8 @@
+//! Natural-language goals and step-by-step instructions for demonstrations, from a grammar.
+
+mod annotation;
+mod names;
+mod phrases;
+
+pub use annotation::{annotate, Annotation, LanguageStats};
+pub use names::{colour_name, noun, plural};

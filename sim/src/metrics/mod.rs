@@ -1,0 +1,7 @@
+//! ALFRED's metrics: success, goal conditions and their path-length-weighted forms.
+
+mod episode_outcome;
+mod split_metrics;
+
+pub use episode_outcome::{path_weight, EpisodeOutcome, StopReason};
+pub use split_metrics::{MetricSet, SplitMetrics, SubgoalRate};

@@ -1,0 +1,166 @@
+//! Metrics over a split, overall, per task type and per subgoal type.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use super::{path_weight, EpisodeOutcome};
+
+/// SR, GC, PLWSR and PLWGC in percent over some episodes.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct MetricSet {
+    pub episodes: usize,
+    /// Success rate: share of episodes with every goal condition met.
+    pub sr: f64,
+    /// Goal conditions met over goal conditions counted, summed over episodes (not a mean of
+    /// per-episode ratios).
+    pub gc: f64,
+    /// Σ s·w·L* / Σ L*, w the path weight.
+    pub plwsr: f64,
+    /// Σ gc·w·L* / Σ L*.
+    pub plwgc: f64,
+}
+
+impl MetricSet {
+    /// The metrics of `outcomes`.
+    pub fn of<'a>(outcomes: impl IntoIterator<Item = &'a EpisodeOutcome>) -> MetricSet {
+        let (mut n, mut s, mut met, mut total, mut lsum, mut plwsr, mut plwgc) = (0usize, 0usize, 0u64, 0u64, 0f64, 0f64, 0f64);
+        for o in outcomes {
+            n += 1;
+            s += usize::from(o.success);
+            met += o.gc_met as u64;
+            total += o.gc_total as u64;
+            let l = o.expert_actions as f64;
+            let w = path_weight(o.expert_actions, o.steps);
+            lsum += l;
+            plwsr += f64::from(u8::from(o.success)) * w * l;
+            plwgc += o.gc_ratio() * w * l;
+        }
+        let pct = |a: f64, b: f64| if b > 0.0 { 100.0 * a / b } else { 0.0 };
+        MetricSet { episodes: n, sr: pct(s as f64, n as f64), gc: pct(met as f64, total as f64), plwsr: pct(plwsr, lsum), plwgc: pct(plwgc, lsum) }
+    }
+}
+
+/// Success of one subgoal type when the agent takes over from the expert right before it.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SubgoalRate {
+    /// Subgoals of this type evaluated.
+    pub subgoals: usize,
+    /// Share completed, percent.
+    pub sr: f64,
+}
+
+/// What `hearth eval` writes to `results.json`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SplitMetrics {
+    pub split: String,
+    pub agent: String,
+    pub episodes: usize,
+    pub sr: f64,
+    pub gc: f64,
+    pub plwsr: f64,
+    pub plwgc: f64,
+    pub by_task_type: BTreeMap<String, MetricSet>,
+    pub by_subgoal: BTreeMap<String, SubgoalRate>,
+    /// Episodes ending with every openable receptacle closed, percent (ALFRED's unchecked rule).
+    pub all_closed: f64,
+    /// Every episode's outcome.
+    pub outcomes: Vec<EpisodeOutcome>,
+}
+
+impl SplitMetrics {
+    /// Aggregates episode outcomes and subgoal results (type name, completed).
+    pub fn new(split: &str, agent: &str, outcomes: Vec<EpisodeOutcome>, subgoals: &[(String, bool)]) -> SplitMetrics {
+        let all = MetricSet::of(&outcomes);
+        let mut by_task_type = BTreeMap::new();
+        for t in crate::task::TaskType::ALL {
+            let of_type: Vec<&EpisodeOutcome> = outcomes.iter().filter(|o| o.task_type == t).collect();
+            if !of_type.is_empty() {
+                by_task_type.insert(t.name().to_string(), MetricSet::of(of_type));
+            }
+        }
+        let mut by_subgoal: BTreeMap<String, SubgoalRate> = BTreeMap::new();
+        for (kind, ok) in subgoals {
+            let r = by_subgoal.entry(kind.clone()).or_default();
+            r.subgoals += 1;
+            r.sr += f64::from(u8::from(*ok));
+        }
+        for r in by_subgoal.values_mut() {
+            r.sr = 100.0 * r.sr / r.subgoals as f64;
+        }
+        let closed = outcomes.iter().filter(|o| o.all_closed).count();
+        SplitMetrics {
+            split: split.into(),
+            agent: agent.into(),
+            episodes: all.episodes,
+            sr: all.sr,
+            gc: all.gc,
+            plwsr: all.plwsr,
+            plwgc: all.plwgc,
+            by_task_type,
+            by_subgoal,
+            all_closed: if outcomes.is_empty() { 0.0 } else { 100.0 * closed as f64 / outcomes.len() as f64 },
+            outcomes,
+        }
+    }
+
+    /// The results as a table for people.
+    pub fn table(&self) -> String {
+        let mut s = format!("{} split, {} agent, {} episodes\n", self.split, self.agent, self.episodes);
+        s += &format!("{:<36} {:>8} {:>7} {:>7} {:>7} {:>7}\n", "task type", "episodes", "SR", "GC", "PLWSR", "PLWGC");
+        let row = |name: &str, m: &MetricSet| format!("{:<36} {:>8} {:>7.2} {:>7.2} {:>7.2} {:>7.2}\n", name, m.episodes, m.sr, m.gc, m.plwsr, m.plwgc);
+        for (name, m) in &self.by_task_type {
+            s += &row(name, m);
+        }
+        let all = MetricSet { episodes: self.episodes, sr: self.sr, gc: self.gc, plwsr: self.plwsr, plwgc: self.plwgc };
+        s += &row("all", &all);
+        if !self.by_subgoal.is_empty() {
+            s += &format!("\n{:<36} {:>8} {:>7}\n", "subgoal (expert leads up to it)", "subgoals", "SR");
+            for (name, r) in &self.by_subgoal {
+                s += &format!("{:<36} {:>8} {:>7.2}\n", name, r.subgoals, r.sr);
+            }
+        }
+        s += &format!("\nepisodes ending with every receptacle closed: {:.2}%\n", self.all_closed);
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::metrics::StopReason;
+    use crate::task::TaskType;
+
+    fn outcome(success: bool, met: u32, total: u32, expert: usize, steps: usize) -> EpisodeOutcome {
+        EpisodeOutcome {
+            task_id: "t".into(),
+            task_type: TaskType::PickAndPlaceSimple,
+            success,
+            gc_met: met,
+            gc_total: total,
+            expert_actions: expert,
+            steps,
+            failures: 0,
+            stop: StopReason::Stop,
+            all_closed: true,
+        }
+    }
+
+    #[test]
+    fn gc_sums_conditions_and_plw_weights_by_expert_length() {
+        let o = vec![outcome(true, 3, 3, 10, 20), outcome(false, 1, 2, 30, 1000)];
+        let m = MetricSet::of(&o);
+        assert_eq!(m.sr, 50.0);
+        assert!((m.gc - 80.0).abs() < 1e-9, "4 of 5 conditions, not the mean of 100% and 50%");
+        // PLWSR = (1 × 0.5 × 10) / 40 = 12.5%; PLWGC adds 0.5 × 0.03 × 30 = 0.45.
+        assert!((m.plwsr - 12.5).abs() < 1e-9);
+        assert!((m.plwgc - 100.0 * (5.0 + 0.45) / 40.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn an_agent_as_short_as_the_expert_scores_full_plw_and_no_episodes_score_zero() {
+        let m = MetricSet::of(&[outcome(true, 2, 2, 15, 15), outcome(true, 1, 1, 5, 3)]);
+        assert_eq!((m.sr, m.gc, m.plwsr, m.plwgc), (100.0, 100.0, 100.0, 100.0));
+        assert_eq!(MetricSet::of(&[]), MetricSet::default());
+    }
+}
