@@ -7,16 +7,27 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use sim::render::{extract, Camera, MeshLibrary, RenderConfig, Renderer, RendererKind};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use sim::render::{Camera, MeshLibrary, RenderConfig, Renderer, RendererKind, extract};
 use sim::{Env, EnvConfig, LoadOptions};
 
 fn bench_render(c: &mut Criterion) {
     for name in ["kitchen_1", "living_room_1"] {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{name}.ron"));
-        let scene = Arc::new(sim::load_scene(&path, &LoadOptions::default()).expect("bundled scene"));
-        let env = Env::new(EnvConfig { render: RenderConfig { enabled: false, ..Default::default() }, ..Default::default() }, scene.clone(), 0)
-            .expect("env");
+        let scene =
+            Arc::new(sim::load_scene(&path, &LoadOptions::default()).expect("bundled scene"));
+        let env = Env::new(
+            EnvConfig {
+                render: RenderConfig {
+                    enabled: false,
+                    ..Default::default()
+                },
+                ..Default::default()
+            },
+            scene.clone(),
+            0,
+        )
+        .expect("env");
         let metadata = env.metadata();
         let meshes = MeshLibrary::new(&scene);
         let frame_scene = extract(&scene, &scene.entities, &meshes, &metadata);
@@ -28,9 +39,18 @@ fn bench_render(c: &mut Criterion) {
             width: 300,
             height: 300,
         };
-        let five = [camera, camera.turned(-90.0, 0.0), camera.turned(90.0, 0.0), camera.turned(0.0, -15.0), camera.turned(0.0, 15.0)];
+        let five = [
+            camera,
+            camera.turned(-90.0, 0.0),
+            camera.turned(90.0, 0.0),
+            camera.turned(0.0, -15.0),
+            camera.turned(0.0, 15.0),
+        ];
         for kind in [RendererKind::Cpu, RendererKind::Gpu] {
-            let config = RenderConfig { renderer: kind, ..Default::default() };
+            let config = RenderConfig {
+                renderer: kind,
+                ..Default::default()
+            };
             let Ok(mut renderer) = Renderer::new(&config) else {
                 eprintln!("no {kind:?} backend here: skipped");
                 continue;
@@ -41,7 +61,14 @@ fn bench_render(c: &mut Criterion) {
                 let mut frames = Vec::new();
                 group.bench_function(format!("{views}_views"), |b| {
                     b.iter(|| {
-                        frames = renderer.render(&frame_scene, &meshes, &five[..views], std::mem::take(&mut frames)).expect("render");
+                        frames = renderer
+                            .render(
+                                &frame_scene,
+                                &meshes,
+                                &five[..views],
+                                std::mem::take(&mut frames),
+                            )
+                            .expect("render");
                         frames.len()
                     })
                 });

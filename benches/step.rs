@@ -6,7 +6,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use sim::render::RenderConfig;
 use sim::{Action, Env, EnvConfig, LoadOptions};
 
@@ -15,12 +15,28 @@ fn bench_navigation(c: &mut Criterion) {
     group.throughput(Throughput::Elements(1));
     for name in ["kitchen_1", "living_room_1"] {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{name}.ron"));
-        let scene = Arc::new(sim::load_scene(&path, &LoadOptions::default()).expect("bundled scene"));
-        let physics_only = EnvConfig { render: RenderConfig { enabled: false, ..Default::default() }, ..Default::default() };
+        let scene =
+            Arc::new(sim::load_scene(&path, &LoadOptions::default()).expect("bundled scene"));
+        let physics_only = EnvConfig {
+            render: RenderConfig {
+                enabled: false,
+                ..Default::default()
+            },
+            ..Default::default()
+        };
         let mut env = Env::new(physics_only, scene.clone(), 0).expect("env");
         // A loop of moves and turns that keeps the agent inside the free floor: some moves
         // succeed, some are blocked, as in a real episode.
-        let cycle = [Action::MoveAhead, Action::MoveAhead, Action::RotateRight, Action::MoveAhead, Action::LookDown, Action::LookUp, Action::RotateLeft, Action::MoveBack];
+        let cycle = [
+            Action::MoveAhead,
+            Action::MoveAhead,
+            Action::RotateRight,
+            Action::MoveAhead,
+            Action::LookDown,
+            Action::LookUp,
+            Action::RotateLeft,
+            Action::MoveBack,
+        ];
         let mut i = 0;
         group.bench_function(format!("step/{name}"), |b| {
             b.iter(|| {
@@ -29,8 +45,17 @@ fn bench_navigation(c: &mut Criterion) {
                 r.success
             })
         });
-        group.bench_function(format!("reset/{name}"), |b| b.iter(|| env.reset(scene.clone(), 0).step));
-        group.bench_function(format!("load/{name}"), |b| b.iter(|| sim::load_scene(&path, &LoadOptions::default()).unwrap().entities.len()));
+        group.bench_function(format!("reset/{name}"), |b| {
+            b.iter(|| env.reset(scene.clone(), 0).step)
+        });
+        group.bench_function(format!("load/{name}"), |b| {
+            b.iter(|| {
+                sim::load_scene(&path, &LoadOptions::default())
+                    .unwrap()
+                    .entities
+                    .len()
+            })
+        });
     }
     group.finish();
 }

@@ -9,7 +9,8 @@ fn every_bundled_scene_loads() {
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "ron") && !path.ends_with("splits.ron") {
-            let scene = sim::load_scene(&path, &sim::LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+            let scene = sim::load_scene(&path, &sim::LoadOptions::default())
+                .unwrap_or_else(|e| panic!("{e}"));
             assert!(!scene.entities.is_empty(), "{}", path.display());
             count += 1;
         }
@@ -21,6 +22,13 @@ fn every_bundled_scene_loads() {
 fn the_main_job_visits_every_receptacle_without_a_failed_action() {
     let out = common::hearth().arg("run").output().unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
-    assert!(stdout.contains("kitchen_1") && stdout.contains("living_room_1"), "{stdout}");
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("kitchen_1") && stdout.contains("living_room_1"),
+        "{stdout}"
+    );
 }

@@ -6,53 +6,111 @@ use common::hearth;
 
 #[test]
 fn every_command_has_help() {
-    for args in [&["--help"][..], &["run", "--help"], &["scene", "--help"], &["scene", "check", "--help"], &["play", "--help"]] {
+    for args in [
+        &["--help"][..],
+        &["run", "--help"],
+        &["scene", "--help"],
+        &["scene", "check", "--help"],
+        &["play", "--help"],
+    ] {
         let out = hearth().args(args).output().unwrap();
         assert!(out.status.success(), "{args:?}");
-        assert!(String::from_utf8_lossy(&out.stdout).contains("Usage:"), "{args:?}");
+        assert!(
+            String::from_utf8_lossy(&out.stdout).contains("Usage:"),
+            "{args:?}"
+        );
     }
 }
 
 #[test]
 fn scene_check_exits_zero_only_when_all_pass() {
-    let ok = hearth().args(["scene", "check"]).arg(common::repo().join("scenes")).output().unwrap();
-    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stdout));
+    let ok = hearth()
+        .args(["scene", "check"])
+        .arg(common::repo().join("scenes"))
+        .output()
+        .unwrap();
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stdout)
+    );
 
     let dir = std::env::temp_dir().join(format!("hearth-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let bad = dir.join("kitchen_2.ron");
-    std::fs::write(&bad, common::room("", r#"(type: "Mugg", position: (1.0, 0.0, 1.0))"#)).unwrap();
-    let out = hearth().args(["scene", "check"]).arg(&bad).arg(common::repo().join("scenes/kitchen_1.ron")).output().unwrap();
+    std::fs::write(
+        &bad,
+        common::room("", r#"(type: "Mugg", position: (1.0, 0.0, 1.0))"#),
+    )
+    .unwrap();
+    let out = hearth()
+        .args(["scene", "check"])
+        .arg(&bad)
+        .arg(common::repo().join("scenes/kitchen_1.ron"))
+        .output()
+        .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(1), "{stdout}");
-    assert!(stdout.contains(r#"kitchen_2.ron: objects[0] "Mugg": unknown type (did you mean "Mug"?)"#), "{stdout}");
+    assert!(
+        stdout.contains(r#"kitchen_2.ron: objects[0] "Mugg": unknown type (did you mean "Mug"?)"#),
+        "{stdout}"
+    );
     assert!(stdout.contains("1 of 2 scene files passed"), "{stdout}");
 }
 
 #[test]
 fn play_prints_each_step_and_json_lines() {
     let scene = common::repo().join("scenes/kitchen_1.ron");
-    let out = hearth().arg("play").arg(&scene).args(["--actions", "MoveAhead,RotateLeft"]).output().unwrap();
+    let out = hearth()
+        .arg("play")
+        .arg(&scene)
+        .args(["--actions", "MoveAhead,RotateLeft"])
+        .output()
+        .unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success());
-    assert!(text.contains("MoveAhead") && text.contains("2 actions, 0 failed"), "{text}");
+    assert!(
+        text.contains("MoveAhead") && text.contains("2 actions, 0 failed"),
+        "{text}"
+    );
 
-    let out = hearth().arg("play").arg(&scene).args(["--actions", "MoveAhead,RotateLeft", "--json"]).output().unwrap();
-    let lines: Vec<serde_json::Value> =
-        String::from_utf8_lossy(&out.stdout).lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let out = hearth()
+        .arg("play")
+        .arg(&scene)
+        .args(["--actions", "MoveAhead,RotateLeft", "--json"])
+        .output()
+        .unwrap();
+    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
     assert_eq!(lines.len(), 3);
     assert_eq!(lines[1]["action"]["action"], "MoveAhead");
     assert_eq!(lines[2]["success"], true);
-    assert!(lines[2]["metadata"]["objects"].as_array().unwrap().iter().any(|o| o["id"] == "Mug_1"));
+    assert!(
+        lines[2]["metadata"]["objects"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|o| o["id"] == "Mug_1")
+    );
 }
 
 #[test]
 fn bad_actions_and_missing_files_are_clear_errors() {
     let scene = common::repo().join("scenes/kitchen_1.ron");
-    let out = hearth().arg("play").arg(&scene).args(["--actions", "MoveAhaed"]).output().unwrap();
+    let out = hearth()
+        .arg("play")
+        .arg(&scene)
+        .args(["--actions", "MoveAhaed"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("did you mean MoveAhead"));
-    let out = hearth().args(["play", "no/such/scene.ron"]).output().unwrap();
+    let out = hearth()
+        .args(["play", "no/such/scene.ron"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/scene.ron"));
 }
@@ -63,12 +121,35 @@ fn play_reads_an_env_config_and_refuses_unknown_fields() {
     std::fs::create_dir_all(&dir).unwrap();
     let scene = common::repo().join("scenes/kitchen_1.ron");
     let good = dir.join("half_metre.ron");
-    std::fs::write(&good, "(agent: (step_m: 0.5), render: (width: 64, height: 64))").unwrap();
-    let out = hearth().arg("play").arg(&scene).args(["--actions", "MoveAhead", "--config"]).arg(&good).output().unwrap();
-    assert!(String::from_utf8_lossy(&out.stdout).contains("pos (3.50, 1.50)"), "{}", String::from_utf8_lossy(&out.stdout));
+    std::fs::write(
+        &good,
+        "(agent: (step_m: 0.5), render: (width: 64, height: 64))",
+    )
+    .unwrap();
+    let out = hearth()
+        .arg("play")
+        .arg(&scene)
+        .args(["--actions", "MoveAhead", "--config"])
+        .arg(&good)
+        .output()
+        .unwrap();
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("pos (3.50, 1.50)"),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
     let bad = dir.join("typo.ron");
     std::fs::write(&bad, "(agent: (stepm: 0.5))").unwrap();
-    let out = hearth().arg("play").arg(&scene).args(["--config"]).arg(&bad).output().unwrap();
+    let out = hearth()
+        .arg("play")
+        .arg(&scene)
+        .args(["--config"])
+        .arg(&bad)
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("typo.ron:1:10: Unexpected field named `stepm`"));
+    assert!(
+        String::from_utf8_lossy(&out.stderr)
+            .contains("typo.ron:1:10: Unexpected field named `stepm`")
+    );
 }

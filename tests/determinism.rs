@@ -26,8 +26,17 @@ fn two_runs_in_one_process_are_identical() {
 fn two_processes_print_identical_bytes() {
     let scene = common::repo().join("scenes/kitchen_1.ron");
     let run = || {
-        let out = common::hearth().arg("play").arg(&scene).args(["--actions", ACTIONS, "--json"]).output().unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let out = common::hearth()
+            .arg("play")
+            .arg(&scene)
+            .args(["--actions", ACTIONS, "--json"])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         out.stdout
     };
     let (a, b) = (run(), run());
@@ -43,7 +52,17 @@ fn settled_poses_do_not_depend_on_load_order() {
     let _other = sim::load_scene(&common::repo().join("scenes/kitchen_1.ron"), &options).unwrap();
     let second = sim::load_scene(&path, &options).unwrap();
     let bits = |s: &sim::Scene| -> Vec<u32> {
-        s.entities.iter().flat_map(|e| e.pose.position.to_array().into_iter().chain([e.pose.yaw_deg])).map(f32::to_bits).collect()
+        s.entities
+            .iter()
+            .flat_map(|e| {
+                e.pose
+                    .position
+                    .to_array()
+                    .into_iter()
+                    .chain([e.pose.yaw_deg])
+            })
+            .map(f32::to_bits)
+            .collect()
     };
     assert_eq!(bits(&first), bits(&second));
 }

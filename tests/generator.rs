@@ -2,11 +2,16 @@
 
 mod common;
 
+use sim::LoadOptions;
 use sim::generate::generate;
 use sim::scene::RoomType;
-use sim::LoadOptions;
 
-const ROOMS: [RoomType; 4] = [RoomType::Kitchen, RoomType::LivingRoom, RoomType::Bedroom, RoomType::Bathroom];
+const ROOMS: [RoomType; 4] = [
+    RoomType::Kitchen,
+    RoomType::LivingRoom,
+    RoomType::Bedroom,
+    RoomType::Bathroom,
+];
 
 #[test]
 fn two_hundred_seeds_per_room_type_all_pass_scene_check() {
@@ -14,7 +19,8 @@ fn two_hundred_seeds_per_room_type_all_pass_scene_check() {
     for room in ROOMS {
         let mut objects = Vec::new();
         for seed in 0..200 {
-            let (_, scene) = generate(room, seed, &options).unwrap_or_else(|e| panic!("{room:?} seed {seed}:\n{e}"));
+            let (_, scene) = generate(room, seed, &options)
+                .unwrap_or_else(|e| panic!("{room:?} seed {seed}:\n{e}"));
             assert_eq!(scene.room_type, room);
             objects.push(scene.entities.len());
         }
@@ -39,16 +45,46 @@ fn the_same_seed_gives_the_same_bytes_and_others_differ() {
 fn generated_scenes_hold_what_their_room_types_tasks_need() {
     let options = LoadOptions::default();
     let needs: [(RoomType, &[&str]); 4] = [
-        (RoomType::Kitchen, &["Fridge", "Microwave", "SinkBasin", "Faucet", "StoveBurner", "StoveKnob", "CounterTop", "Knife", "Apple", "Mug", "Pan"]),
-        (RoomType::LivingRoom, &["Sofa", "CoffeeTable", "FloorLamp", "Box", "RemoteControl"]),
-        (RoomType::Bedroom, &["Bed", "Dresser", "SideTable", "Laptop", "CD"]),
-        (RoomType::Bathroom, &["Toilet", "SinkBasin", "Faucet", "SoapBar", "ToiletPaper"]),
+        (
+            RoomType::Kitchen,
+            &[
+                "Fridge",
+                "Microwave",
+                "SinkBasin",
+                "Faucet",
+                "StoveBurner",
+                "StoveKnob",
+                "CounterTop",
+                "Knife",
+                "Apple",
+                "Mug",
+                "Pan",
+            ],
+        ),
+        (
+            RoomType::LivingRoom,
+            &["Sofa", "CoffeeTable", "FloorLamp", "Box", "RemoteControl"],
+        ),
+        (
+            RoomType::Bedroom,
+            &["Bed", "Dresser", "SideTable", "Laptop", "CD"],
+        ),
+        (
+            RoomType::Bathroom,
+            &["Toilet", "SinkBasin", "Faucet", "SoapBar", "ToiletPaper"],
+        ),
     ];
     for (room, types) in needs {
         for seed in 0..20 {
             let (_, scene) = generate(room, seed, &options).unwrap();
             for t in types {
-                assert!(scene.entities.iter().any(|e| scene.catalogue.get(e.type_index).name == *t), "{room:?} seed {seed} lacks {t}");
+                assert!(
+                    scene
+                        .entities
+                        .iter()
+                        .any(|e| scene.catalogue.get(e.type_index).name == *t),
+                    "{room:?} seed {seed} lacks {t}"
+                );
             }
         }
     }
@@ -57,11 +93,33 @@ fn generated_scenes_hold_what_their_room_types_tasks_need() {
 #[test]
 fn scene_generate_writes_a_file_that_scene_check_passes() {
     let out = std::env::temp_dir().join(format!("hearth-gen-{}.ron", std::process::id()));
-    let made = common::hearth().args(["scene", "generate", "--room", "bedroom", "--seed", "3", "--out"]).arg(&out).output().unwrap();
-    assert!(made.status.success(), "{}", String::from_utf8_lossy(&made.stderr));
-    let check = common::hearth().args(["scene", "check"]).arg(&out).output().unwrap();
-    assert!(check.status.success(), "{}", String::from_utf8_lossy(&check.stdout));
-    let bad = common::hearth().args(["scene", "generate", "--room", "garage", "--out"]).arg(&out).output().unwrap();
+    let made = common::hearth()
+        .args([
+            "scene", "generate", "--room", "bedroom", "--seed", "3", "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        made.status.success(),
+        "{}",
+        String::from_utf8_lossy(&made.stderr)
+    );
+    let check = common::hearth()
+        .args(["scene", "check"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        check.status.success(),
+        "{}",
+        String::from_utf8_lossy(&check.stdout)
+    );
+    let bad = common::hearth()
+        .args(["scene", "generate", "--room", "garage", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("unknown room type"));
 }

@@ -35,7 +35,10 @@ fn kitchen() -> String {
            (type: "Tomato", position: (3.5, 0.63, 2.6))"#,
         "(position: (2.0, 1.5), rotation_deg: 0.0, horizon_deg: 30.0)",
     )
-    .replace("(0.0, 0.0), (3.0, 0.0), (3.0, 3.0), (0.0, 3.0)", "(0.0, 0.0), (4.0, 0.0), (4.0, 3.0), (0.0, 3.0)")
+    .replace(
+        "(0.0, 0.0), (3.0, 0.0), (3.0, 3.0), (0.0, 3.0)",
+        "(0.0, 0.0), (4.0, 0.0), (4.0, 3.0), (0.0, 3.0)",
+    )
 }
 
 fn env() -> Env {
@@ -57,18 +60,35 @@ fn refused(env: &mut Env, a: Action, expected: &str) {
     let r = env.step(&a);
     assert!(!r.success, "{a} should fail");
     let msg = r.error.unwrap_or_default();
-    assert!(msg.contains(expected), "{a}: {msg:?} should say {expected:?}");
+    assert!(
+        msg.contains(expected),
+        "{a}: {msg:?} should say {expected:?}"
+    );
     let after = env.metadata();
-    assert_eq!(before.held_object, after.held_object, "a refused action changes nothing");
+    assert_eq!(
+        before.held_object, after.held_object,
+        "a refused action changes nothing"
+    );
     assert_eq!(before.objects.len(), after.objects.len());
 }
 
 fn teleport(env: &mut Env, x: f32, z: f32, rot: f32, hor: f32) {
-    must(env, Action::Teleport { x, z, rotation_deg: Some(rot), horizon_deg: Some(hor) });
+    must(
+        env,
+        Action::Teleport {
+            x,
+            z,
+            rotation_deg: Some(rot),
+            horizon_deg: Some(hor),
+        },
+    );
 }
 
 fn object<'a>(m: &'a sim::Metadata, id: &str) -> &'a sim::env::ObjectMetadata {
-    m.objects.iter().find(|o| o.id.as_str() == id).unwrap_or_else(|| panic!("no {id}"))
+    m.objects
+        .iter()
+        .find(|o| o.id.as_str() == id)
+        .unwrap_or_else(|| panic!("no {id}"))
 }
 
 /// In front of the side table, looking down at it.
@@ -85,49 +105,178 @@ fn at_counter(env: &mut Env, x: f32) {
 fn pick_up_and_put_down_by_id() {
     let mut e = env();
     at_table(&mut e);
-    let m = must(&mut e, Action::PickupObject { target: id("Apple_1") }).metadata;
+    let m = must(
+        &mut e,
+        Action::PickupObject {
+            target: id("Apple_1"),
+        },
+    )
+    .metadata;
     assert_eq!(m.held_object.as_ref().map(|i| i.as_str()), Some("Apple_1"));
     assert!(object(&m, "Apple_1").state.is_picked_up);
     assert!(object(&m, "Apple_1").parent_receptacles.is_empty());
-    let m = must(&mut e, Action::PutObject { target: id("SideTable_1") }).metadata;
+    let m = must(
+        &mut e,
+        Action::PutObject {
+            target: id("SideTable_1"),
+        },
+    )
+    .metadata;
     assert_eq!(m.held_object, None);
-    assert_eq!(object(&m, "Apple_1").parent_receptacles[0].as_str(), "SideTable_1");
+    assert_eq!(
+        object(&m, "Apple_1").parent_receptacles[0].as_str(),
+        "SideTable_1"
+    );
 }
 
 #[test]
 fn refusals_say_what_is_wrong() {
     let mut e = env();
     at_table(&mut e);
-    refused(&mut e, Action::PickupObject { target: id("Fridge_1") }, "too far");
-    refused(&mut e, Action::PickupObject { target: id("SideTable_1") }, "not pickupable");
-    refused(&mut e, Action::PickupObject { target: id("Nothing_9") }, "no object");
-    refused(&mut e, Action::PutObject { target: id("SideTable_1") }, "hand is empty");
-    refused(&mut e, Action::OpenObject { target: id("Apple_1") }, "cannot be opened");
-    refused(&mut e, Action::ToggleObjectOn { target: id("Apple_1") }, "cannot be switched");
-    refused(&mut e, Action::SliceObject { target: id("Apple_1") }, "no knife in hand");
-    refused(&mut e, Action::SliceObject { target: id("Knife_1") }, "cannot be sliced");
-    must(&mut e, Action::PickupObject { target: id("Apple_1") });
-    refused(&mut e, Action::PickupObject { target: id("Egg_1") }, "hand is full (holding Apple_1)");
-    refused(&mut e, Action::PutObject { target: id("Egg_1") }, "not a receptacle");
-    refused(&mut e, Action::PutObject { target: id("Apple_1") }, "in the hand");
+    refused(
+        &mut e,
+        Action::PickupObject {
+            target: id("Fridge_1"),
+        },
+        "too far",
+    );
+    refused(
+        &mut e,
+        Action::PickupObject {
+            target: id("SideTable_1"),
+        },
+        "not pickupable",
+    );
+    refused(
+        &mut e,
+        Action::PickupObject {
+            target: id("Nothing_9"),
+        },
+        "no object",
+    );
+    refused(
+        &mut e,
+        Action::PutObject {
+            target: id("SideTable_1"),
+        },
+        "hand is empty",
+    );
+    refused(
+        &mut e,
+        Action::OpenObject {
+            target: id("Apple_1"),
+        },
+        "cannot be opened",
+    );
+    refused(
+        &mut e,
+        Action::ToggleObjectOn {
+            target: id("Apple_1"),
+        },
+        "cannot be switched",
+    );
+    refused(
+        &mut e,
+        Action::SliceObject {
+            target: id("Apple_1"),
+        },
+        "no knife in hand",
+    );
+    refused(
+        &mut e,
+        Action::SliceObject {
+            target: id("Knife_1"),
+        },
+        "cannot be sliced",
+    );
+    must(
+        &mut e,
+        Action::PickupObject {
+            target: id("Apple_1"),
+        },
+    );
+    refused(
+        &mut e,
+        Action::PickupObject {
+            target: id("Egg_1"),
+        },
+        "hand is full (holding Apple_1)",
+    );
+    refused(
+        &mut e,
+        Action::PutObject {
+            target: id("Egg_1"),
+        },
+        "not a receptacle",
+    );
+    refused(
+        &mut e,
+        Action::PutObject {
+            target: id("Apple_1"),
+        },
+        "in the hand",
+    );
     // Turned around, the table is out of view.
     must(&mut e, Action::RotateLeft);
     must(&mut e, Action::RotateLeft);
-    refused(&mut e, Action::PutObject { target: id("SideTable_1") }, "not visible");
-    refused(&mut e, Action::PickupObject { target: Target::Mask(Mask { width: 300, height: 300, runs: vec![] }) }, "bad interact mask");
-    refused(&mut e, Action::PickupObject { target: Target::Mask(Mask { width: 10, height: 10, runs: vec![[0, 100]] }) }, "does not match");
+    refused(
+        &mut e,
+        Action::PutObject {
+            target: id("SideTable_1"),
+        },
+        "not visible",
+    );
+    refused(
+        &mut e,
+        Action::PickupObject {
+            target: Target::Mask(Mask {
+                width: 300,
+                height: 300,
+                runs: vec![],
+            }),
+        },
+        "bad interact mask",
+    );
+    refused(
+        &mut e,
+        Action::PickupObject {
+            target: Target::Mask(Mask {
+                width: 10,
+                height: 10,
+                runs: vec![[0, 100]],
+            }),
+        },
+        "does not match",
+    );
 }
 
 #[test]
 fn receptacles_refuse_what_they_do_not_accept_and_closed_ones_refuse_everything() {
     let mut e = env();
     at_table(&mut e);
-    must(&mut e, Action::PickupObject { target: id("Apple_1") });
+    must(
+        &mut e,
+        Action::PickupObject {
+            target: id("Apple_1"),
+        },
+    );
     teleport(&mut e, 0.5, 1.75, 0.0, 30.0);
-    refused(&mut e, Action::PutObject { target: id("Microwave_1") }, "Microwave_1 is closed");
+    refused(
+        &mut e,
+        Action::PutObject {
+            target: id("Microwave_1"),
+        },
+        "Microwave_1 is closed",
+    );
     teleport(&mut e, 2.0, 1.75, 0.0, 45.0);
     teleport(&mut e, 2.25, 1.75, 0.0, 45.0);
-    refused(&mut e, Action::PutObject { target: id("StoveBurner_2") }, "StoveBurner_2 does not accept Apple");
+    refused(
+        &mut e,
+        Action::PutObject {
+            target: id("StoveBurner_2"),
+        },
+        "StoveBurner_2 does not accept Apple",
+    );
 }
 
 #[test]
@@ -139,9 +288,28 @@ fn a_full_surface_has_no_room() {
         "(position: (1.0, 0.25), rotation_deg: 0.0, horizon_deg: 45.0)",
     );
     let mut e = Env::new(EnvConfig::default(), common::scene(&text), 0).unwrap();
-    must(&mut e, Action::PickupObject { target: id("Apple_1") });
-    must(&mut e, Action::Teleport { x: 1.5, z: 0.5, rotation_deg: Some(0.0), horizon_deg: Some(30.0) });
-    refused(&mut e, Action::PutObject { target: id("SideTable_1") }, "no room for Apple_1");
+    must(
+        &mut e,
+        Action::PickupObject {
+            target: id("Apple_1"),
+        },
+    );
+    must(
+        &mut e,
+        Action::Teleport {
+            x: 1.5,
+            z: 0.5,
+            rotation_deg: Some(0.0),
+            horizon_deg: Some(30.0),
+        },
+    );
+    refused(
+        &mut e,
+        Action::PutObject {
+            target: id("SideTable_1"),
+        },
+        "no room for Apple_1",
+    );
 }
 
 #[test]
@@ -149,51 +317,162 @@ fn a_bowl_carries_its_contents() {
     let mut e = env();
     at_table(&mut e);
     let m = e.step(&Action::Done).metadata;
-    assert_eq!(object(&m, "Potato_1").parent_receptacles[0].as_str(), "Bowl_1");
-    must(&mut e, Action::PickupObject { target: id("Bowl_1") });
+    assert_eq!(
+        object(&m, "Potato_1").parent_receptacles[0].as_str(),
+        "Bowl_1"
+    );
+    must(
+        &mut e,
+        Action::PickupObject {
+            target: id("Bowl_1"),
+        },
+    );
     must(&mut e, Action::RotateRight);
     let m = e.step(&Action::Done).metadata;
-    let (bowl, potato) = (object(&m, "Bowl_1").position, object(&m, "Potato_1").position);
-    assert!((Vec2::new(bowl.x, bowl.z) - Vec2::new(potato.x, potato.z)).length() < 0.05, "the potato moves with the bowl");
+    let (bowl, potato) = (
+        object(&m, "Bowl_1").position,
+        object(&m, "Potato_1").position,
+    );
+    assert!(
+        (Vec2::new(bowl.x, bowl.z) - Vec2::new(potato.x, potato.z)).length() < 0.05,
+        "the potato moves with the bowl"
+    );
     at_counter(&mut e, 1.5);
-    must(&mut e, Action::PutObject { target: id("CounterTop_1") });
+    must(
+        &mut e,
+        Action::PutObject {
+            target: id("CounterTop_1"),
+        },
+    );
     let m = e.step(&Action::Done).metadata;
-    assert_eq!(object(&m, "Potato_1").parent_receptacles.iter().map(|p| p.as_str()).collect::<Vec<_>>(), ["Bowl_1", "CounterTop_1"]);
+    assert_eq!(
+        object(&m, "Potato_1")
+            .parent_receptacles
+            .iter()
+            .map(|p| p.as_str())
+            .collect::<Vec<_>>(),
+        ["Bowl_1", "CounterTop_1"]
+    );
 }
 
 #[test]
 fn a_running_microwave_heats_what_is_inside() {
     let mut e = env();
     at_table(&mut e);
-    must(&mut e, Action::PickupObject { target: id("Apple_1") });
+    must(
+        &mut e,
+        Action::PickupObject {
+            target: id("Apple_1"),
+        },
+    );
     teleport(&mut e, 0.5, 1.75, 0.0, 30.0);
-    must(&mut e, Action::OpenObject { target: id("Microwave_1") });
-    must(&mut e, Action::PutObject { target: id("Microwave_1") });
-    assert_eq!(object(&e.metadata(), "Apple_1").parent_receptacles[0].as_str(), "Microwave_1");
-    must(&mut e, Action::CloseObject { target: id("Microwave_1") });
-    assert_eq!(object(&e.metadata(), "Apple_1").state.temperature, Temperature::RoomTemp);
-    let m = must(&mut e, Action::ToggleObjectOn { target: id("Microwave_1") }).metadata;
+    must(
+        &mut e,
+        Action::OpenObject {
+            target: id("Microwave_1"),
+        },
+    );
+    must(
+        &mut e,
+        Action::PutObject {
+            target: id("Microwave_1"),
+        },
+    );
+    assert_eq!(
+        object(&e.metadata(), "Apple_1").parent_receptacles[0].as_str(),
+        "Microwave_1"
+    );
+    must(
+        &mut e,
+        Action::CloseObject {
+            target: id("Microwave_1"),
+        },
+    );
+    assert_eq!(
+        object(&e.metadata(), "Apple_1").state.temperature,
+        Temperature::RoomTemp
+    );
+    let m = must(
+        &mut e,
+        Action::ToggleObjectOn {
+            target: id("Microwave_1"),
+        },
+    )
+    .metadata;
     assert_eq!(object(&m, "Apple_1").state.temperature, Temperature::Hot);
     assert!(object(&m, "Apple_1").state.was_heated);
-    refused(&mut e, Action::ToggleObjectOn { target: id("Microwave_1") }, "already on");
-    must(&mut e, Action::ToggleObjectOff { target: id("Microwave_1") });
-    must(&mut e, Action::OpenObject { target: id("Microwave_1") });
-    refused(&mut e, Action::OpenObject { target: id("Microwave_1") }, "already open");
-    must(&mut e, Action::PickupObject { target: id("Apple_1") });
-    assert_eq!(object(&e.metadata(), "Apple_1").state.temperature, Temperature::Hot, "stays hot");
+    refused(
+        &mut e,
+        Action::ToggleObjectOn {
+            target: id("Microwave_1"),
+        },
+        "already on",
+    );
+    must(
+        &mut e,
+        Action::ToggleObjectOff {
+            target: id("Microwave_1"),
+        },
+    );
+    must(
+        &mut e,
+        Action::OpenObject {
+            target: id("Microwave_1"),
+        },
+    );
+    refused(
+        &mut e,
+        Action::OpenObject {
+            target: id("Microwave_1"),
+        },
+        "already open",
+    );
+    must(
+        &mut e,
+        Action::PickupObject {
+            target: id("Apple_1"),
+        },
+    );
+    assert_eq!(
+        object(&e.metadata(), "Apple_1").state.temperature,
+        Temperature::Hot,
+        "stays hot"
+    );
 }
 
 #[test]
 fn the_knob_lights_its_burner_and_the_pan_heats_its_contents() {
     let mut e = env();
     at_table(&mut e);
-    must(&mut e, Action::PickupObject { target: id("Egg_1") });
+    must(
+        &mut e,
+        Action::PickupObject {
+            target: id("Egg_1"),
+        },
+    );
     at_counter(&mut e, 2.0);
-    must(&mut e, Action::PutObject { target: id("Pan_1") });
-    let m = must(&mut e, Action::ToggleObjectOn { target: id("StoveKnob_1") }).metadata;
+    must(
+        &mut e,
+        Action::PutObject {
+            target: id("Pan_1"),
+        },
+    );
+    let m = must(
+        &mut e,
+        Action::ToggleObjectOn {
+            target: id("StoveKnob_1"),
+        },
+    )
+    .metadata;
     assert!(object(&m, "StoveBurner_1").state.is_on);
     assert_eq!(object(&m, "Egg_1").state.temperature, Temperature::Hot);
-    let m = must(&mut e, Action::ToggleObjectOff { target: id("StoveKnob_1") }).metadata;
+    let m = must(
+        &mut e,
+        Action::ToggleObjectOff {
+            target: id("StoveKnob_1"),
+        },
+    )
+    .metadata;
     assert!(!object(&m, "StoveBurner_1").state.is_on);
 }
 
@@ -206,12 +485,35 @@ fn a_closed_fridge_cools_its_contents_and_hides_them() {
     assert_eq!(tomato.parent_receptacles[0].as_str(), "Fridge_1");
     assert_eq!(tomato.state.temperature, Temperature::Cold);
     assert_eq!(tomato.visible, Some(false), "behind the closed door");
-    refused(&mut e, Action::PickupObject { target: id("Tomato_1") }, "not visible");
-    must(&mut e, Action::OpenObject { target: id("Fridge_1") });
+    refused(
+        &mut e,
+        Action::PickupObject {
+            target: id("Tomato_1"),
+        },
+        "not visible",
+    );
+    must(
+        &mut e,
+        Action::OpenObject {
+            target: id("Fridge_1"),
+        },
+    );
     let m = e.step(&Action::Done).metadata;
-    assert_eq!(object(&m, "Tomato_1").visible, Some(true), "the open door shows it");
-    assert!(object(&m, "Tomato_1").position.distance(tomato.position) < 1e-3, "contents stay put while the door moves");
-    must(&mut e, Action::PickupObject { target: id("Tomato_1") });
+    assert_eq!(
+        object(&m, "Tomato_1").visible,
+        Some(true),
+        "the open door shows it"
+    );
+    assert!(
+        object(&m, "Tomato_1").position.distance(tomato.position) < 1e-3,
+        "contents stay put while the door moves"
+    );
+    must(
+        &mut e,
+        Action::PickupObject {
+            target: id("Tomato_1"),
+        },
+    );
 }
 
 #[test]
@@ -219,14 +521,47 @@ fn an_open_fridge_door_blocks_the_way_and_must_not_hit_the_agent() {
     let mut e = env();
     // Right in front of the fridge the door would swing into the agent.
     teleport(&mut e, 3.5, 1.75, 0.0, 30.0);
-    refused(&mut e, Action::OpenObject { target: id("Fridge_1") }, "would hit the agent");
+    refused(
+        &mut e,
+        Action::OpenObject {
+            target: id("Fridge_1"),
+        },
+        "would hit the agent",
+    );
     // The door hangs on the fridge's right (+x) edge and swings out along the wall.
     teleport(&mut e, 3.25, 1.25, 0.0, 30.0);
-    must(&mut e, Action::OpenObject { target: id("Fridge_1") });
-    let r = e.step(&Action::Teleport { x: 3.75, z: 1.75, rotation_deg: None, horizon_deg: None });
-    assert_eq!(r.error.as_deref(), Some("Teleport blocked by Fridge_1"), "the open door stands where the agent could stand before");
-    must(&mut e, Action::CloseObject { target: id("Fridge_1") });
-    must(&mut e, Action::Teleport { x: 3.75, z: 1.75, rotation_deg: None, horizon_deg: None });
+    must(
+        &mut e,
+        Action::OpenObject {
+            target: id("Fridge_1"),
+        },
+    );
+    let r = e.step(&Action::Teleport {
+        x: 3.75,
+        z: 1.75,
+        rotation_deg: None,
+        horizon_deg: None,
+    });
+    assert_eq!(
+        r.error.as_deref(),
+        Some("Teleport blocked by Fridge_1"),
+        "the open door stands where the agent could stand before"
+    );
+    must(
+        &mut e,
+        Action::CloseObject {
+            target: id("Fridge_1"),
+        },
+    );
+    must(
+        &mut e,
+        Action::Teleport {
+            x: 3.75,
+            z: 1.75,
+            rotation_deg: None,
+            horizon_deg: None,
+        },
+    );
 }
 
 #[test]
@@ -234,9 +569,25 @@ fn a_running_faucet_cleans_what_is_in_its_basin() {
     let mut e = env();
     at_counter(&mut e, 1.5);
     assert!(object(&e.metadata(), "Mug_1").state.is_dirty);
-    must(&mut e, Action::PickupObject { target: id("Mug_1") });
-    must(&mut e, Action::PutObject { target: id("SinkBasin_1") });
-    let m = must(&mut e, Action::ToggleObjectOn { target: id("Faucet_1") }).metadata;
+    must(
+        &mut e,
+        Action::PickupObject {
+            target: id("Mug_1"),
+        },
+    );
+    must(
+        &mut e,
+        Action::PutObject {
+            target: id("SinkBasin_1"),
+        },
+    );
+    let m = must(
+        &mut e,
+        Action::ToggleObjectOn {
+            target: id("Faucet_1"),
+        },
+    )
+    .metadata;
     let mug = object(&m, "Mug_1");
     assert!(!mug.state.is_dirty && mug.state.was_cleaned);
 }
@@ -246,18 +597,64 @@ fn slicing_with_a_knife_makes_pieces_and_an_egg_cracks() {
     let mut e = env();
     at_table(&mut e);
     let before = e.metadata().objects.len();
-    must(&mut e, Action::PickupObject { target: id("Knife_1") });
-    let m = must(&mut e, Action::SliceObject { target: id("Apple_1") }).metadata;
+    must(
+        &mut e,
+        Action::PickupObject {
+            target: id("Knife_1"),
+        },
+    );
+    let m = must(
+        &mut e,
+        Action::SliceObject {
+            target: id("Apple_1"),
+        },
+    )
+    .metadata;
     assert!(object(&m, "Apple_1").state.is_sliced);
-    let pieces: Vec<_> = m.objects.iter().filter(|o| o.object_type == "AppleSliced").collect();
+    let pieces: Vec<_> = m
+        .objects
+        .iter()
+        .filter(|o| o.object_type == "AppleSliced")
+        .collect();
     assert_eq!(pieces.len(), 3);
-    assert!(pieces.iter().all(|p| p.pickupable && p.parent_receptacles.first().map(|x| x.as_str()) == Some("SideTable_1")));
-    refused(&mut e, Action::SliceObject { target: id("Apple_1") }, "no object");
-    let m = must(&mut e, Action::SliceObject { target: id("Egg_1") }).metadata;
-    assert_eq!(m.objects.iter().filter(|o| o.object_type == "EggCracked").count(), 1);
+    assert!(
+        pieces.iter().all(|p| p.pickupable
+            && p.parent_receptacles.first().map(|x| x.as_str()) == Some("SideTable_1"))
+    );
+    refused(
+        &mut e,
+        Action::SliceObject {
+            target: id("Apple_1"),
+        },
+        "no object",
+    );
+    let m = must(
+        &mut e,
+        Action::SliceObject {
+            target: id("Egg_1"),
+        },
+    )
+    .metadata;
+    assert_eq!(
+        m.objects
+            .iter()
+            .filter(|o| o.object_type == "EggCracked")
+            .count(),
+        1
+    );
     assert_eq!(m.objects.len(), before + 4);
-    must(&mut e, Action::PutObject { target: id("SideTable_1") });
-    must(&mut e, Action::PickupObject { target: id("AppleSliced_2") });
+    must(
+        &mut e,
+        Action::PutObject {
+            target: id("SideTable_1"),
+        },
+    );
+    must(
+        &mut e,
+        Action::PickupObject {
+            target: id("AppleSliced_2"),
+        },
+    );
 }
 
 /// Walks along the reachable grid to the nearest pose from which `target` shows in the frame
@@ -268,7 +665,12 @@ fn go_to(env: &mut Env, target: &str) {
     let graph = env.nav_graph().clone();
     let start = env.agent();
     let mut cells: Vec<usize> = (0..graph.len()).collect();
-    cells.sort_by(|&a, &b| graph.position(a).distance(start.position).total_cmp(&graph.position(b).distance(start.position)));
+    cells.sort_by(|&a, &b| {
+        graph
+            .position(a)
+            .distance(start.position)
+            .total_cmp(&graph.position(b).distance(start.position))
+    });
     for cell in cells {
         for heading in 0..4 {
             for horizon in [30.0, 45.0, 15.0, 60.0, 0.0] {
@@ -277,15 +679,22 @@ fn go_to(env: &mut Env, target: &str) {
                 camera.position = Vec3::new(p.x, camera.position.y, p.y);
                 camera.yaw_deg = heading as f32 * 90.0;
                 camera.horizon_deg = horizon;
-                let bounds = env.entities()[i].bounds_at(&sim::Pose { position: object(&env.metadata(), target).position, yaw_deg: 0.0 });
-                if bounds.distance(camera.position) > env.config().agent.visibility_distance_m - 0.05 {
+                let bounds = env.entities()[i].bounds_at(&sim::Pose {
+                    position: object(&env.metadata(), target).position,
+                    yaw_deg: 0.0,
+                });
+                if bounds.distance(camera.position)
+                    > env.config().agent.visibility_distance_m - 0.05
+                {
                     break;
                 }
                 let frame = env.render_from(&[camera]).pop().unwrap();
                 if frame.entity_pixel_counts(env.entities().len())[i] < 40 {
                     continue;
                 }
-                let plan = graph.plan(env.agent(), |c, h| c == cell && h == heading).expect("a path on the grid");
+                let plan = graph
+                    .plan(env.agent(), |c, h| c == cell && h == heading)
+                    .expect("a path on the grid");
                 for a in plan {
                     must(env, a);
                 }
@@ -295,7 +704,11 @@ fn go_to(env: &mut Env, target: &str) {
                 while env.agent().horizon_deg > horizon {
                     must(env, Action::LookUp);
                 }
-                assert_eq!(object(&env.metadata_with_visibility(), target).visible, Some(true), "{target} should be in view");
+                assert_eq!(
+                    object(&env.metadata_with_visibility(), target).visible,
+                    Some(true),
+                    "{target} should be in view"
+                );
                 return;
             }
         }
@@ -307,8 +720,16 @@ fn go_to(env: &mut Env, target: &str) {
 fn mask_of(env: &Env, target: &str) -> Target {
     let i = env.entity_index(target).unwrap();
     let frame = env.frame().unwrap();
-    let bits: Vec<u8> = frame.instance.iter().map(|&p| u8::from(p == entity_instance(i))).collect();
-    assert!(bits.iter().any(|&b| b != 0), "{target} (entity {i}) is not in the frame; agent {:?}", env.agent());
+    let bits: Vec<u8> = frame
+        .instance
+        .iter()
+        .map(|&p| u8::from(p == entity_instance(i)))
+        .collect();
+    assert!(
+        bits.iter().any(|&b| b != 0),
+        "{target} (entity {i}) is not in the frame; agent {:?}",
+        env.agent()
+    );
     Target::Mask(Mask::from_bitmap(&bits, frame.width, frame.height))
 }
 
@@ -319,7 +740,14 @@ fn heat_an_apple_and_put_it_on_the_table_through_masks_only() {
     let m = mask_of(&e, "Apple_1");
     must(&mut e, Action::PickupObject { target: m });
     go_to(&mut e, "Microwave_1");
-    for verb in ["OpenObject", "PutObject", "CloseObject", "ToggleObjectOn", "ToggleObjectOff", "OpenObject"] {
+    for verb in [
+        "OpenObject",
+        "PutObject",
+        "CloseObject",
+        "ToggleObjectOn",
+        "ToggleObjectOff",
+        "OpenObject",
+    ] {
         let m = mask_of(&e, "Microwave_1");
         must(&mut e, Action::interaction(verb, m).unwrap());
     }
@@ -344,8 +772,25 @@ fn random_actions_with_random_masks_never_panic_lose_objects_or_leave_them_astra
     config.render.width = 64;
     config.render.height = 64;
     let mut rng = sim::rng::Rng::new(2026);
-    let verbs = ["PickupObject", "PutObject", "OpenObject", "CloseObject", "ToggleObjectOn", "ToggleObjectOff", "SliceObject"];
-    let moves = [Action::MoveAhead, Action::MoveBack, Action::MoveLeft, Action::MoveRight, Action::RotateLeft, Action::RotateRight, Action::LookUp, Action::LookDown];
+    let verbs = [
+        "PickupObject",
+        "PutObject",
+        "OpenObject",
+        "CloseObject",
+        "ToggleObjectOn",
+        "ToggleObjectOff",
+        "SliceObject",
+    ];
+    let moves = [
+        Action::MoveAhead,
+        Action::MoveBack,
+        Action::MoveLeft,
+        Action::MoveRight,
+        Action::RotateLeft,
+        Action::RotateRight,
+        Action::LookUp,
+        Action::LookDown,
+    ];
     let mut steps = 0;
     for episode in 0..12 {
         let mut e = Env::new(config.clone(), Arc::clone(&scene), episode).unwrap();
@@ -360,7 +805,11 @@ fn random_actions_with_random_masks_never_panic_lose_objects_or_leave_them_astra
                     let px = rng.below((w * h) as usize);
                     let id = frame.instance[px];
                     let bits: Vec<u8> = frame.instance.iter().map(|&p| u8::from(p == id)).collect();
-                    Action::interaction(verbs[rng.below(verbs.len())], Target::Mask(Mask::from_bitmap(&bits, w, h))).unwrap()
+                    Action::interaction(
+                        verbs[rng.below(verbs.len())],
+                        Target::Mask(Mask::from_bitmap(&bits, w, h)),
+                    )
+                    .unwrap()
                 }
                 _ => {
                     let (x0, y0) = (rng.below(w as usize) as u32, rng.below(h as usize) as u32);
@@ -370,7 +819,11 @@ fn random_actions_with_random_masks_never_panic_lose_objects_or_leave_them_astra
                             bits[(y * w + x) as usize] = 1;
                         }
                     }
-                    Action::interaction(verbs[rng.below(verbs.len())], Target::Mask(Mask::from_bitmap(&bits, w, h))).unwrap()
+                    Action::interaction(
+                        verbs[rng.below(verbs.len())],
+                        Target::Mask(Mask::from_bitmap(&bits, w, h)),
+                    )
+                    .unwrap()
                 }
             };
             let r = e.step(&action);
@@ -381,16 +834,32 @@ fn random_actions_with_random_masks_never_panic_lose_objects_or_leave_them_astra
                 assert!(m.objects.len() > count, "slicing adds pieces");
                 count = m.objects.len();
             }
-            assert_eq!(m.objects.len(), count, "objects appear only by slicing ({action})");
-            for o in m.objects.iter().filter(|o| o.pickupable && !o.state.is_sliced && !o.state.is_picked_up) {
+            assert_eq!(
+                m.objects.len(),
+                count,
+                "objects appear only by slicing ({action})"
+            );
+            for o in m
+                .objects
+                .iter()
+                .filter(|o| o.pickupable && !o.state.is_sliced && !o.state.is_picked_up)
+            {
                 let p = o.position;
                 assert!(p.is_finite(), "{} at {p:?}", o.id);
                 assert!(p.y > -0.01, "{} under the floor at {p:?}", o.id);
-                assert!(p.x > -0.01 && p.x < 4.01 && p.z > -0.01 && p.z < 3.01, "{} outside the walls at {p:?}", o.id);
+                assert!(
+                    p.x > -0.01 && p.x < 4.01 && p.z > -0.01 && p.z < 3.01,
+                    "{} outside the walls at {p:?}",
+                    o.id
+                );
                 let held = m.held_object.as_ref();
                 let carried = held.is_some_and(|h| o.parent_receptacles.contains(h));
                 if !carried {
-                    assert!(p.y < 0.02 || !o.parent_receptacles.is_empty() || rests_on_something(m, o), "{} floats at {p:?} after {action}", o.id);
+                    assert!(
+                        p.y < 0.02 || !o.parent_receptacles.is_empty() || rests_on_something(m, o),
+                        "{} floats at {p:?} after {action}",
+                        o.id
+                    );
                 }
             }
         }
@@ -403,7 +872,10 @@ fn rests_on_something(m: &sim::Metadata, o: &sim::env::ObjectMetadata) -> bool {
     m.objects.iter().any(|other| {
         other.id != o.id
             && (other.position.y + other.size_m.y - o.position.y).abs() < 0.03
-            && (Vec2::new(other.position.x, other.position.z) - Vec2::new(o.position.x, o.position.z)).length() < (other.size_m.x.max(other.size_m.z) + o.size_m.x.max(o.size_m.z)) * 0.5
+            && (Vec2::new(other.position.x, other.position.z)
+                - Vec2::new(o.position.x, o.position.z))
+            .length()
+                < (other.size_m.x.max(other.size_m.z) + o.size_m.x.max(o.size_m.z)) * 0.5
     })
 }
 
@@ -413,27 +885,67 @@ fn every_articulated_type_has_a_urdf_model_whose_joints_move_its_parts() {
     let assets = sim::scene::default_assets_dir();
     let mut names = Vec::new();
     for t in catalogue.types().iter().filter(|t| t.asset.is_some()) {
-        let model = sim::articulation::ArticulatedModel::load(&assets.join(t.asset.as_ref().unwrap())).unwrap();
+        let model =
+            sim::articulation::ArticulatedModel::load(&assets.join(t.asset.as_ref().unwrap()))
+                .unwrap();
         assert!(!model.joints.is_empty(), "{}", t.name);
         let (closed, open) = (model.place(Vec3::ONE, 0.0), model.place(Vec3::ONE, 1.0));
-        assert!(closed.iter().zip(&open).any(|(a, b)| a.centre.distance(b.centre) > 0.05), "{}: opening moves nothing", t.name);
+        assert!(
+            closed
+                .iter()
+                .zip(&open)
+                .any(|(a, b)| a.centre.distance(b.centre) > 0.05),
+            "{}: opening moves nothing",
+            t.name
+        );
         assert!(t.openable, "{}", t.name);
         names.push(t.name.as_str());
     }
     names.sort();
-    assert_eq!(names, ["Box", "Cabinet", "Drawer", "Fridge", "Laptop", "Microwave", "Safe"]);
+    assert_eq!(
+        names,
+        [
+            "Box",
+            "Cabinet",
+            "Drawer",
+            "Fridge",
+            "Laptop",
+            "Microwave",
+            "Safe"
+        ]
+    );
 }
 
 #[test]
 fn a_laptop_opens_and_shows_its_screen() {
     let path = common::repo().join("scenes/living_room_1.ron");
-    let mut e = Env::new(EnvConfig::default(), Arc::new(sim::load_scene(&path, &sim::LoadOptions::default()).unwrap()), 0).unwrap();
+    let mut e = Env::new(
+        EnvConfig::default(),
+        Arc::new(sim::load_scene(&path, &sim::LoadOptions::default()).unwrap()),
+        0,
+    )
+    .unwrap();
     teleport(&mut e, 2.25, 2.5, 270.0, 45.0);
     let closed = e.frame().unwrap().clone();
-    must(&mut e, Action::OpenObject { target: id("Laptop_1") });
+    must(
+        &mut e,
+        Action::OpenObject {
+            target: id("Laptop_1"),
+        },
+    );
     let open = e.frame().unwrap().clone();
     let i = e.entity_index("Laptop_1").unwrap();
     let pixels = |f: &sim::render::Frame| f.entity_pixel_counts(e.entities().len())[i];
-    assert!(pixels(&open) * 2 > pixels(&closed) * 3, "the raised screen covers more of the view: {} vs {}", pixels(&open), pixels(&closed));
-    must(&mut e, Action::PickupObject { target: id("Laptop_1") });
+    assert!(
+        pixels(&open) * 2 > pixels(&closed) * 3,
+        "the raised screen covers more of the view: {} vs {}",
+        pixels(&open),
+        pixels(&closed)
+    );
+    must(
+        &mut e,
+        Action::PickupObject {
+            target: id("Laptop_1"),
+        },
+    );
 }

@@ -30,21 +30,34 @@ fn moves_are_quarter_metre_steps_relative_to_the_heading() {
 #[test]
 fn a_counter_in_the_way_blocks_the_whole_move() {
     // Counter front edge at z = 2.2: standing at z = 1.75 leaves 0.25 m, a step would leave 0.
-    let mut e = env(&room(r#"(type: "CounterTop", position: (1.5, 0.85, 2.6), size_m: (3.0, 0.05, 0.8))"#, ""));
+    let mut e = env(&room(
+        r#"(type: "CounterTop", position: (1.5, 0.85, 2.6), size_m: (3.0, 0.05, 0.8))"#,
+        "",
+    ));
     assert!(e.step(&Action::MoveAhead).success);
     let before = e.agent();
     let r = e.step(&Action::MoveAhead);
     assert!(!r.success);
-    assert_eq!(r.error.as_deref(), Some("MoveAhead blocked by CounterTop_1"));
+    assert_eq!(
+        r.error.as_deref(),
+        Some("MoveAhead blocked by CounterTop_1")
+    );
     assert_eq!(e.agent(), before, "a blocked move changes nothing");
 }
 
 #[test]
 fn walls_block_and_say_so() {
-    let mut e = env(&room_with_agent("", "", "(position: (1.5, 2.75), rotation_deg: 0.0)"));
+    let mut e = env(&room_with_agent(
+        "",
+        "",
+        "(position: (1.5, 2.75), rotation_deg: 0.0)",
+    ));
     let r = e.step(&Action::MoveAhead);
     assert!(!r.success);
-    assert_eq!(r.error.as_deref(), Some(r#"MoveAhead blocked by a wall of room "test""#));
+    assert_eq!(
+        r.error.as_deref(),
+        Some(r#"MoveAhead blocked by a wall of room "test""#)
+    );
 }
 
 #[test]
@@ -71,15 +84,47 @@ fn rotations_wrap_and_horizon_stays_within_limits() {
 
 #[test]
 fn teleport_checks_floor_and_furniture() {
-    let mut e = env(&room(r#"(type: "SideTable", position: (0.5, 0.0, 0.5))"#, ""));
-    let ok = e.step(&Action::Teleport { x: 2.0, z: 2.25, rotation_deg: Some(180.0), horizon_deg: Some(0.0) });
+    let mut e = env(&room(
+        r#"(type: "SideTable", position: (0.5, 0.0, 0.5))"#,
+        "",
+    ));
+    let ok = e.step(&Action::Teleport {
+        x: 2.0,
+        z: 2.25,
+        rotation_deg: Some(180.0),
+        horizon_deg: Some(0.0),
+    });
     assert!(ok.success);
-    assert_eq!((pos(&e), e.agent().rotation_deg, e.agent().horizon_deg), ((2.0, 2.25), 180.0, 0.0));
-    let inside = e.step(&Action::Teleport { x: 0.5, z: 0.5, rotation_deg: None, horizon_deg: None });
-    assert_eq!(inside.error.as_deref(), Some("Teleport blocked by SideTable_1"));
-    let outside = e.step(&Action::Teleport { x: 9.0, z: 9.0, rotation_deg: None, horizon_deg: None });
-    assert_eq!(outside.error.as_deref(), Some("Teleport failed: there is no floor there"));
-    let nan = e.step(&Action::Teleport { x: f32::NAN, z: 1.0, rotation_deg: None, horizon_deg: None });
+    assert_eq!(
+        (pos(&e), e.agent().rotation_deg, e.agent().horizon_deg),
+        ((2.0, 2.25), 180.0, 0.0)
+    );
+    let inside = e.step(&Action::Teleport {
+        x: 0.5,
+        z: 0.5,
+        rotation_deg: None,
+        horizon_deg: None,
+    });
+    assert_eq!(
+        inside.error.as_deref(),
+        Some("Teleport blocked by SideTable_1")
+    );
+    let outside = e.step(&Action::Teleport {
+        x: 9.0,
+        z: 9.0,
+        rotation_deg: None,
+        horizon_deg: None,
+    });
+    assert_eq!(
+        outside.error.as_deref(),
+        Some("Teleport failed: there is no floor there")
+    );
+    let nan = e.step(&Action::Teleport {
+        x: f32::NAN,
+        z: 1.0,
+        rotation_deg: None,
+        horizon_deg: None,
+    });
     assert!(!nan.success);
     assert_eq!(pos(&e), (2.0, 2.25));
 }
@@ -98,7 +143,10 @@ fn the_reachable_grid_of_an_empty_room() {
 fn reachable_grid_sees_obstacles_before_any_step() {
     // Regression: the grid was built before the broad phase held any collider, so it went
     // straight through furniture.
-    let mut e = env(&room(r#"(type: "DiningTable", position: (1.5, 0.0, 0.55))"#, ""));
+    let mut e = env(&room(
+        r#"(type: "DiningTable", position: (1.5, 0.0, 0.55))"#,
+        "",
+    ));
     let grid = e.reachable_positions();
     assert!(grid.len() < 121, "{}", grid.len());
     assert!(!grid.contains(&Vec2::new(1.5, 0.5)));
@@ -108,13 +156,32 @@ fn reachable_grid_sees_obstacles_before_any_step() {
 fn random_starts_are_reachable_and_follow_the_seed() {
     let text = room("", "");
     let scene = common::scene(&text);
-    let config = sim::EnvConfig { random_start: true, ..Default::default() };
-    let a = sim::Env::new(config.clone(), scene.clone(), 7).unwrap().agent();
-    let b = sim::Env::new(config.clone(), scene.clone(), 7).unwrap().agent();
+    let config = sim::EnvConfig {
+        random_start: true,
+        ..Default::default()
+    };
+    let a = sim::Env::new(config.clone(), scene.clone(), 7)
+        .unwrap()
+        .agent();
+    let b = sim::Env::new(config.clone(), scene.clone(), 7)
+        .unwrap()
+        .agent();
     assert_eq!(a, b);
-    let starts: std::collections::HashSet<_> =
-        (0..20).map(|s| sim::Env::new(config.clone(), scene.clone(), s).unwrap().agent().position.to_array().map(f32::to_bits)).collect();
-    assert!(starts.len() > 5, "seeds should spread starts: {}", starts.len());
+    let starts: std::collections::HashSet<_> = (0..20)
+        .map(|s| {
+            sim::Env::new(config.clone(), scene.clone(), s)
+                .unwrap()
+                .agent()
+                .position
+                .to_array()
+                .map(f32::to_bits)
+        })
+        .collect();
+    assert!(
+        starts.len() > 5,
+        "seeds should spread starts: {}",
+        starts.len()
+    );
 }
 
 #[test]
@@ -125,8 +192,22 @@ fn metadata_lists_objects_with_their_receptacles() {
     ));
     let m = e.step(&Action::Done).metadata;
     let by_id = |id: &str| m.objects.iter().find(|o| o.id.as_str() == id).unwrap();
-    assert_eq!(by_id("Apple_1").parent_receptacles.iter().map(|i| i.as_str()).collect::<Vec<_>>(), ["Plate_1", "SideTable_1"]);
-    assert_eq!(by_id("SideTable_1").receptacle_object_ids.iter().map(|i| i.as_str()).collect::<Vec<_>>(), ["Plate_1"]);
+    assert_eq!(
+        by_id("Apple_1")
+            .parent_receptacles
+            .iter()
+            .map(|i| i.as_str())
+            .collect::<Vec<_>>(),
+        ["Plate_1", "SideTable_1"]
+    );
+    assert_eq!(
+        by_id("SideTable_1")
+            .receptacle_object_ids
+            .iter()
+            .map(|i| i.as_str())
+            .collect::<Vec<_>>(),
+        ["Plate_1"]
+    );
     assert_eq!(m.step, 1);
     assert_eq!(m.agent.position.y, 0.9);
 }

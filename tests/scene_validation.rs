@@ -29,7 +29,10 @@ fn unknown_fields_are_refused() {
 #[test]
 fn unknown_types_suggest_the_nearest_name() {
     let p = problems(&room("", r#"(type: "Mugg", position: (1.0, 0.0, 1.0))"#));
-    assert!(p.contains(r#"test.ron: objects[0] "Mugg": unknown type (did you mean "Mug"?)"#), "{p}");
+    assert!(
+        p.contains(r#"test.ron: objects[0] "Mugg": unknown type (did you mean "Mug"?)"#),
+        "{p}"
+    );
 }
 
 #[test]
@@ -42,7 +45,10 @@ fn other_versions_are_refused() {
 fn nan_and_huge_coordinates_are_refused() {
     let p = problems(&room("", r#"(type: "Apple", position: (NaN, 0.0, 1.0))"#));
     assert!(p.contains("finite"), "{p}");
-    let p = problems(&room(r#"(type: "SideTable", position: (1e300, 0.0, 1.0))"#, ""));
+    let p = problems(&room(
+        r#"(type: "SideTable", position: (1e300, 0.0, 1.0))"#,
+        "",
+    ));
     assert!(p.contains("SideTable_1"), "{p}");
     let p = problems(&room_with_agent("", "", "(position: (1e30, 1.0))"));
     assert!(p.contains("agent"), "{p}");
@@ -55,14 +61,26 @@ fn every_problem_in_a_file_is_reported() {
         r#"(type: "CounterTop", position: (1.0, 0.0, 1.0))"#,
     ));
     assert_eq!(p.lines().count(), 3, "{p}");
-    assert!(p.contains("Apple is pickupable: list it under objects"), "{p}");
-    assert!(p.contains("CounterTop is not pickupable: list it under furniture"), "{p}");
+    assert!(
+        p.contains("Apple is pickupable: list it under objects"),
+        "{p}"
+    );
+    assert!(
+        p.contains("CounterTop is not pickupable: list it under furniture"),
+        "{p}"
+    );
 }
 
 #[test]
 fn objects_inside_walls_are_refused() {
-    let p = problems(&room(r#"(type: "SideTable", position: (0.1, 0.0, 1.5))"#, ""));
-    assert!(p.contains(r#"furniture[0] "SideTable_1": is inside a wall of room "test""#), "{p}");
+    let p = problems(&room(
+        r#"(type: "SideTable", position: (0.1, 0.0, 1.5))"#,
+        "",
+    ));
+    assert!(
+        p.contains(r#"furniture[0] "SideTable_1": is inside a wall of room "test""#),
+        "{p}"
+    );
 }
 
 #[test]
@@ -71,7 +89,11 @@ fn objects_inside_each_other_are_refused() {
         r#"(type: "SideTable", position: (0.5, 0.0, 0.5))"#,
         r#"(type: "Apple", position: (0.5, 0.3, 0.5))"#,
     ));
-    assert!(p.contains(r#"objects[0] "Apple_1": is inside SideTable_1"#) || p.contains("SideTable_1\": is inside Apple_1"), "{p}");
+    assert!(
+        p.contains(r#"objects[0] "Apple_1": is inside SideTable_1"#)
+            || p.contains("SideTable_1\": is inside Apple_1"),
+        "{p}"
+    );
 }
 
 #[test]
@@ -80,7 +102,10 @@ fn floating_objects_do_not_come_to_rest() {
         r#"(type: "SideTable", position: (0.5, 0.0, 0.5))"#,
         r#"(type: "Apple", position: (2.5, 0.8, 2.5))"#,
     ));
-    assert!(p.contains(r#"objects[0] "Apple_1": does not rest on a surface: it fell 0.80 m"#), "{p}");
+    assert!(
+        p.contains(r#"objects[0] "Apple_1": does not rest on a surface: it fell 0.80 m"#),
+        "{p}"
+    );
 }
 
 #[test]
@@ -90,24 +115,41 @@ fn objects_resting_on_surfaces_pass_and_settle_in_place() {
         r#"(type: "Apple", position: (0.5, 0.6, 0.5)), (type: "Mug", position: (2.5, 0.0, 2.5))"#,
     ));
     let apple = &scene.entities[scene.entity_index("Apple_1").unwrap()];
-    assert!((apple.pose.position.y - 0.6).abs() < 0.01, "{:?}", apple.pose);
+    assert!(
+        (apple.pose.position.y - 0.6).abs() < 0.01,
+        "{:?}",
+        apple.pose
+    );
 }
 
 #[test]
 fn an_agent_start_inside_furniture_is_refused() {
-    let p = problems(&room(r#"(type: "DiningTable", position: (1.5, 0.0, 1.5))"#, ""));
-    assert!(p.contains("agent: start is not free floor: the agent's body overlaps DiningTable_1"), "{p}");
+    let p = problems(&room(
+        r#"(type: "DiningTable", position: (1.5, 0.0, 1.5))"#,
+        "",
+    ));
+    assert!(
+        p.contains("agent: start is not free floor: the agent's body overlaps DiningTable_1"),
+        "{p}"
+    );
 }
 
 #[test]
 fn an_agent_start_off_the_floor_is_refused() {
     let p = problems(&room_with_agent("", "", "(position: (5.0, 5.0))"));
-    assert!(p.contains("agent: start (5.0, 5.0) is not on the floor of any room"), "{p}");
+    assert!(
+        p.contains("agent: start (5.0, 5.0) is not on the floor of any room"),
+        "{p}"
+    );
 }
 
 #[test]
 fn horizons_outside_the_limits_are_refused() {
-    let p = problems(&room_with_agent("", "", "(position: (1.5, 1.5), horizon_deg: 75.0)"));
+    let p = problems(&room_with_agent(
+        "",
+        "",
+        "(position: (1.5, 1.5), horizon_deg: 75.0)",
+    ));
     assert!(p.contains("horizon_deg 75 outside [-30, 60]"), "{p}");
 }
 
@@ -125,16 +167,28 @@ fn unreachable_receptacles_are_refused() {
         agent: (position: (1.5, 1.5)),
     )"#;
     let p = problems(text);
-    assert!(p.contains(r#"furniture[0] "SideTable_1": receptacle cannot be reached"#), "{p}");
+    assert!(
+        p.contains(r#"furniture[0] "SideTable_1": receptacle cannot be reached"#),
+        "{p}"
+    );
     // The same two rooms with a doorway between them pass.
-    let open = text.replace("furniture:", "doorways: [(at: (3.0, 1.5))],\n        furniture:");
+    let open = text.replace(
+        "furniture:",
+        "doorways: [(at: (3.0, 1.5))],\n        furniture:",
+    );
     common::scene(&open);
 }
 
 #[test]
 fn states_a_type_cannot_have_are_refused() {
-    let p = problems(&room("", r#"(type: "Apple", position: (1.0, 0.0, 1.0), dirty: true, on: true)"#));
-    assert!(p.contains("'dirty' is set but Apple cannot be dirty"), "{p}");
+    let p = problems(&room(
+        "",
+        r#"(type: "Apple", position: (1.0, 0.0, 1.0), dirty: true, on: true)"#,
+    ));
+    assert!(
+        p.contains("'dirty' is set but Apple cannot be dirty"),
+        "{p}"
+    );
     assert!(p.contains("'on' is set but Apple cannot be on"), "{p}");
 }
 
@@ -166,38 +220,62 @@ fn asset_paths_must_stay_in_the_assets_folder() {
         ("urdf/missing.urdf", "not found"),
         ("catalogue.ron", "not a .urdf file"),
     ] {
-        let p = problems(&room(&format!(r#"(type: "SideTable", position: (0.5, 0.0, 0.5), asset: "{asset}")"#), ""));
+        let p = problems(&room(
+            &format!(r#"(type: "SideTable", position: (0.5, 0.0, 0.5), asset: "{asset}")"#),
+            "",
+        ));
         assert!(p.contains(expected), "{asset}: {p}");
     }
 }
 
 #[test]
 fn doorways_must_lie_on_a_wall() {
-    let p = problems(&room("", "").replace("furniture:", "doorways: [(at: (1.5, 1.5))],\n    furniture:"));
+    let p = problems(&room("", "").replace(
+        "furniture:",
+        "doorways: [(at: (1.5, 1.5))],\n    furniture:",
+    ));
     assert!(p.contains("doorways[0]: does not lie on any wall"), "{p}");
 }
 
 #[test]
 fn self_intersecting_outlines_are_refused() {
-    let text = room("", "").replace("(0.0, 0.0), (3.0, 0.0), (3.0, 3.0), (0.0, 3.0)", "(0.0, 0.0), (3.0, 3.0), (3.0, 0.0), (0.0, 3.0)");
+    let text = room("", "").replace(
+        "(0.0, 0.0), (3.0, 0.0), (3.0, 3.0), (0.0, 3.0)",
+        "(0.0, 0.0), (3.0, 3.0), (3.0, 0.0), (0.0, 3.0)",
+    );
     let p = problems(&text);
-    assert!(p.contains(r#"rooms[0] "test": outline crosses itself"#), "{p}");
+    assert!(
+        p.contains(r#"rooms[0] "test": outline crosses itself"#),
+        "{p}"
+    );
 }
 
 #[test]
 fn empty_truncated_binary_and_deeply_nested_inputs_are_errors_not_panics() {
     assert!(problems("").contains("empty file"));
-    let valid = room(r#"(type: "SideTable", position: (0.5, 0.0, 0.5))"#, r#"(type: "Apple", position: (0.5, 0.6, 0.5))"#);
+    let valid = room(
+        r#"(type: "SideTable", position: (0.5, 0.0, 0.5))"#,
+        r#"(type: "Apple", position: (0.5, 0.6, 0.5))"#,
+    );
     for cut in (0..valid.len()).step_by(7) {
-        assert!(load(&valid[..cut]).is_err(), "truncated at {cut} should fail");
+        assert!(
+            load(&valid[..cut]).is_err(),
+            "truncated at {cut} should fail"
+        );
     }
-    let nested = format!("Scene(version: 1, room_type: Kitchen, rooms: {}{}", "[".repeat(10_000), "]".repeat(10_000));
+    let nested = format!(
+        "Scene(version: 1, room_type: Kitchen, rooms: {}{}",
+        "[".repeat(10_000),
+        "]".repeat(10_000)
+    );
     assert!(load(&nested).is_err());
     let dir = std::env::temp_dir().join(format!("hearth-binary-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let bin = dir.join("binary.ron");
     std::fs::write(&bin, [0xff, 0xfe, 0x00, 0x81, 0x9f]).unwrap();
-    let err = sim::load_scene(&bin, &sim::LoadOptions::default()).unwrap_err().to_string();
+    let err = sim::load_scene(&bin, &sim::LoadOptions::default())
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("not a text file"), "{err}");
 }
 

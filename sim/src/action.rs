@@ -88,15 +88,24 @@ impl Mask {
                 i += 1;
             }
         }
-        Mask { width, height, runs }
+        Mask {
+            width,
+            height,
+            runs,
+        }
     }
 
     /// Decodes to a bitmap of `width × height` bytes; runs outside the image are clipped.
     pub fn to_bitmap(&self) -> Vec<u8> {
-        let n = (self.width as usize).saturating_mul(self.height as usize).min(1 << 26);
+        let n = (self.width as usize)
+            .saturating_mul(self.height as usize)
+            .min(1 << 26);
         let mut bits = vec![0u8; n];
         for &[start, len] in &self.runs {
-            let (a, b) = (start as usize, (start as usize).saturating_add(len as usize).min(n));
+            let (a, b) = (
+                start as usize,
+                (start as usize).saturating_add(len as usize).min(n),
+            );
             if a < b {
                 bits[a..b].fill(1);
             }
@@ -159,14 +168,23 @@ impl Action {
 
     /// Parses a comma-separated list such as `MoveAhead,RotateLeft,Teleport:1.5:2:90`.
     pub fn parse_list(text: &str) -> Result<Vec<Action>, SimError> {
-        text.split(',').map(str::trim).filter(|s| !s.is_empty()).map(str::parse).collect()
+        text.split(',')
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+            .map(str::parse)
+            .collect()
     }
 }
 
 impl fmt::Display for Action {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Action::Teleport { x, z, rotation_deg, horizon_deg } => {
+            Action::Teleport {
+                x,
+                z,
+                rotation_deg,
+                horizon_deg,
+            } => {
                 write!(f, "Teleport:{x}:{z}")?;
                 if let Some(r) = rotation_deg {
                     write!(f, ":{r}")?;
@@ -178,7 +196,12 @@ impl fmt::Display for Action {
             }
             other => match other.target() {
                 Some(Target::ObjectId(id)) => write!(f, "{}:{id}", other.name()),
-                Some(Target::Mask(m)) => write!(f, "{}:<mask {} px>", other.name(), m.runs.iter().map(|r| r[1] as u64).sum::<u64>()),
+                Some(Target::Mask(m)) => write!(
+                    f,
+                    "{}:<mask {} px>",
+                    other.name(),
+                    m.runs.iter().map(|r| r[1] as u64).sum::<u64>()
+                ),
                 None => f.write_str(other.name()),
             },
         }
@@ -191,7 +214,10 @@ impl FromStr for Action {
     /// Accepts AI2-THOR's names, ALFRED's suffixed ones (`MoveAhead_25`, `RotateLeft_90`,
     /// `LookDown_15`) and `Teleport:x:z[:rotation_deg[:horizon_deg]]`.
     fn from_str(text: &str) -> Result<Action, SimError> {
-        let bad = |message: &str| SimError::ActionSyntax { text: text.to_string(), message: message.to_string() };
+        let bad = |message: &str| SimError::ActionSyntax {
+            text: text.to_string(),
+            message: message.to_string(),
+        };
         let mut parts = text.split(':');
         let head = parts.next().unwrap_or_default();
         let args: Vec<&str> = parts.collect();
@@ -216,20 +242,45 @@ impl FromStr for Action {
             _ => None,
         };
         if let Some(a) = simple {
-            return if args.is_empty() { Ok(a) } else { Err(bad("this action takes no arguments")) };
+            return if args.is_empty() {
+                Ok(a)
+            } else {
+                Err(bad("this action takes no arguments"))
+            };
         }
         if let Some(a) = Action::interaction(base, Target::ObjectId(String::new())) {
             return match args.as_slice() {
-                [id] if !id.is_empty() => Ok(Action::interaction(base, Target::ObjectId(id.to_string())).unwrap_or(a)),
-                _ => Err(bad("interactions take one target: an object id (PickupObject:Mug_1) or a mask PNG")),
+                [id] if !id.is_empty() => {
+                    Ok(Action::interaction(base, Target::ObjectId(id.to_string())).unwrap_or(a))
+                }
+                _ => Err(bad(
+                    "interactions take one target: an object id (PickupObject:Mug_1) or a mask PNG",
+                )),
             };
         }
         if base != "Teleport" {
             const NAMES: [&str; 17] = [
-                "MoveAhead", "MoveBack", "MoveLeft", "MoveRight", "RotateLeft", "RotateRight", "LookUp", "LookDown", "Teleport", "Done",
-                "PickupObject", "PutObject", "OpenObject", "CloseObject", "ToggleObjectOn", "ToggleObjectOff", "SliceObject",
+                "MoveAhead",
+                "MoveBack",
+                "MoveLeft",
+                "MoveRight",
+                "RotateLeft",
+                "RotateRight",
+                "LookUp",
+                "LookDown",
+                "Teleport",
+                "Done",
+                "PickupObject",
+                "PutObject",
+                "OpenObject",
+                "CloseObject",
+                "ToggleObjectOn",
+                "ToggleObjectOff",
+                "SliceObject",
             ];
-            let hint = crate::catalogue::suggest(base, NAMES.into_iter()).map(|s| format!(" (did you mean {s}?)")).unwrap_or_default();
+            let hint = crate::catalogue::suggest(base, NAMES.into_iter())
+                .map(|s| format!(" (did you mean {s}?)"))
+                .unwrap_or_default();
             return Err(bad(&format!("unknown action{hint}")));
         }
         if !(2..=4).contains(&args.len()) {
@@ -237,10 +288,18 @@ impl FromStr for Action {
         }
         let mut nums = Vec::new();
         for a in &args {
-            let v: f32 = a.trim().parse().map_err(|_| bad(&format!("{a:?} is not a number")))?;
+            let v: f32 = a
+                .trim()
+                .parse()
+                .map_err(|_| bad(&format!("{a:?} is not a number")))?;
             nums.push(v);
         }
-        Ok(Action::Teleport { x: nums[0], z: nums[1], rotation_deg: nums.get(2).copied(), horizon_deg: nums.get(3).copied() })
+        Ok(Action::Teleport {
+            x: nums[0],
+            z: nums[1],
+            rotation_deg: nums.get(2).copied(),
+            horizon_deg: nums.get(3).copied(),
+        })
     }
 }
 
@@ -250,11 +309,20 @@ mod tests {
 
     #[test]
     fn parses_names_alfred_suffixes_and_teleport() {
-        let list = Action::parse_list("MoveAhead, RotateLeft_90,LookDown_15,Teleport:1.5:-2:90:30").unwrap();
+        let list = Action::parse_list("MoveAhead, RotateLeft_90,LookDown_15,Teleport:1.5:-2:90:30")
+            .unwrap();
         assert_eq!(list[0], Action::MoveAhead);
         assert_eq!(list[1], Action::RotateLeft);
         assert_eq!(list[2], Action::LookDown);
-        assert_eq!(list[3], Action::Teleport { x: 1.5, z: -2.0, rotation_deg: Some(90.0), horizon_deg: Some(30.0) });
+        assert_eq!(
+            list[3],
+            Action::Teleport {
+                x: 1.5,
+                z: -2.0,
+                rotation_deg: Some(90.0),
+                horizon_deg: Some(30.0)
+            }
+        );
         assert_eq!(list[3].to_string(), "Teleport:1.5:-2:90:30");
     }
 
@@ -269,9 +337,17 @@ mod tests {
 
     #[test]
     fn interactions_parse_with_their_target() {
-        assert_eq!("PickupObject:Mug_3".parse::<Action>().unwrap(), Action::PickupObject { target: Target::ObjectId("Mug_3".into()) });
+        assert_eq!(
+            "PickupObject:Mug_3".parse::<Action>().unwrap(),
+            Action::PickupObject {
+                target: Target::ObjectId("Mug_3".into())
+            }
+        );
         assert!("PickupObject".parse::<Action>().is_err());
-        assert_eq!(Action::parse_list("OpenObject:Fridge_1").unwrap()[0].to_string(), "OpenObject:Fridge_1");
+        assert_eq!(
+            Action::parse_list("OpenObject:Fridge_1").unwrap()[0].to_string(),
+            "OpenObject:Fridge_1"
+        );
     }
 
     #[test]
@@ -280,16 +356,31 @@ mod tests {
         let m = Mask::from_bitmap(&bits, 3, 3);
         assert_eq!(m.runs, vec![[1, 2], [5, 3]]);
         assert_eq!(m.to_bitmap(), bits);
-        let wild = Mask { width: 2, height: 2, runs: vec![[3, 1_000_000], [u32::MAX, u32::MAX]] };
+        let wild = Mask {
+            width: 2,
+            height: 2,
+            runs: vec![[3, 1_000_000], [u32::MAX, u32::MAX]],
+        };
         assert_eq!(wild.to_bitmap(), vec![0, 0, 0, 1]);
     }
 
     #[test]
     fn json_round_trip() {
-        for a in [Action::MoveAhead, Action::Teleport { x: 1.0, z: 2.0, rotation_deg: None, horizon_deg: Some(0.0) }] {
+        for a in [
+            Action::MoveAhead,
+            Action::Teleport {
+                x: 1.0,
+                z: 2.0,
+                rotation_deg: None,
+                horizon_deg: Some(0.0),
+            },
+        ] {
             let j = serde_json::to_string(&a).unwrap();
             assert_eq!(serde_json::from_str::<Action>(&j).unwrap(), a);
         }
-        assert_eq!(serde_json::to_string(&Action::RotateLeft).unwrap(), r#"{"action":"RotateLeft"}"#);
+        assert_eq!(
+            serde_json::to_string(&Action::RotateLeft).unwrap(),
+            r#"{"action":"RotateLeft"}"#
+        );
     }
 }

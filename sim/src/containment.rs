@@ -10,7 +10,10 @@ pub const REST_TOLERANCE_M: f32 = 0.03;
 /// For every object box, the owner of the surface it rests on: of the `surfaces` (owner, box)
 /// whose top lies within [`REST_TOLERANCE_M`] of the object's bottom and whose footprint holds
 /// the object's centre, the highest; never the object itself.
-pub fn resting_on(objects: &[OrientedBox], surfaces: &[(usize, OrientedBox)]) -> Vec<Option<usize>> {
+pub fn resting_on(
+    objects: &[OrientedBox],
+    surfaces: &[(usize, OrientedBox)],
+) -> Vec<Option<usize>> {
     objects
         .iter()
         .enumerate()
@@ -19,7 +22,11 @@ pub fn resting_on(objects: &[OrientedBox], surfaces: &[(usize, OrientedBox)]) ->
             let bottom = b.bottom();
             surfaces
                 .iter()
-                .filter(|(owner, s)| *owner != i && (s.top() - bottom).abs() <= REST_TOLERANCE_M && s.footprint_contains(centre))
+                .filter(|(owner, s)| {
+                    *owner != i
+                        && (s.top() - bottom).abs() <= REST_TOLERANCE_M
+                        && s.footprint_contains(centre)
+                })
                 .max_by(|a, b| a.1.top().total_cmp(&b.1.top()).then(b.0.cmp(&a.0)))
                 .map(|(owner, _)| *owner)
         })
@@ -28,7 +35,9 @@ pub fn resting_on(objects: &[OrientedBox], surfaces: &[(usize, OrientedBox)]) ->
 
 /// Everything resting in or on receptacle `r`, directly or through other receptacles.
 pub fn contents(parents: &[Option<usize>], r: usize) -> Vec<usize> {
-    (0..parents.len()).filter(|&j| parent_chain(parents, j).contains(&r)).collect()
+    (0..parents.len())
+        .filter(|&j| parent_chain(parents, j).contains(&r))
+        .collect()
 }
 
 /// The chain of receptacles under `i`, nearest first (a knife in a mug on a counter: mug, counter).
@@ -51,7 +60,11 @@ mod tests {
     use glam::Vec3;
 
     fn bx(x: f32, bottom: f32, size: Vec3) -> OrientedBox {
-        OrientedBox { center: Vec3::new(x, bottom + size.y * 0.5, 0.0), half_extents: size * 0.5, yaw_deg: 0.0 }
+        OrientedBox {
+            center: Vec3::new(x, bottom + size.y * 0.5, 0.0),
+            half_extents: size * 0.5,
+            yaw_deg: 0.0,
+        }
     }
 
     #[test]

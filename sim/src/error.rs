@@ -35,5 +35,8 @@ pub enum SimError {
 }
 
 fn format_diagnostics(list: &[Diagnostic]) -> String {
-    list.iter().map(|d| d.to_string()).collect::<Vec<_>>().join("\n")
+    list.iter()
+        .map(|d| d.to_string())
+        .collect::<Vec<_>>()
+        .join("\n")
 }

@@ -54,7 +54,10 @@ impl OrientedBox {
     }
 
     fn frame(&self) -> crate::types::Pose {
-        crate::types::Pose { position: self.center, yaw_deg: self.yaw_deg }
+        crate::types::Pose {
+            position: self.center,
+            yaw_deg: self.yaw_deg,
+        }
     }
 
     fn to_local(&self, p: Vec3) -> Vec3 {
@@ -91,14 +94,21 @@ pub fn point_in_polygon(p: Vec2, polygon: &[Vec2]) -> bool {
 /// Signed area of a polygon: positive when its corners run counter-clockwise in the (x, z) plane.
 pub fn signed_area(polygon: &[Vec2]) -> f32 {
     let n = polygon.len();
-    (0..n).map(|i| polygon[i].perp_dot(polygon[(i + 1) % n])).sum::<f32>() * 0.5
+    (0..n)
+        .map(|i| polygon[i].perp_dot(polygon[(i + 1) % n]))
+        .sum::<f32>()
+        * 0.5
 }
 
 /// Distance from `p` to the segment `a`–`b`.
 pub fn distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f32 {
     let ab = b - a;
     let len2 = ab.length_squared();
-    let t = if len2 > 0.0 { ((p - a).dot(ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if len2 > 0.0 {
+        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     (a + ab * t - p).length()
 }
 
@@ -133,24 +143,41 @@ mod tests {
     use super::*;
 
     fn square() -> Vec<Vec2> {
-        vec![Vec2::new(0.0, 0.0), Vec2::new(2.0, 0.0), Vec2::new(2.0, 2.0), Vec2::new(0.0, 2.0)]
+        vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(2.0, 0.0),
+            Vec2::new(2.0, 2.0),
+            Vec2::new(0.0, 2.0),
+        ]
     }
 
     #[test]
     fn polygons() {
         let sq = square();
         assert!(point_in_polygon(Vec2::new(1.0, 1.0), &sq));
-        assert!(point_in_polygon(Vec2::new(2.0, 1.0), &sq), "edges count as inside");
+        assert!(
+            point_in_polygon(Vec2::new(2.0, 1.0), &sq),
+            "edges count as inside"
+        );
         assert!(!point_in_polygon(Vec2::new(3.0, 1.0), &sq));
         assert_eq!(signed_area(&sq), 4.0);
         assert!(!is_self_intersecting(&sq));
-        let bow = vec![Vec2::new(0.0, 0.0), Vec2::new(2.0, 2.0), Vec2::new(2.0, 0.0), Vec2::new(0.0, 2.0)];
+        let bow = vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(2.0, 2.0),
+            Vec2::new(2.0, 0.0),
+            Vec2::new(0.0, 2.0),
+        ];
         assert!(is_self_intersecting(&bow));
     }
 
     #[test]
     fn oriented_boxes() {
-        let b = OrientedBox { center: Vec3::new(0.0, 0.5, 0.0), half_extents: Vec3::new(1.0, 0.5, 0.1), yaw_deg: 90.0 };
+        let b = OrientedBox {
+            center: Vec3::new(0.0, 0.5, 0.0),
+            half_extents: Vec3::new(1.0, 0.5, 0.1),
+            yaw_deg: 90.0,
+        };
         // Rotated 90°: the long axis now runs along z.
         assert!(b.footprint_contains(Vec2::new(0.05, 0.9)));
         assert!(!b.footprint_contains(Vec2::new(0.9, 0.05)));

@@ -26,13 +26,13 @@ pub mod render;
 pub mod rng;
 pub mod scene;
 pub mod splits;
-pub mod task;
 pub mod state;
+pub mod task;
 pub mod types;
 
 pub use action::Action;
 pub use catalogue::Catalogue;
 pub use env::{Env, EnvConfig, Metadata, StepResult};
 pub use error::SimError;
-pub use scene::{load_scene, LoadOptions, Scene};
+pub use scene::{LoadOptions, Scene, load_scene};
 pub use types::{AgentPose, ObjectId, Pose};

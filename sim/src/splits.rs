@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::error::SimError;
-use crate::scene::{load_scene, load_scene_str, LoadOptions, RoomType, Scene};
+use crate::scene::{LoadOptions, RoomType, Scene, load_scene, load_scene_str};
 
 /// One scene of a split.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -19,14 +19,23 @@ pub enum SceneRef {
     /// A file beside the manifest, e.g. `File("kitchen_1.ron")`.
     File(String),
     /// A generated floor plan and layout: `Generated(room: Kitchen, seed: 12, variant: 0)`.
-    Generated { room: RoomType, seed: u64, #[serde(default)] variant: u64 },
+    Generated {
+        room: RoomType,
+        seed: u64,
+        #[serde(default)]
+        variant: u64,
+    },
 }
 
 impl SceneRef {
     /// The floor plan this layout belongs to (files are their own floor plan).
     pub fn floor_plan(&self) -> SceneRef {
         match self {
-            SceneRef::Generated { room, seed, .. } => SceneRef::Generated { room: *room, seed: *seed, variant: 0 },
+            SceneRef::Generated { room, seed, .. } => SceneRef::Generated {
+                room: *room,
+                seed: *seed,
+                variant: 0,
+            },
             other => other.clone(),
         }
     }
@@ -34,9 +43,23 @@ impl SceneRef {
     /// A short readable name: the file stem or `gen_kitchen_12[_v1]`.
     pub fn name(&self) -> String {
         match self {
-            SceneRef::File(f) => Path::new(f).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
-            SceneRef::Generated { room, seed, variant: 0 } => format!("gen_{}_{seed}", crate::generate::room_slug(*room)),
-            SceneRef::Generated { room, seed, variant } => format!("gen_{}_{seed}_v{variant}", crate::generate::room_slug(*room)),
+            SceneRef::File(f) => Path::new(f)
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            SceneRef::Generated {
+                room,
+                seed,
+                variant: 0,
+            } => format!("gen_{}_{seed}", crate::generate::room_slug(*room)),
+            SceneRef::Generated {
+                room,
+                seed,
+                variant,
+            } => format!(
+                "gen_{}_{seed}_v{variant}",
+                crate::generate::room_slug(*room)
+            ),
         }
     }
 }
@@ -60,11 +83,19 @@ pub const SPLIT_NAMES: [&str; 4] = ["train", "valid_seen", "valid_unseen", "test
 impl Splits {
     /// Reads and checks a manifest.
     pub fn load(path: &Path) -> Result<Splits, SimError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SimError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        let text = std::fs::read_to_string(path).map_err(|e| SimError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
         let bad = |message: String| SimError::Config(format!("{}: {message}", path.display()));
-        let mut splits: Splits = ron::Options::default().from_str(&text).map_err(|e| bad(format!("{}: {}", e.span.start, e.code)))?;
+        let mut splits: Splits = ron::Options::default()
+            .from_str(&text)
+            .map_err(|e| bad(format!("{}: {}", e.span.start, e.code)))?;
         if splits.version != 1 {
-            return Err(bad(format!("unsupported splits version {}", splits.version)));
+            return Err(bad(format!(
+                "unsupported splits version {}",
+                splits.version
+            )));
         }
         splits.dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         splits.validate().map_err(bad)?;
@@ -76,7 +107,9 @@ impl Splits {
     pub fn validate(&self) -> Result<(), String> {
         for name in self.splits.keys() {
             if !SPLIT_NAMES.contains(&name.as_str()) {
-                return Err(format!("unknown split {name:?} (expected one of {SPLIT_NAMES:?})"));
+                return Err(format!(
+                    "unknown split {name:?} (expected one of {SPLIT_NAMES:?})"
+                ));
             }
         }
         let mut owner: HashMap<&SceneRef, &str> = HashMap::new();
@@ -87,17 +120,27 @@ impl Splits {
                 }
             }
         }
-        let train: Vec<SceneRef> = self.scenes("train").iter().map(SceneRef::floor_plan).collect();
+        let train: Vec<SceneRef> = self
+            .scenes("train")
+            .iter()
+            .map(SceneRef::floor_plan)
+            .collect();
         for split in ["valid_unseen", "test_unseen"] {
             for s in self.scenes(split) {
                 if train.contains(&s.floor_plan()) {
-                    return Err(format!("{split} scene {} uses a floor plan that train uses", s.name()));
+                    return Err(format!(
+                        "{split} scene {} uses a floor plan that train uses",
+                        s.name()
+                    ));
                 }
             }
         }
         for s in self.scenes("valid_seen") {
             if !train.contains(&s.floor_plan()) {
-                return Err(format!("valid_seen scene {} is not a layout of a train floor plan", s.name()));
+                return Err(format!(
+                    "valid_seen scene {} is not a layout of a train floor plan",
+                    s.name()
+                ));
             }
         }
         Ok(())
@@ -105,14 +148,21 @@ impl Splits {
 
     /// The scenes of `split` (empty when it is not listed).
     pub fn scenes(&self, split: &str) -> &[SceneRef] {
-        self.splits.get(split).map(Vec::as_slice).unwrap_or_default()
+        self.splits
+            .get(split)
+            .map(Vec::as_slice)
+            .unwrap_or_default()
     }
 
     /// Loads (or generates) a scene of the manifest.
     pub fn load_scene(&self, r: &SceneRef, options: &LoadOptions) -> Result<Scene, SimError> {
         match r {
             SceneRef::File(f) => load_scene(&self.dir.join(f), options),
-            SceneRef::Generated { room, seed, variant } => {
+            SceneRef::Generated {
+                room,
+                seed,
+                variant,
+            } => {
                 let (text, _) = crate::generate::generate_layout(*room, *seed, *variant, options)?;
                 load_scene_str(&text, Path::new(&format!("{}.ron", r.name())), options)
             }
@@ -125,7 +175,8 @@ mod tests {
     use super::*;
 
     fn manifest(body: &str) -> Result<(), String> {
-        let splits: Splits = ron::from_str(&format!("Splits(version: 1, splits: {{{body}}})")).map_err(|e| e.to_string())?;
+        let splits: Splits = ron::from_str(&format!("Splits(version: 1, splits: {{{body}}})"))
+            .map_err(|e| e.to_string())?;
         splits.validate()
     }
 
@@ -160,10 +211,16 @@ mod tests {
     fn the_bundled_manifest_holds_120_floor_plans_30_per_room_type() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/splits.ron");
         let s = Splits::load(&path).unwrap();
-        let mut plans: Vec<SceneRef> = SPLIT_NAMES.iter().flat_map(|n| s.scenes(n).iter().map(SceneRef::floor_plan)).collect();
+        let mut plans: Vec<SceneRef> = SPLIT_NAMES
+            .iter()
+            .flat_map(|n| s.scenes(n).iter().map(SceneRef::floor_plan))
+            .collect();
         plans.sort();
         plans.dedup();
         assert_eq!(plans.len(), 120);
-        assert_eq!(s.scenes("valid_unseen").len() + s.scenes("test_unseen").len(), 12);
+        assert_eq!(
+            s.scenes("valid_unseen").len() + s.scenes("test_unseen").len(),
+            12
+        );
     }
 }

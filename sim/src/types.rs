@@ -45,7 +45,12 @@ impl Pose {
     /// Maps a point given in the pose's frame (origin at the bottom centre) to world space.
     pub fn transform_point(&self, local: Vec3) -> Vec3 {
         let (s, c) = self.yaw_deg.to_radians().sin_cos();
-        self.position + Vec3::new(c * local.x + s * local.z, local.y, -s * local.x + c * local.z)
+        self.position
+            + Vec3::new(
+                c * local.x + s * local.z,
+                local.y,
+                -s * local.x + c * local.z,
+            )
     }
 
     /// Maps a world-space point into the pose's frame.
@@ -109,16 +114,29 @@ mod tests {
 
     #[test]
     fn yaw_follows_ai2thor_conventions() {
-        let p = Pose { position: Vec3::ZERO, yaw_deg: 90.0 };
+        let p = Pose {
+            position: Vec3::ZERO,
+            yaw_deg: 90.0,
+        };
         assert!((p.forward() - Vec3::X).length() < 1e-6);
-        let a = AgentPose { position: Vec2::ZERO, rotation_deg: 0.0, horizon_deg: 0.0 };
+        let a = AgentPose {
+            position: Vec2::ZERO,
+            rotation_deg: 0.0,
+            horizon_deg: 0.0,
+        };
         assert!((a.forward() - Vec2::Y).length() < 1e-6);
-        assert!((a.right() - Vec2::X).length() < 1e-6, "at 0° the agent's right is +x");
+        assert!(
+            (a.right() - Vec2::X).length() < 1e-6,
+            "at 0° the agent's right is +x"
+        );
     }
 
     #[test]
     fn transforms_round_trip() {
-        let p = Pose { position: Vec3::new(1.0, 0.5, -2.0), yaw_deg: 33.0 };
+        let p = Pose {
+            position: Vec3::new(1.0, 0.5, -2.0),
+            yaw_deg: 33.0,
+        };
         let w = p.transform_point(Vec3::new(0.3, 0.1, -0.7));
         let back = p.inverse_transform_point(w);
         assert!((back - Vec3::new(0.3, 0.1, -0.7)).length() < 1e-5);

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use clap::Args;
-use sim::{load_scene, Action, Env, LoadOptions};
+use sim::{Action, Env, LoadOptions, load_scene};
 
 #[derive(Args)]
 pub struct BenchArgs {
@@ -51,7 +51,16 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
     config.render.width = args.size;
     config.render.height = args.size;
     let mut env = Env::new(config, scene.clone(), 0)?;
-    let cycle = [Action::MoveAhead, Action::MoveAhead, Action::RotateRight, Action::MoveAhead, Action::LookDown, Action::LookUp, Action::RotateLeft, Action::MoveBack];
+    let cycle = [
+        Action::MoveAhead,
+        Action::MoveAhead,
+        Action::RotateRight,
+        Action::MoveAhead,
+        Action::LookDown,
+        Action::LookUp,
+        Action::RotateLeft,
+        Action::MoveBack,
+    ];
     let mut times = Vec::with_capacity(args.steps);
     let mut succeeded = 0;
     let started = Instant::now();

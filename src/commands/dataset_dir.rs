@@ -37,21 +37,30 @@ pub struct Marker {
 }
 
 pub fn marker_path(dir: &Path, split: &str, index: u64) -> PathBuf {
-    dir.join(split).join("index").join(format!("{index:06}.json"))
+    dir.join(split)
+        .join("index")
+        .join(format!("{index:06}.json"))
 }
 
 /// Every marker of `split`, by index.
 pub fn markers(dir: &Path, split: &str) -> anyhow::Result<BTreeMap<u64, Marker>> {
     let folder = dir.join(split).join("index");
     let mut out = BTreeMap::new();
-    let Ok(entries) = std::fs::read_dir(&folder) else { return Ok(out) };
+    let Ok(entries) = std::fs::read_dir(&folder) else {
+        return Ok(out);
+    };
     for e in entries {
         let path = e?.path();
-        if path.extension().is_none_or(|x| x != "json") || path.file_name().is_some_and(|n| n.to_string_lossy().starts_with('.')) {
+        if path.extension().is_none_or(|x| x != "json")
+            || path
+                .file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with('.'))
+        {
             continue;
         }
         let text = std::fs::read_to_string(&path).with_context(|| path.display().to_string())?;
-        let m: Marker = serde_json::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{}:{}: {e}", path.display(), e.line(), e.column()))?;
+        let m: Marker = serde_json::from_str(&text)
+            .map_err(|e| anyhow::anyhow!("{}:{}:{}: {e}", path.display(), e.line(), e.column()))?;
         out.insert(m.index, m);
     }
     Ok(out)
@@ -59,15 +68,25 @@ pub fn markers(dir: &Path, split: &str) -> anyhow::Result<BTreeMap<u64, Marker>>
 
 /// The splits manifest: `--scenes` or the bundled one.
 pub fn splits_manifest(path: Option<&Path>) -> anyhow::Result<Splits> {
-    let path = path.map(Path::to_path_buf).unwrap_or_else(|| super::bundled_scenes_dir().join("splits.ron"));
+    let path = path
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| super::bundled_scenes_dir().join("splits.ron"));
     Ok(Splits::load(&path)?)
 }
 
 /// Loads (or generates) scenes, in parallel.
-pub fn load_scenes(splits: &Splits, refs: &[SceneRef]) -> anyhow::Result<Vec<(SceneRef, Arc<Scene>)>> {
+pub fn load_scenes(
+    splits: &Splits,
+    refs: &[SceneRef],
+) -> anyhow::Result<Vec<(SceneRef, Arc<Scene>)>> {
     let options = LoadOptions::default();
     refs.par_iter()
-        .map(|r| splits.load_scene(r, &options).map(|s| (r.clone(), Arc::new(s))).map_err(|e| anyhow::anyhow!("scene {}: {e}", r.name())))
+        .map(|r| {
+            splits
+                .load_scene(r, &options)
+                .map(|s| (r.clone(), Arc::new(s)))
+                .map_err(|e| anyhow::anyhow!("scene {}: {e}", r.name()))
+        })
         .collect()
 }
 
@@ -75,9 +94,11 @@ pub fn load_scenes(splits: &Splits, refs: &[SceneRef]) -> anyhow::Result<Vec<(Sc
 pub fn progress(len: u64, what: &str) -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new(len);
     bar.set_style(
-        indicatif::ProgressStyle::with_template("{msg:>10} [{bar:40}] {pos}/{len} ({per_sec}, {eta} left)")
-            .expect("a valid template")
-            .progress_chars("=> "),
+        indicatif::ProgressStyle::with_template(
+            "{msg:>10} [{bar:40}] {pos}/{len} ({per_sec}, {eta} left)",
+        )
+        .expect("a valid template")
+        .progress_chars("=> "),
     );
     bar.set_message(what.to_string());
     bar

@@ -11,7 +11,7 @@ use clap::{Args, ValueEnum};
 use rayon::prelude::*;
 use sim::agent::{Agent, ExpertAgent, RandomAgent};
 use sim::dataset::TrajData;
-use sim::evaluation::{run_episode, run_subgoal, EvalLimits};
+use sim::evaluation::{EvalLimits, run_episode, run_subgoal};
 use sim::metrics::{EpisodeOutcome, SplitMetrics};
 use sim::output::{encode_gif, rgb_image, write_atomic, write_png};
 use sim::{Env, Scene};
@@ -73,21 +73,49 @@ struct EpisodeResult {
 
 pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
     let all = markers(&args.data, &args.split)?;
-    let mut paths: Vec<PathBuf> = all.values().filter(|m| m.failure.is_none()).map(|m| args.data.join(&m.path).join("traj_data.json")).collect();
+    let mut paths: Vec<PathBuf> = all
+        .values()
+        .filter(|m| m.failure.is_none())
+        .map(|m| args.data.join(&m.path).join("traj_data.json"))
+        .collect();
     if paths.is_empty() {
-        anyhow::bail!("{}: no episodes of split {:?} (run `hearth gen --split {} --out {}` first)", args.data.display(), args.split, args.split, args.data.display());
+        anyhow::bail!(
+            "{}: no episodes of split {:?} (run `hearth gen --split {} --out {}` first)",
+            args.data.display(),
+            args.split,
+            args.split,
+            args.data.display()
+        );
     }
     if let Some(n) = args.limit {
         paths.truncate(n);
     }
-    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)).max(1);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
-    let trajs: Vec<TrajData> = pool.install(|| paths.par_iter().map(|p| TrajData::load(p).map_err(anyhow::Error::from)).collect::<anyhow::Result<_>>())?;
+    let jobs = args
+        .jobs
+        .unwrap_or_else(|| {
+            std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1)
+        })
+        .max(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .stack_size(super::WORKER_STACK_BYTES)
+        .build()?;
+    let trajs: Vec<TrajData> = pool.install(|| {
+        paths
+            .par_iter()
+            .map(|p| TrajData::load(p).map_err(anyhow::Error::from))
+            .collect::<anyhow::Result<_>>()
+    })?;
     let splits = splits_manifest(args.scenes.as_deref())?;
     let mut refs: Vec<_> = trajs.iter().map(|t| t.scene.hearth_scene.clone()).collect();
     refs.sort();
     refs.dedup();
-    let scenes: HashMap<_, Arc<Scene>> = pool.install(|| load_scenes(&splits, &refs))?.into_iter().collect();
+    let scenes: HashMap<_, Arc<Scene>> = pool
+        .install(|| load_scenes(&splits, &refs))?
+        .into_iter()
+        .collect();
     let mut config = super::env_config(args.config.as_deref())?;
     config.render.renderer = args.renderer;
     config.render.threads = 1;
@@ -101,7 +129,12 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
         AgentKind::Expert => "expert",
         AgentKind::Random => "random",
     };
-    eprintln!("eval {} agent on {} episodes of {} ({jobs} jobs)", agent_name, trajs.len(), args.split);
+    eprintln!(
+        "eval {} agent on {} episodes of {} ({jobs} jobs)",
+        agent_name,
+        trajs.len(),
+        args.split
+    );
     let bar = progress(trajs.len() as u64, "episodes");
     let started = Instant::now();
     let results: anyhow::Result<Vec<EpisodeResult>> = pool.install(|| {
@@ -115,21 +148,39 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
                         Some(e) => e,
                         None => env.insert(Env::new(config.clone(), scene.clone(), 0)?),
                     };
-                    let demo = traj.demonstration().map_err(|e| anyhow::anyhow!("{}: {e}", traj.task_id))?;
+                    let demo = traj
+                        .demonstration()
+                        .map_err(|e| anyhow::anyhow!("{}: {e}", traj.task_id))?;
                     let mut agent: Box<dyn Agent> = match args.agent {
                         AgentKind::Expert => Box::new(ExpertAgent::default()),
                         AgentKind::Random => Box::new(RandomAgent::new(args.seed)),
                     };
                     let mut frames = Vec::new();
                     let keep = args.save_frames.is_some().then_some(&mut frames);
-                    let outcome = run_episode(env, scene.clone(), traj, &demo, agent.as_mut(), &limits, keep)?;
+                    let outcome = run_episode(
+                        env,
+                        scene.clone(),
+                        traj,
+                        &demo,
+                        agent.as_mut(),
+                        &limits,
+                        keep,
+                    )?;
                     if let Some(dir) = &args.save_frames {
                         save_frames(dir, &traj.task_id, &frames)?;
                     }
                     let mut subgoals = Vec::new();
                     if !args.no_subgoals {
                         for k in 0..demo.subgoals.len() {
-                            let ok = run_subgoal(env, scene.clone(), traj, &demo, k, agent.as_mut(), &limits)?;
+                            let ok = run_subgoal(
+                                env,
+                                scene.clone(),
+                                traj,
+                                &demo,
+                                k,
+                                agent.as_mut(),
+                                &limits,
+                            )?;
                             subgoals.push((demo.subgoals[k].kind.name().to_string(), ok));
                         }
                     }
@@ -142,10 +193,22 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
     bar.finish_and_clear();
     let results = results?;
     let seconds = started.elapsed().as_secs_f64();
-    let subgoals: Vec<(String, bool)> = results.iter().flat_map(|r| r.subgoals.iter().cloned()).collect();
-    let metrics = SplitMetrics::new(&args.split, agent_name, results.into_iter().map(|r| r.outcome).collect(), &subgoals);
+    let subgoals: Vec<(String, bool)> = results
+        .iter()
+        .flat_map(|r| r.subgoals.iter().cloned())
+        .collect();
+    let metrics = SplitMetrics::new(
+        &args.split,
+        agent_name,
+        results.into_iter().map(|r| r.outcome).collect(),
+        &subgoals,
+    );
     print!("{}", metrics.table());
-    println!("({:.1} s, {:.1} episodes/s)", seconds, metrics.episodes as f64 / seconds.max(1e-9));
+    println!(
+        "({:.1} s, {:.1} episodes/s)",
+        seconds,
+        metrics.episodes as f64 / seconds.max(1e-9)
+    );
     if let Some(out) = &args.out {
         write_atomic(out, serde_json::to_string_pretty(&metrics)?.as_bytes())?;
         println!("wrote {}", out.display());
@@ -153,13 +216,20 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn save_frames(dir: &std::path::Path, task_id: &str, frames: &[sim::render::Frame]) -> anyhow::Result<()> {
+fn save_frames(
+    dir: &std::path::Path,
+    task_id: &str,
+    frames: &[sim::render::Frame],
+) -> anyhow::Result<()> {
     let folder = dir.join(task_id);
     std::fs::create_dir_all(&folder).with_context(|| folder.display().to_string())?;
     let images: Vec<_> = frames.iter().map(rgb_image).collect();
     for (k, im) in images.iter().enumerate() {
         write_png(&folder.join(format!("{k:04}.png")), im)?;
     }
-    write_atomic(&dir.join(format!("{task_id}.gif")), &encode_gif(&images, 25)?)?;
+    write_atomic(
+        &dir.join(format!("{task_id}.gif")),
+        &encode_gif(&images, 25)?,
+    )?;
     Ok(())
 }

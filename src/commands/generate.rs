@@ -9,13 +9,13 @@ use anyhow::Context;
 use clap::Args;
 use rayon::prelude::*;
 use serde::Serialize;
-use sim::dataset::{record_episode, write_npy_u8, EpisodeRequest, Recording};
+use sim::Env;
+use sim::dataset::{EpisodeRequest, Recording, record_episode, write_npy_u8};
 use sim::expert::ExpertConfig;
 use sim::language::LanguageStats;
 use sim::output::{encode_png, rgb_image, write_atomic};
-use sim::Env;
 
-use super::dataset_dir::{load_scenes, marker_path, markers, progress, splits_manifest, Marker};
+use super::dataset_dir::{Marker, load_scenes, marker_path, markers, progress, splits_manifest};
 
 #[derive(Args)]
 pub struct GenArgs {
@@ -65,8 +65,17 @@ pub struct Shard {
 impl std::str::FromStr for Shard {
     type Err = String;
     fn from_str(s: &str) -> Result<Shard, String> {
-        let (i, n) = s.split_once('/').ok_or_else(|| format!("shard {s:?}: expected I/N, e.g. 3/16"))?;
-        let (index, count): (u64, u64) = (i.trim().parse().map_err(|_| format!("shard {s:?}: bad I"))?, n.trim().parse().map_err(|_| format!("shard {s:?}: bad N"))?);
+        let (i, n) = s
+            .split_once('/')
+            .ok_or_else(|| format!("shard {s:?}: expected I/N, e.g. 3/16"))?;
+        let (index, count): (u64, u64) = (
+            i.trim()
+                .parse()
+                .map_err(|_| format!("shard {s:?}: bad I"))?,
+            n.trim()
+                .parse()
+                .map_err(|_| format!("shard {s:?}: bad N"))?,
+        );
         if count == 0 || index >= count {
             return Err(format!("shard {s:?}: need 0 <= I < N"));
         }
@@ -87,21 +96,42 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
     let splits = splits_manifest(args.scenes.as_deref())?;
     let refs = splits.scenes(&args.split).to_vec();
     if refs.is_empty() {
-        anyhow::bail!("split {:?} has no scenes in the manifest (splits: {:?})", args.split, splits.splits.keys().collect::<Vec<_>>());
+        anyhow::bail!(
+            "split {:?} has no scenes in the manifest (splits: {:?})",
+            args.split,
+            splits.splits.keys().collect::<Vec<_>>()
+        );
     }
     let mut config = super::env_config(args.config.as_deref())?;
     config.render.renderer = args.renderer;
     // Episodes run in parallel; each renders on one thread, and only when a frame is needed.
     config.render.threads = 1;
     config.render.on_demand = true;
+    // Without frames nobody looks at colour: masks need only instance ids.
+    config.render.colour = args.frames;
     config.random_start = false;
-    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)).max(1);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
+    let jobs = args
+        .jobs
+        .unwrap_or_else(|| {
+            std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1)
+        })
+        .max(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .stack_size(super::WORKER_STACK_BYTES)
+        .build()?;
     let scenes = pool.install(|| load_scenes(&splits, &refs))?;
-    std::fs::create_dir_all(args.out.join(&args.split).join("index")).with_context(|| args.out.display().to_string())?;
+    std::fs::create_dir_all(args.out.join(&args.split).join("index"))
+        .with_context(|| args.out.display().to_string())?;
     let done = markers(&args.out, &args.split)?;
-    let todo: Vec<u64> = (0..args.episodes).filter(|i| i % args.shard.count == args.shard.index && !done.contains_key(i)).collect();
-    let mine = (0..args.episodes).filter(|i| i % args.shard.count == args.shard.index).count();
+    let todo: Vec<u64> = (0..args.episodes)
+        .filter(|i| i % args.shard.count == args.shard.index && !done.contains_key(i))
+        .collect();
+    let mine = (0..args.episodes)
+        .filter(|i| i % args.shard.count == args.shard.index)
+        .count();
     eprintln!(
         "gen {}: {} scenes, {} of this shard's {mine} episodes to make ({} already done), {jobs} jobs{}",
         args.split,
@@ -137,7 +167,9 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
                             Marker {
                                 index,
                                 path: String::new(),
-                                task_type: sim::task::TaskType::ALL[(index % 7) as usize].name().into(),
+                                task_type: sim::task::TaskType::ALL[(index % 7) as usize]
+                                    .name()
+                                    .into(),
                                 scene: String::new(),
                                 attempts: 40,
                                 expert_actions: 0,
@@ -146,7 +178,10 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
                             }
                         }
                     };
-                    write_atomic(&marker_path(&args.out, &args.split, index), serde_json::to_string(&marker)?.as_bytes())?;
+                    write_atomic(
+                        &marker_path(&args.out, &args.split, index),
+                        serde_json::to_string(&marker)?.as_bytes(),
+                    )?;
                     bar.inc(1);
                     Ok(())
                 },
@@ -160,7 +195,14 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
     eprintln!(
         "made {made} episodes in {seconds:.1} s ({:.1} episodes/s){}",
         made as f64 / seconds.max(1e-9),
-        if failures.load(Ordering::Relaxed) > 0 { format!("; {} indices had no solvable task", failures.load(Ordering::Relaxed)) } else { String::new() }
+        if failures.load(Ordering::Relaxed) > 0 {
+            format!(
+                "; {} indices had no solvable task",
+                failures.load(Ordering::Relaxed)
+            )
+        } else {
+            String::new()
+        }
     );
     write_manifest(&args.out, args.seed)?;
     Ok(ExitCode::SUCCESS)
@@ -169,7 +211,9 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
 /// Writes an episode's files (frames first, `traj_data.json` last) and returns its marker.
 fn write_episode(out: &Path, split: &str, rec: Recording) -> anyhow::Result<Marker> {
     let mut traj = rec.traj;
-    let rel = PathBuf::from(split).join(traj.pddl_params_folder()).join(&traj.task_id);
+    let rel = PathBuf::from(split)
+        .join(traj.pddl_params_folder())
+        .join(&traj.task_id);
     let dir = out.join(&rel);
     std::fs::create_dir_all(&dir).with_context(|| dir.display().to_string())?;
     if !rec.frames.is_empty() {
@@ -182,12 +226,27 @@ fn write_episode(out: &Path, split: &str, rec: Recording) -> anyhow::Result<Mark
             let name = format!("{k:09}.png");
             write_atomic(&images.join(&name), &encode_png(&rgb_image(f))?)?;
             all.extend_from_slice(&f.rgb);
-            let high_idx = traj.plan.low_actions.get(k).map(|a| a.high_idx).unwrap_or(last_high);
-            traj.images.push(sim::dataset::ImageRef { low_idx: k, high_idx, image_name: name });
+            let high_idx = traj
+                .plan
+                .low_actions
+                .get(k)
+                .map(|a| a.high_idx)
+                .unwrap_or(last_high);
+            traj.images.push(sim::dataset::ImageRef {
+                low_idx: k,
+                high_idx,
+                image_name: name,
+            });
         }
-        write_atomic(&dir.join("frames.npy"), &write_npy_u8(&[rec.frames.len(), h, w, 3], &all))?;
+        write_atomic(
+            &dir.join("frames.npy"),
+            &write_npy_u8(&[rec.frames.len(), h, w, 3], &all),
+        )?;
     }
-    write_atomic(&dir.join("traj_data.json"), serde_json::to_string_pretty(&traj)?.as_bytes())?;
+    write_atomic(
+        &dir.join("traj_data.json"),
+        serde_json::to_string_pretty(&traj)?.as_bytes(),
+    )?;
     Ok(Marker {
         index: traj.hearth.index,
         path: rel.to_string_lossy().into_owned(),
@@ -217,19 +276,31 @@ pub fn write_manifest(out: &Path, seed: u64) -> anyhow::Result<()> {
         let summary = SplitSummary {
             episodes: ok.len(),
             failed_indices: m.len() - ok.len(),
-            expert_actions_mean: ok.iter().map(|k| k.expert_actions as f64).sum::<f64>() / ok.len().max(1) as f64,
+            expert_actions_mean: ok.iter().map(|k| k.expert_actions as f64).sum::<f64>()
+                / ok.len().max(1) as f64,
             by_task_type: by_type,
             language: LanguageStats::of(ok.iter().flat_map(|k| &k.anns)),
         };
-        splits.insert(split.into(), serde_json::to_value(ok.iter().map(|k| &k.path).collect::<Vec<_>>())?);
+        splits.insert(
+            split.into(),
+            serde_json::to_value(ok.iter().map(|k| &k.path).collect::<Vec<_>>())?,
+        );
         summaries.insert(split.into(), serde_json::to_value(summary)?);
     }
     let manifest = serde_json::json!({ "format": "hearth-alfred-1", "seed": seed, "splits": splits, "summary": summaries });
-    write_atomic(&out.join("manifest.json"), serde_json::to_string_pretty(&manifest)?.as_bytes())?;
+    write_atomic(
+        &out.join("manifest.json"),
+        serde_json::to_string_pretty(&manifest)?.as_bytes(),
+    )?;
     for (split, s) in &summaries {
         eprintln!(
             "{split}: {} episodes, mean {:.1} expert actions; language: {} words, {:.1}% distinct instructions",
-            s["episodes"], s["expert_actions_mean"].as_f64().unwrap_or(0.0), s["language"]["vocabulary"], s["language"]["distinct_instructions_pct"].as_f64().unwrap_or(0.0)
+            s["episodes"],
+            s["expert_actions_mean"].as_f64().unwrap_or(0.0),
+            s["language"]["vocabulary"],
+            s["language"]["distinct_instructions_pct"]
+                .as_f64()
+                .unwrap_or(0.0)
         );
     }
     Ok(())

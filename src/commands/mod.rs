@@ -32,7 +32,9 @@ pub fn scene_files(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
 
 /// Manifests such as `splits.ron` live beside scenes; a scene file's top-level item is `Scene(` or `(`.
 fn is_scene_file(path: &Path) -> bool {
-    let Ok(text) = std::fs::read_to_string(path) else { return true };
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return true;
+    };
     let body = text
         .lines()
         .map(str::trim)
@@ -50,14 +52,29 @@ pub fn bundled_scenes_dir() -> PathBuf {
 /// Reads an environment configuration (RON, or JSON for `.json` files); the defaults otherwise.
 /// Unknown fields are refused, naming the file and position.
 pub fn env_config(path: Option<&Path>) -> anyhow::Result<sim::EnvConfig> {
-    let Some(path) = path else { return Ok(sim::EnvConfig::default()) };
-    let text = std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-    let config: sim::EnvConfig = if path.extension().is_some_and(|e| e == "json") {
-        serde_json::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{}:{}: {e}", path.display(), e.line(), e.column()))?
-    } else {
-        ron::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{}: {}", path.display(), e.span.start, e.code))?
+    let Some(path) = path else {
+        return Ok(sim::EnvConfig::default());
     };
-    config.agent.validate().map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-    config.render.validate().map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    let text =
+        std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    let config: sim::EnvConfig = if path.extension().is_some_and(|e| e == "json") {
+        serde_json::from_str(&text)
+            .map_err(|e| anyhow::anyhow!("{}:{}:{}: {e}", path.display(), e.line(), e.column()))?
+    } else {
+        ron::from_str(&text)
+            .map_err(|e| anyhow::anyhow!("{}:{}: {}", path.display(), e.span.start, e.code))?
+    };
+    config
+        .agent
+        .validate()
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    config
+        .render
+        .validate()
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     Ok(config)
 }
+
+/// Stack of worker threads: loading a scene (parsing, validating, building its physics world)
+/// needs more than the 2 MiB a spawned thread gets by default; the main thread has 8 MiB.
+pub const WORKER_STACK_BYTES: usize = 16 << 20;

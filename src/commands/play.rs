@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use clap::Args;
-use sim::{load_scene, Action, Env, LoadOptions, StepResult};
+use sim::{Action, Env, LoadOptions, StepResult, load_scene};
 
 #[derive(Args)]
 pub struct PlayArgs {
@@ -35,7 +35,10 @@ pub struct PlayArgs {
 }
 
 pub fn run(args: PlayArgs) -> anyhow::Result<ExitCode> {
-    let actions = Action::parse_list(&args.actions)?.into_iter().map(load_mask_target).collect::<anyhow::Result<Vec<_>>>()?;
+    let actions = Action::parse_list(&args.actions)?
+        .into_iter()
+        .map(load_mask_target)
+        .collect::<anyhow::Result<Vec<_>>>()?;
     let scene = Arc::new(load_scene(&args.scene, &LoadOptions::default())?);
     let mut config = super::env_config(args.config.as_deref())?;
     config.render.renderer = args.renderer;
@@ -102,7 +105,11 @@ pub fn run(args: PlayArgs) -> anyhow::Result<ExitCode> {
 
 fn print_step(n: usize, r: &StepResult) {
     let a = &r.metadata.agent;
-    let status = if r.success { "ok  ".to_string() } else { "FAIL".to_string() };
+    let status = if r.success {
+        "ok  ".to_string()
+    } else {
+        "FAIL".to_string()
+    };
     print!(
         "{n:>4}  {:<22} {status}  pos ({:.2}, {:.2})  rot {:>3}°  horizon {:>3}°",
         r.action.to_string(),
@@ -119,12 +126,18 @@ fn print_step(n: usize, r: &StepResult) {
 
 /// An interaction whose target names a `.png` file acts on that file's mask (nonzero pixels).
 fn load_mask_target(action: Action) -> anyhow::Result<Action> {
-    let Some(sim::action::Target::ObjectId(name)) = action.target() else { return Ok(action) };
+    let Some(sim::action::Target::ObjectId(name)) = action.target() else {
+        return Ok(action);
+    };
     if !name.to_ascii_lowercase().ends_with(".png") {
         return Ok(action);
     }
     let image = sim::output::read_png(std::path::Path::new(name))?;
-    let bits: Vec<u8> = image.pixels.chunks_exact(3).map(|p| u8::from(p.iter().any(|&v| v > 127))).collect();
+    let bits: Vec<u8> = image
+        .pixels
+        .chunks_exact(3)
+        .map(|p| u8::from(p.iter().any(|&v| v > 127)))
+        .collect();
     let mask = sim::action::Mask::from_bitmap(&bits, image.width, image.height);
     Ok(Action::interaction(action.name(), sim::action::Target::Mask(mask)).unwrap_or(action))
 }

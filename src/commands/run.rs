@@ -10,7 +10,7 @@ use std::time::Instant;
 use clap::Args;
 use glam::{Vec2, Vec3};
 use serde::Serialize;
-use sim::{load_scene, Action, Env, EnvConfig, LoadOptions};
+use sim::{Action, Env, EnvConfig, LoadOptions, load_scene};
 
 #[derive(Args)]
 pub struct RunArgs {
@@ -36,7 +36,11 @@ struct TourResult {
 }
 
 pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
-    let paths = if args.paths.is_empty() { vec![super::bundled_scenes_dir()] } else { args.paths };
+    let paths = if args.paths.is_empty() {
+        vec![super::bundled_scenes_dir()]
+    } else {
+        args.paths
+    };
     let files = super::scene_files(&paths)?;
     if files.is_empty() {
         anyhow::bail!("no scene files found in {paths:?}");
@@ -55,8 +59,14 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         std::fs::rename(&tmp, out).map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
         println!("wrote {}", out.display());
     }
-    let all_visited = results.iter().all(|r| r.receptacles_visited == r.receptacles && r.failed_actions == 0);
-    Ok(if all_visited { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+    let all_visited = results
+        .iter()
+        .all(|r| r.receptacles_visited == r.receptacles && r.failed_actions == 0);
+    Ok(if all_visited {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
 }
 
 fn tour(scene: Arc<sim::Scene>) -> anyhow::Result<TourResult> {
@@ -91,16 +101,26 @@ fn tour(scene: Arc<sim::Scene>) -> anyhow::Result<TourResult> {
             }
             let to = Vec2::new(nearest.x - p.x, nearest.z - p.y);
             let r = (heading as f32 * 90.0).to_radians();
-            to.length() < 1e-3 || Vec2::new(r.sin(), r.cos()).dot(to.normalize()) >= std::f32::consts::FRAC_1_SQRT_2
+            to.length() < 1e-3
+                || Vec2::new(r.sin(), r.cos()).dot(to.normalize())
+                    >= std::f32::consts::FRAC_1_SQRT_2
         };
-        let Some(plan) = graph.plan(env.agent(), facing) else { continue };
+        let Some(plan) = graph.plan(env.agent(), facing) else {
+            continue;
+        };
         for action in &plan {
             let before = env.agent().position;
             let r = env.step(action);
             result.actions += 1;
             if !r.success {
                 result.failed_actions += 1;
-                eprintln!("{}: step {} {action} at {:?} failed: {}", scene.name, result.actions, before, r.error.unwrap_or_default());
+                eprintln!(
+                    "{}: step {} {action} at {:?} failed: {}",
+                    scene.name,
+                    result.actions,
+                    before,
+                    r.error.unwrap_or_default()
+                );
             }
             if *action == Action::MoveAhead {
                 result.walked_m += (env.agent().position - before).length();
@@ -109,7 +129,11 @@ fn tour(scene: Arc<sim::Scene>) -> anyhow::Result<TourResult> {
         result.receptacles_visited += 1;
     }
     let secs = started.elapsed().as_secs_f64();
-    result.steps_per_s = if secs > 0.0 { result.actions as f64 / secs } else { 0.0 };
+    result.steps_per_s = if secs > 0.0 {
+        result.actions as f64 / secs
+    } else {
+        0.0
+    };
     Ok(result)
 }
 

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Subcommand};
-use sim::{load_scene, LoadOptions, SimError};
+use sim::{LoadOptions, SimError, load_scene};
 
 #[derive(Subcommand)]
 pub enum SceneCommand {
@@ -80,16 +80,27 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
             Ok(scene) => {
                 let objects = scene.entities.len();
                 if args.json {
-                    println!("{}", serde_json::json!({"file": file.display().to_string(), "ok": true, "objects": objects}));
+                    println!(
+                        "{}",
+                        serde_json::json!({"file": file.display().to_string(), "ok": true, "objects": objects})
+                    );
                 } else {
-                    println!("ok    {}  ({} rooms, {} objects)", file.display(), scene.rooms.len(), objects);
+                    println!(
+                        "ok    {}  ({} rooms, {} objects)",
+                        file.display(),
+                        scene.rooms.len(),
+                        objects
+                    );
                 }
             }
             Err(SimError::Scene(diagnostics)) => {
                 failed += 1;
                 if args.json {
                     let problems: Vec<String> = diagnostics.iter().map(|d| d.to_string()).collect();
-                    println!("{}", serde_json::json!({"file": file.display().to_string(), "ok": false, "problems": problems}));
+                    println!(
+                        "{}",
+                        serde_json::json!({"file": file.display().to_string(), "ok": false, "problems": problems})
+                    );
                 } else {
                     println!("FAIL  {}", file.display());
                     for d in &diagnostics {
@@ -111,19 +122,29 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
             let mut count = 0;
             for name in sim::splits::SPLIT_NAMES {
                 for r in splits.scenes(name) {
-                    splits.load_scene(r, &options).map_err(|e| sim::SimError::Config(format!("{name}: {}: {e}", r.name())))?;
+                    splits
+                        .load_scene(r, &options)
+                        .map_err(|e| sim::SimError::Config(format!("{name}: {}: {e}", r.name())))?;
                     count += 1;
                 }
             }
             Ok(count)
         });
         match outcome {
-            Ok(count) if !args.json => println!("ok    {}  ({count} scenes in 4 splits)", manifest.display()),
-            Ok(count) => println!("{}", serde_json::json!({"file": manifest.display().to_string(), "ok": true, "scenes": count})),
+            Ok(count) if !args.json => {
+                println!("ok    {}  ({count} scenes in 4 splits)", manifest.display())
+            }
+            Ok(count) => println!(
+                "{}",
+                serde_json::json!({"file": manifest.display().to_string(), "ok": true, "scenes": count})
+            ),
             Err(e) => {
                 manifests_failed += 1;
                 if args.json {
-                    println!("{}", serde_json::json!({"file": manifest.display().to_string(), "ok": false, "problems": [e.to_string()]}));
+                    println!(
+                        "{}",
+                        serde_json::json!({"file": manifest.display().to_string(), "ok": false, "problems": [e.to_string()]})
+                    );
                 } else {
                     println!("FAIL  {}\n  {e}", manifest.display());
                 }
@@ -131,21 +152,38 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
         }
     }
     if !args.json {
-        println!("{} of {} scene files passed", files.len() - failed, files.len());
+        println!(
+            "{} of {} scene files passed",
+            files.len() - failed,
+            files.len()
+        );
     }
-    Ok(if failed == 0 && manifests_failed == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+    Ok(if failed == 0 && manifests_failed == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
 }
 
 /// Parses `x,z,rotation_deg,horizon_deg`.
 pub fn parse_pose(text: &str) -> anyhow::Result<sim::Action> {
     let v: Vec<f32> = text
         .split(',')
-        .map(|p| p.trim().parse::<f32>().map_err(|_| anyhow::anyhow!("--pose {text:?}: {p:?} is not a number")))
+        .map(|p| {
+            p.trim()
+                .parse::<f32>()
+                .map_err(|_| anyhow::anyhow!("--pose {text:?}: {p:?} is not a number"))
+        })
         .collect::<anyhow::Result<_>>()?;
     if v.len() != 4 {
         anyhow::bail!("--pose {text:?}: expected x,z,rotation_deg,horizon_deg");
     }
-    Ok(sim::Action::Teleport { x: v[0], z: v[1], rotation_deg: Some(v[2]), horizon_deg: Some(v[3]) })
+    Ok(sim::Action::Teleport {
+        x: v[0],
+        z: v[1],
+        rotation_deg: Some(v[2]),
+        horizon_deg: Some(v[3]),
+    })
 }
 
 fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
@@ -162,8 +200,12 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
             anyhow::bail!("--pose {pose}: {}", r.error.unwrap_or_default());
         }
     }
-    std::fs::create_dir_all(&args.out).map_err(|e| anyhow::anyhow!("{}: {e}", args.out.display()))?;
-    let frame = env.frame().ok_or_else(|| anyhow::anyhow!("rendering is off"))?.clone();
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", args.out.display()))?;
+    let frame = env
+        .frame()
+        .ok_or_else(|| anyhow::anyhow!("rendering is off"))?
+        .clone();
     write_png(&args.out.join("rgb.png"), &rgb_image(&frame))?;
     write_png(&args.out.join("depth.png"), &depth_image(&frame, 6.0))?;
     write_png(&args.out.join("instances.png"), &instance_image(&frame))?;
@@ -171,11 +213,20 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     if args.map {
         let metadata = env.metadata();
         let grid = env.reachable_positions();
-        write_png(&args.out.join("map.png"), &top_down_map(&scene, &metadata, &grid))?;
+        write_png(
+            &args.out.join("map.png"),
+            &top_down_map(&scene, &metadata, &grid),
+        )?;
         written.push("map.png");
     }
-    let visible: Vec<String> =
-        env.metadata().objects.iter().zip(0..).filter(|(_, i)| visible_in(&frame, *i)).map(|(o, _)| o.id.to_string()).collect();
+    let visible: Vec<String> = env
+        .metadata()
+        .objects
+        .iter()
+        .zip(0..)
+        .filter(|(_, i)| visible_in(&frame, *i))
+        .map(|(o, _)| o.id.to_string())
+        .collect();
     println!("renderer: {}", env.renderer_name().unwrap_or_default());
     println!("wrote {} in {}", written.join(", "), args.out.display());
     println!("in view: {}", visible.join(", "));
@@ -183,7 +234,12 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
 }
 
 fn visible_in(frame: &sim::render::Frame, i: usize) -> bool {
-    frame.instance.iter().filter(|&&p| p == sim::render::entity_instance(i)).count() >= 10
+    frame
+        .instance
+        .iter()
+        .filter(|&&p| p == sim::render::entity_instance(i))
+        .count()
+        >= 10
 }
 
 /// Parses a room type as the command line spells it.
@@ -194,7 +250,9 @@ pub fn parse_room(text: &str) -> anyhow::Result<sim::scene::RoomType> {
         "living_room" | "livingroom" | "LivingRoom" => LivingRoom,
         "bedroom" | "Bedroom" => Bedroom,
         "bathroom" | "Bathroom" => Bathroom,
-        other => anyhow::bail!("unknown room type {other:?} (kitchen, living_room, bedroom or bathroom)"),
+        other => {
+            anyhow::bail!("unknown room type {other:?} (kitchen, living_room, bedroom or bathroom)")
+        }
     })
 }
 
@@ -202,6 +260,11 @@ fn generate(args: GenerateArgs) -> anyhow::Result<ExitCode> {
     let room = parse_room(&args.room)?;
     let (text, scene) = sim::generate::generate(room, args.seed, &LoadOptions::default())?;
     sim::output::write_atomic(&args.out, text.as_bytes())?;
-    println!("wrote {} ({}, {} objects; passes scene check)", args.out.display(), scene.name, scene.entities.len());
+    println!(
+        "wrote {} ({}, {} objects; passes scene check)",
+        args.out.display(),
+        scene.name,
+        scene.entities.len()
+    );
     Ok(ExitCode::SUCCESS)
 }

@@ -5,12 +5,16 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use sim::{scene::load_scene_str, Env, EnvConfig, LoadOptions, Scene, SimError};
+use sim::{Env, EnvConfig, LoadOptions, Scene, SimError, scene::load_scene_str};
 
 /// A 3 x 3 m room with the agent in the middle facing +z, plus the given furniture and objects
 /// (RON list items, without the surrounding brackets).
 pub fn room(furniture: &str, objects: &str) -> String {
-    room_with_agent(furniture, objects, "(position: (1.5, 1.5), rotation_deg: 0.0, horizon_deg: 30.0)")
+    room_with_agent(
+        furniture,
+        objects,
+        "(position: (1.5, 1.5), rotation_deg: 0.0, horizon_deg: 30.0)",
+    )
 }
 
 pub fn room_with_agent(furniture: &str, objects: &str, agent: &str) -> String {

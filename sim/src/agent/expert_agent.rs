@@ -23,22 +23,38 @@ impl Agent for ExpertAgent {
     }
 
     fn wants_frame(&self) -> bool {
-        self.actions.get(self.next).is_some_and(|a| a.action.target().is_some())
+        self.actions
+            .get(self.next)
+            .is_some_and(|a| a.action.target().is_some())
     }
 
     fn reset(&mut self, episode: &EpisodeInfo<'_>) {
-        self.actions = episode.demonstration.map(|d| d.actions.clone()).unwrap_or_default();
+        self.actions = episode
+            .demonstration
+            .map(|d| d.actions.clone())
+            .unwrap_or_default();
         self.next = episode.start_action;
     }
 
     fn act(&mut self, obs: &Observation<'_>) -> Action {
-        let Some(a) = self.actions.get(self.next).cloned() else { return Action::Done };
+        let Some(a) = self.actions.get(self.next).cloned() else {
+            return Action::Done;
+        };
         self.next += 1;
-        let (Some(id), Some(p)) = (a.object_id.as_ref(), obs.privileged.as_ref()) else { return a.action };
+        let (Some(id), Some(p)) = (a.object_id.as_ref(), obs.privileged.as_ref()) else {
+            return a.action;
+        };
         // The mask of the object now, from the instance buffer.
-        let Some(i) = p.metadata.objects.iter().position(|o| &o.id == id) else { return a.action };
+        let Some(i) = p.metadata.objects.iter().position(|o| &o.id == id) else {
+            return a.action;
+        };
         let want = entity_instance(i);
-        let bits: Vec<u8> = p.frame.instance.iter().map(|&v| u8::from(v == want)).collect();
+        let bits: Vec<u8> = p
+            .frame
+            .instance
+            .iter()
+            .map(|&v| u8::from(v == want))
+            .collect();
         let mask = Mask::from_bitmap(&bits, p.frame.width, p.frame.height);
         Action::interaction(a.action.name(), Target::Mask(mask)).unwrap_or(a.action)
     }

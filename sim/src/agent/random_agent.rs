@@ -14,11 +14,22 @@ pub struct RandomAgent {
 impl RandomAgent {
     /// A random agent whose choices follow from `seed` (and each episode's goal text).
     pub fn new(seed: u64) -> RandomAgent {
-        RandomAgent { seed, rng: Rng::new(seed) }
+        RandomAgent {
+            seed,
+            rng: Rng::new(seed),
+        }
     }
 }
 
-const VERBS: [&str; 7] = ["PickupObject", "PutObject", "OpenObject", "CloseObject", "ToggleObjectOn", "ToggleObjectOff", "SliceObject"];
+const VERBS: [&str; 7] = [
+    "PickupObject",
+    "PutObject",
+    "OpenObject",
+    "CloseObject",
+    "ToggleObjectOn",
+    "ToggleObjectOff",
+    "SliceObject",
+];
 
 impl Agent for RandomAgent {
     fn name(&self) -> &str {
@@ -26,7 +37,12 @@ impl Agent for RandomAgent {
     }
 
     fn reset(&mut self, episode: &EpisodeInfo<'_>) {
-        let h = episode.goal.bytes().fold(self.seed ^ episode.start_action as u64, |h, b| (h ^ b as u64).wrapping_mul(0x1000_0000_01B3));
+        let h = episode
+            .goal
+            .bytes()
+            .fold(self.seed ^ episode.start_action as u64, |h, b| {
+                (h ^ b as u64).wrapping_mul(0x1000_0000_01B3)
+            });
         self.rng = Rng::new(h);
     }
 
@@ -40,10 +56,24 @@ impl Agent for RandomAgent {
             4 => Action::LookDown,
             _ => {
                 let (w, h) = (obs.width.max(1), obs.height.max(1));
-                let (x0, y0) = (self.rng.below(w as usize) as u32, self.rng.below(h as usize) as u32);
-                let (x1, y1) = ((x0 + 1 + self.rng.below(w as usize / 3 + 1) as u32).min(w), (y0 + 1 + self.rng.below(h as usize / 3 + 1) as u32).min(h));
+                let (x0, y0) = (
+                    self.rng.below(w as usize) as u32,
+                    self.rng.below(h as usize) as u32,
+                );
+                let (x1, y1) = (
+                    (x0 + 1 + self.rng.below(w as usize / 3 + 1) as u32).min(w),
+                    (y0 + 1 + self.rng.below(h as usize / 3 + 1) as u32).min(h),
+                );
                 let runs = (y0..y1).map(|y| [y * w + x0, x1 - x0]).collect();
-                Action::interaction(VERBS[k - 5], Target::Mask(Mask { width: w, height: h, runs })).expect("known verbs")
+                Action::interaction(
+                    VERBS[k - 5],
+                    Target::Mask(Mask {
+                        width: w,
+                        height: h,
+                        runs,
+                    }),
+                )
+                .expect("known verbs")
             }
         }
     }

@@ -52,8 +52,14 @@ impl ModelJoint {
     /// frame and its rotation.
     pub fn frame(&self, scale: Vec3, openness: f32) -> (Vec3, Quat) {
         match self.kind {
-            JointKind::Revolute => (self.origin * scale, Quat::from_axis_angle(self.axis, self.open * openness)),
-            JointKind::Prismatic => (self.origin * scale + self.axis * (self.open * openness) * scale, Quat::IDENTITY),
+            JointKind::Revolute => (
+                self.origin * scale,
+                Quat::from_axis_angle(self.axis, self.open * openness),
+            ),
+            JointKind::Prismatic => (
+                self.origin * scale + self.axis * (self.open * openness) * scale,
+                Quat::IDENTITY,
+            ),
         }
     }
 }
@@ -99,7 +105,10 @@ impl ArticulatedModel {
     pub fn load(path: &Path) -> Result<ArticulatedModel, String> {
         let meta = std::fs::metadata(path).map_err(|e| e.to_string())?;
         if meta.len() > MAX_URDF_BYTES {
-            return Err(format!("{} bytes; URDF files are limited to {MAX_URDF_BYTES}", meta.len()));
+            return Err(format!(
+                "{} bytes; URDF files are limited to {MAX_URDF_BYTES}",
+                meta.len()
+            ));
         }
         let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
         ArticulatedModel::from_urdf(&text)
@@ -109,12 +118,22 @@ impl ArticulatedModel {
     pub fn from_urdf(text: &str) -> Result<ArticulatedModel, String> {
         let robot = urdf_rs::read_from_string(text).map_err(|e| format!("not valid URDF: {e}"))?;
         if robot.links.is_empty() || robot.links.len() > MAX_LINKS {
-            return Err(format!("needs 1 to {MAX_LINKS} links, has {}", robot.links.len()));
+            return Err(format!(
+                "needs 1 to {MAX_LINKS} links, has {}",
+                robot.links.len()
+            ));
         }
         let child_names: Vec<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
-        let roots: Vec<&urdf_rs::Link> = robot.links.iter().filter(|l| !child_names.contains(&l.name.as_str())).collect();
+        let roots: Vec<&urdf_rs::Link> = robot
+            .links
+            .iter()
+            .filter(|l| !child_names.contains(&l.name.as_str()))
+            .collect();
         if roots.len() != 1 {
-            return Err(format!("needs exactly one root link, found {}", roots.len()));
+            return Err(format!(
+                "needs exactly one root link, found {}",
+                roots.len()
+            ));
         }
         let mut order: Vec<&urdf_rs::Link> = vec![roots[0]];
         order.extend(robot.links.iter().filter(|l| l.name != roots[0].name));
@@ -125,34 +144,77 @@ impl ArticulatedModel {
             for (k, c) in l.collision.iter().enumerate() {
                 let name = c.name.clone().unwrap_or_else(|| format!("collision[{k}]"));
                 let urdf_rs::Geometry::Box { size } = &c.geometry else {
-                    return Err(format!("link {:?} {name}: only box geometry is supported", l.name));
+                    return Err(format!(
+                        "link {:?} {name}: only box geometry is supported",
+                        l.name
+                    ));
                 };
                 if c.origin.rpy.0.iter().any(|v| v.abs() > 1e-9) {
-                    return Err(format!("link {:?} {name}: rotated boxes (rpy) are not supported", l.name));
+                    return Err(format!(
+                        "link {:?} {name}: rotated boxes (rpy) are not supported",
+                        l.name
+                    ));
                 }
                 let s = Vec3::new(size.0[0] as f32, size.0[1] as f32, size.0[2] as f32);
-                let o = Vec3::new(c.origin.xyz.0[0] as f32, c.origin.xyz.0[1] as f32, c.origin.xyz.0[2] as f32);
-                if !s.is_finite() || !o.is_finite() || s.min_element() <= 0.0 || s.max_element() > 20.0 || o.abs().max_element() > 20.0 {
-                    return Err(format!("link {:?} {name}: box size must be in (0, 20] m and its origin within 20 m", l.name));
+                let o = Vec3::new(
+                    c.origin.xyz.0[0] as f32,
+                    c.origin.xyz.0[1] as f32,
+                    c.origin.xyz.0[2] as f32,
+                );
+                if !s.is_finite()
+                    || !o.is_finite()
+                    || s.min_element() <= 0.0
+                    || s.max_element() > 20.0
+                    || o.abs().max_element() > 20.0
+                {
+                    return Err(format!(
+                        "link {:?} {name}: box size must be in (0, 20] m and its origin within 20 m",
+                        l.name
+                    ));
                 }
-                boxes.push(LinkBox { centre: o, half_extents: s * 0.5 });
+                boxes.push(LinkBox {
+                    centre: o,
+                    half_extents: s * 0.5,
+                });
             }
             total += boxes.len();
-            links.push(ModelLink { name: l.name.clone(), boxes });
+            links.push(ModelLink {
+                name: l.name.clone(),
+                boxes,
+            });
         }
         if total == 0 || total > MAX_BOXES {
-            return Err(format!("needs 1 to {MAX_BOXES} collision boxes, has {total}"));
+            return Err(format!(
+                "needs 1 to {MAX_BOXES} collision boxes, has {total}"
+            ));
         }
         let mut joints = Vec::new();
         for j in &robot.joints {
             if j.parent.link != roots[0].name {
-                return Err(format!("joint {:?}: only joints from the root link {:?} are supported", j.name, roots[0].name));
+                return Err(format!(
+                    "joint {:?}: only joints from the root link {:?} are supported",
+                    j.name, roots[0].name
+                ));
             }
-            let child = order.iter().position(|l| l.name == j.child.link).ok_or_else(|| format!("joint {:?}: unknown child link", j.name))?;
-            let origin = Vec3::new(j.origin.xyz.0[0] as f32, j.origin.xyz.0[1] as f32, j.origin.xyz.0[2] as f32);
-            let axis = Vec3::new(j.axis.xyz.0[0] as f32, j.axis.xyz.0[1] as f32, j.axis.xyz.0[2] as f32);
+            let child = order
+                .iter()
+                .position(|l| l.name == j.child.link)
+                .ok_or_else(|| format!("joint {:?}: unknown child link", j.name))?;
+            let origin = Vec3::new(
+                j.origin.xyz.0[0] as f32,
+                j.origin.xyz.0[1] as f32,
+                j.origin.xyz.0[2] as f32,
+            );
+            let axis = Vec3::new(
+                j.axis.xyz.0[0] as f32,
+                j.axis.xyz.0[1] as f32,
+                j.axis.xyz.0[2] as f32,
+            );
             if !origin.is_finite() || !axis.is_finite() || axis.length() < 1e-6 {
-                return Err(format!("joint {:?}: origin and axis must be finite and the axis non-zero", j.name));
+                return Err(format!(
+                    "joint {:?}: origin and axis must be finite and the axis non-zero",
+                    j.name
+                ));
             }
             let axis = axis.normalize();
             let (lo, hi) = (j.limit.lower as f32, j.limit.upper as f32);
@@ -161,21 +223,49 @@ impl ArticulatedModel {
                 urdf_rs::JointType::Revolute => JointKind::Revolute,
                 urdf_rs::JointType::Prismatic => JointKind::Prismatic,
                 urdf_rs::JointType::Fixed => continue,
-                other => return Err(format!("joint {:?}: type {other:?} is not supported", j.name)),
+                other => {
+                    return Err(format!(
+                        "joint {:?}: type {other:?} is not supported",
+                        j.name
+                    ));
+                }
             };
             if !open.is_finite() || open.abs() > 10.0 {
-                return Err(format!("joint {:?}: limits must be finite and within ±10", j.name));
+                return Err(format!(
+                    "joint {:?}: limits must be finite and within ±10",
+                    j.name
+                ));
             }
-            joints.push(ModelJoint { name: j.name.clone(), child, kind, origin, axis, open });
+            joints.push(ModelJoint {
+                name: j.name.clone(),
+                child,
+                kind,
+                origin,
+                axis,
+                open,
+            });
         }
-        let mut model = ArticulatedModel { name: robot.name, links, joints, size_m: Vec3::ONE };
+        let mut model = ArticulatedModel {
+            name: robot.name,
+            links,
+            joints,
+            size_m: Vec3::ONE,
+        };
         let (lo, hi) = model.extent(&model.place(Vec3::ONE, 0.0));
         model.size_m = hi - lo;
         Ok(model)
     }
 
     fn extent(&self, parts: &[PlacedBox]) -> (Vec3, Vec3) {
-        parts.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), p| (lo.min(p.centre - p.half_extents), hi.max(p.centre + p.half_extents)))
+        parts.iter().fold(
+            (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+            |(lo, hi), p| {
+                (
+                    lo.min(p.centre - p.half_extents),
+                    hi.max(p.centre + p.half_extents),
+                )
+            },
+        )
     }
 
     /// Every box of the model scaled by `scale` with each joint at `openness` (0 closed, 1 open),
@@ -192,7 +282,12 @@ impl ArticulatedModel {
                         (offset + rotation * (b.centre * scale), rotation)
                     }
                 };
-                out.push(PlacedBox { link: li, centre, half_extents: b.half_extents * scale, rotation });
+                out.push(PlacedBox {
+                    link: li,
+                    centre,
+                    half_extents: b.half_extents * scale,
+                    rotation,
+                });
             }
         }
         out
@@ -209,7 +304,10 @@ mod tests {
     use super::*;
 
     fn fridge() -> ArticulatedModel {
-        ArticulatedModel::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/urdf/fridge.urdf")).unwrap()
+        ArticulatedModel::load(
+            &Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/urdf/fridge.urdf"),
+        )
+        .unwrap()
     }
 
     #[test]
@@ -217,20 +315,32 @@ mod tests {
         let m = fridge();
         assert_eq!(m.links.len(), 2);
         assert_eq!(m.joints.len(), 1);
-        assert!((m.size_m - Vec3::new(0.75, 1.8, 0.7)).length() < 1e-4, "{:?}", m.size_m);
+        assert!(
+            (m.size_m - Vec3::new(0.75, 1.8, 0.7)).length() < 1e-4,
+            "{:?}",
+            m.size_m
+        );
         let closed = m.place(Vec3::ONE, 0.0);
         let open = m.place(Vec3::ONE, 1.0);
         let door = |parts: &[PlacedBox]| *parts.iter().find(|p| p.link == 1).unwrap();
         assert_eq!(door(&closed).yaw_deg(), 0.0);
         // Open, the door swings out in front of the fridge (+z).
         assert!(door(&open).centre.z > 0.5, "{:?}", door(&open));
-        assert!((door(&open).yaw_deg() + 100.27).abs() < 0.1, "{}", door(&open).yaw_deg());
+        assert!(
+            (door(&open).yaw_deg() + 100.27).abs() < 0.1,
+            "{}",
+            door(&open).yaw_deg()
+        );
     }
 
     #[test]
     fn unsupported_urdf_is_refused_with_the_item_named() {
         let sphere = r#"<robot name="r"><link name="base"><collision name="ball"><geometry><sphere radius="1"/></geometry></collision></link></robot>"#;
-        assert!(ArticulatedModel::from_urdf(sphere).unwrap_err().contains("ball"));
+        assert!(
+            ArticulatedModel::from_urdf(sphere)
+                .unwrap_err()
+                .contains("ball")
+        );
         assert!(ArticulatedModel::from_urdf("<robot").is_err());
         assert!(ArticulatedModel::from_urdf("").is_err());
         let chained = r#"<robot name="r"><link name="a"><collision><geometry><box size="1 1 1"/></geometry></collision></link>
@@ -238,6 +348,10 @@ mod tests {
             <link name="c"><collision><geometry><box size="1 1 1"/></geometry></collision></link>
             <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="1 0 0"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>
             <joint name="k" type="revolute"><parent link="b"/><child link="c"/><axis xyz="1 0 0"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint></robot>"#;
-        assert!(ArticulatedModel::from_urdf(chained).unwrap_err().contains("joint \"k\""));
+        assert!(
+            ArticulatedModel::from_urdf(chained)
+                .unwrap_err()
+                .contains("joint \"k\"")
+        );
     }
 }

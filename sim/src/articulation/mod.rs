@@ -2,4 +2,7 @@
 
 mod articulated_model;
 
-pub use articulated_model::{ArticulatedModel, JointKind, LinkBox, ModelJoint, ModelLink, PlacedBox, MAX_BOXES, MAX_LINKS, MAX_URDF_BYTES};
+pub use articulated_model::{
+    ArticulatedModel, JointKind, LinkBox, MAX_BOXES, MAX_LINKS, MAX_URDF_BYTES, ModelJoint,
+    ModelLink, PlacedBox,
+};

@@ -10,7 +10,10 @@ use super::object_type::ObjectType;
 use crate::error::SimError;
 
 /// The catalogue bundled with Hearth, compiled into the library.
-const BUNDLED: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/catalogue.ron"));
+const BUNDLED: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../assets/catalogue.ron"
+));
 
 /// Index of a type in its catalogue; cheap to copy and compare.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -46,39 +49,59 @@ impl Catalogue {
 
     /// Reads a catalogue file.
     pub fn load(path: &Path) -> Result<Catalogue, SimError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| SimError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        let text = std::fs::read_to_string(path).map_err(|e| SimError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
         Catalogue::from_ron(&text, &path.display().to_string())
     }
 
     /// Parses catalogue text; `origin` names it in errors.
     pub fn from_ron(text: &str, origin: &str) -> Result<Catalogue, SimError> {
-        let bad = |message: String| SimError::Catalogue { origin: origin.to_string(), message };
+        let bad = |message: String| SimError::Catalogue {
+            origin: origin.to_string(),
+            message,
+        };
         let file: CatalogueFile = ron::from_str(text).map_err(|e| bad(e.to_string()))?;
         if file.version != 1 {
-            return Err(bad(format!("unsupported catalogue version {} (expected 1)", file.version)));
+            return Err(bad(format!(
+                "unsupported catalogue version {} (expected 1)",
+                file.version
+            )));
         }
         if file.types.len() > u16::MAX as usize {
             return Err(bad("too many types".into()));
         }
         let mut by_name = HashMap::new();
         for (i, t) in file.types.iter().enumerate() {
-            if by_name.insert(t.name.clone(), TypeIndex(i as u16)).is_some() {
+            if by_name
+                .insert(t.name.clone(), TypeIndex(i as u16))
+                .is_some()
+            {
                 return Err(bad(format!("type {:?} listed twice", t.name)));
             }
             let (x, y, z) = t.size_m;
             if !(x > 0.0 && y > 0.0 && z > 0.0 && x.is_finite() && y.is_finite() && z.is_finite()) {
-                return Err(bad(format!("type {:?}: size_m must be positive and finite", t.name)));
+                return Err(bad(format!(
+                    "type {:?}: size_m must be positive and finite",
+                    t.name
+                )));
             }
         }
         for t in &file.types {
             for name in t.accepts.iter().flatten().chain(t.sliced_from.iter()) {
                 if !by_name.contains_key(name) {
-                    return Err(bad(format!("type {:?} refers to unknown type {:?}", t.name, name)));
+                    return Err(bad(format!(
+                        "type {:?} refers to unknown type {:?}",
+                        t.name, name
+                    )));
                 }
             }
         }
-        Ok(Catalogue { types: file.types, by_name })
+        Ok(Catalogue {
+            types: file.types,
+            by_name,
+        })
     }
 
     /// Looks a type up by its exact name.
@@ -136,7 +159,11 @@ fn edit_distance(a: &str, b: &str) -> usize {
         row[0] = i + 1;
         for (j, cb) in b.iter().enumerate() {
             let cur = row[j + 1];
-            row[j + 1] = if ca == *cb { prev } else { 1 + prev.min(cur).min(row[j]) };
+            row[j + 1] = if ca == *cb {
+                prev
+            } else {
+                1 + prev.min(cur).min(row[j])
+            };
             prev = cur;
         }
     }
@@ -150,9 +177,20 @@ mod tests {
     #[test]
     fn bundled_catalogue_has_alfreds_108_types_and_the_sliced_ones() {
         let c = Catalogue::bundled();
-        let alfred = c.types().iter().filter(|t| t.source == super::super::TypeSource::Alfred).count();
+        let alfred = c
+            .types()
+            .iter()
+            .filter(|t| t.source == super::super::TypeSource::Alfred)
+            .count();
         assert_eq!(alfred, 108);
-        for sliced in ["AppleSliced", "BreadSliced", "LettuceSliced", "PotatoSliced", "TomatoSliced", "EggCracked"] {
+        for sliced in [
+            "AppleSliced",
+            "BreadSliced",
+            "LettuceSliced",
+            "PotatoSliced",
+            "TomatoSliced",
+            "EggCracked",
+        ] {
             assert!(c.by_name(sliced).is_some(), "{sliced}");
         }
         let apple = c.index_of("Apple").unwrap();
@@ -163,7 +201,12 @@ mod tests {
     fn affordances_come_from_the_data() {
         let c = Catalogue::bundled();
         let fridge = c.by_name("Fridge").unwrap();
-        assert!(fridge.openable && fridge.accepts("Apple") && !fridge.accepts("Sofa") && !fridge.pickupable);
+        assert!(
+            fridge.openable
+                && fridge.accepts("Apple")
+                && !fridge.accepts("Sofa")
+                && !fridge.pickupable
+        );
         let mug = c.by_name("Mug").unwrap();
         assert!(mug.pickupable && mug.movable_receptacle && mug.heatable && mug.dirtyable);
         assert!(c.by_name("Faucet").unwrap().toggleable);
@@ -183,7 +226,9 @@ mod tests {
     fn a_catalogue_naming_an_unknown_type_is_refused() {
         let text = r#"Catalogue(version: 1, types: [ObjectType(name: "Bowl", source: Alfred, size_m: (0.1, 0.1, 0.1),
             shape: Bowl, colour: (1, 2, 3), placement: Surface, accepts: Some(["Banana"]))])"#;
-        let err = Catalogue::from_ron(text, "test.ron").unwrap_err().to_string();
+        let err = Catalogue::from_ron(text, "test.ron")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("Banana"), "{err}");
     }
 }

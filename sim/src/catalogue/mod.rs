@@ -3,5 +3,5 @@
 mod catalogue;
 mod object_type;
 
-pub use catalogue::{suggest, Catalogue, TypeIndex};
+pub use catalogue::{Catalogue, TypeIndex, suggest};
 pub use object_type::{ObjectType, Placement, Shape, TypeSource};

@@ -115,11 +115,17 @@ impl ObjectType {
 
     /// Whether this receptacle type accepts objects of type `name`.
     pub fn accepts(&self, name: &str) -> bool {
-        self.accepts.as_ref().is_some_and(|list| list.iter().any(|t| t == name))
+        self.accepts
+            .as_ref()
+            .is_some_and(|list| list.iter().any(|t| t == name))
     }
 
     /// Whether an agent can interact with this type at all (ALFRED's mask-target filter).
     pub fn is_interactable(&self) -> bool {
-        self.pickupable || self.is_receptacle() || self.openable || self.toggleable || self.sliceable
+        self.pickupable
+            || self.is_receptacle()
+            || self.openable
+            || self.toggleable
+            || self.sliceable
     }
 }

@@ -5,5 +5,5 @@ mod recorder;
 mod traj_data;
 
 pub use npy::{read_npy_u8, write_npy_u8};
-pub use recorder::{episode_seed, record_episode, replay_frames, EpisodeRequest, Recording};
+pub use recorder::{EpisodeRequest, Recording, episode_seed, record_episode, replay_frames};
 pub use traj_data::{HighPddl, ImageRef, LowActionJson, TrajData};

@@ -4,9 +4,17 @@ use crate::error::SimError;
 
 /// Encodes a C-ordered `u8` array of `shape` as `.npy` version 1.0.
 pub fn write_npy_u8(shape: &[usize], data: &[u8]) -> Vec<u8> {
-    assert_eq!(shape.iter().product::<usize>(), data.len(), "shape does not match the data");
+    assert_eq!(
+        shape.iter().product::<usize>(),
+        data.len(),
+        "shape does not match the data"
+    );
     let dims: Vec<String> = shape.iter().map(|d| d.to_string()).collect();
-    let tuple = if dims.len() == 1 { format!("({},)", dims[0]) } else { format!("({})", dims.join(", ")) };
+    let tuple = if dims.len() == 1 {
+        format!("({},)", dims[0])
+    } else {
+        format!("({})", dims.join(", "))
+    };
     let mut header = format!("{{'descr': '|u1', 'fortran_order': False, 'shape': {tuple}, }}");
     // Magic (6) + version (2) + length (2) + header + '\n', padded to a multiple of 64.
     let total = 10 + header.len() + 1;
@@ -22,20 +30,39 @@ pub fn write_npy_u8(shape: &[usize], data: &[u8]) -> Vec<u8> {
 
 /// Decodes a `.npy` file written by [`write_npy_u8`]: (shape, data).
 pub fn read_npy_u8(bytes: &[u8], origin: &str) -> Result<(Vec<usize>, Vec<u8>), SimError> {
-    let bad = |m: &str| SimError::Dataset { path: origin.to_string(), message: m.to_string() };
+    let bad = |m: &str| SimError::Dataset {
+        path: origin.to_string(),
+        message: m.to_string(),
+    };
     if bytes.len() < 10 || &bytes[..8] != b"\x93NUMPY\x01\x00" {
         return Err(bad("not a version 1.0 .npy file"));
     }
     let n = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
-    let header = std::str::from_utf8(bytes.get(10..10 + n).ok_or_else(|| bad("truncated header"))?).map_err(|_| bad("header is not text"))?;
+    let header = std::str::from_utf8(
+        bytes
+            .get(10..10 + n)
+            .ok_or_else(|| bad("truncated header"))?,
+    )
+    .map_err(|_| bad("header is not text"))?;
     if !header.contains("'|u1'") || header.contains("'fortran_order': True") {
         return Err(bad("only C-ordered u8 arrays are supported"));
     }
-    let inside = header.split("'shape': (").nth(1).and_then(|s| s.split(')').next()).ok_or_else(|| bad("no shape"))?;
-    let shape: Vec<usize> = inside.split(',').map(str::trim).filter(|s| !s.is_empty()).map(|s| s.parse().map_err(|_| bad("bad shape"))).collect::<Result<_, _>>()?;
+    let inside = header
+        .split("'shape': (")
+        .nth(1)
+        .and_then(|s| s.split(')').next())
+        .ok_or_else(|| bad("no shape"))?;
+    let shape: Vec<usize> = inside
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(|s| s.parse().map_err(|_| bad("bad shape")))
+        .collect::<Result<_, _>>()?;
     let data = &bytes[10 + n..];
     if shape.iter().product::<usize>() != data.len() {
-        return Err(bad("data length does not match the shape (truncated file?)"));
+        return Err(bad(
+            "data length does not match the shape (truncated file?)",
+        ));
     }
     Ok((shape, data.to_vec()))
 }

@@ -3,17 +3,19 @@
 
 use std::sync::Arc;
 
-use super::traj_data::{HearthInfo, InitAction, ObjectPose, ObjectToggle, TrajData, TrajScene, Xyz};
+use super::traj_data::{
+    HearthInfo, InitAction, ObjectPose, ObjectToggle, TrajData, TrajScene, Xyz,
+};
 use crate::env::{Env, EnvConfig};
 use crate::error::SimError;
-use crate::expert::{solve, ExpertConfig};
+use crate::expert::{ExpertConfig, solve};
 use crate::language::annotate;
 use crate::render::Frame;
 use crate::rng::Rng;
 use crate::scene::Scene;
 use crate::splits::SceneRef;
-use crate::task::{sample_task, TaskType};
-use crate::types::{wrap_deg, AgentPose};
+use crate::task::{TaskType, sample_task};
+use crate::types::{AgentPose, wrap_deg};
 
 /// What to make.
 #[derive(Clone, Debug)]
@@ -47,7 +49,11 @@ pub struct Recording {
 /// The seed of attempt `attempt` of episode `index` of `split`.
 pub fn episode_seed(seed: u64, split: &str, index: u64, attempt: u64) -> u64 {
     let mut h = seed ^ 0xA076_1D64_78BD_642F;
-    for b in split.bytes().chain(index.to_le_bytes()).chain(attempt.to_le_bytes()) {
+    for b in split
+        .bytes()
+        .chain(index.to_le_bytes())
+        .chain(attempt.to_le_bytes())
+    {
         h = (h ^ b as u64).wrapping_mul(0x1000_0000_01B3);
     }
     Rng::new(h).next_u64()
@@ -56,11 +62,22 @@ pub fn episode_seed(seed: u64, split: &str, index: u64, attempt: u64) -> u64 {
 /// Makes episode `req.index`: the task type comes from the index (the seven in turn, so
 /// splits are balanced), the rest from the episode's seed. `env` must be configured with
 /// rendering on; it is reset to the chosen scenes.
-pub fn record_episode(env: &mut Option<Env>, config: &EnvConfig, req: &EpisodeRequest<'_>) -> Result<Recording, SimError> {
+pub fn record_episode(
+    env: &mut Option<Env>,
+    config: &EnvConfig,
+    req: &EpisodeRequest<'_>,
+) -> Result<Recording, SimError> {
     let task_type = TaskType::ALL[(req.index % TaskType::ALL.len() as u64) as usize];
-    let fitting: Vec<&(SceneRef, Arc<Scene>)> = req.scenes.iter().filter(|(_, s)| task_type.rooms().contains(&s.room_type)).collect();
+    let fitting: Vec<&(SceneRef, Arc<Scene>)> = req
+        .scenes
+        .iter()
+        .filter(|(_, s)| task_type.rooms().contains(&s.room_type))
+        .collect();
     if fitting.is_empty() {
-        return Err(SimError::Expert(format!("split {} has no scene for {task_type}", req.split)));
+        return Err(SimError::Expert(format!(
+            "split {} has no scene for {task_type}",
+            req.split
+        )));
     }
     let mut last_error = String::new();
     for attempt in 0..req.max_attempts as u64 {
@@ -101,15 +118,26 @@ pub fn record_episode(env: &mut Option<Env>, config: &EnvConfig, req: &EpisodeRe
                 .filter(|o| o.pickupable)
                 .map(|o| ObjectPose {
                     object_name: o.id.to_string(),
-                    position: Xyz { x: o.position.x, y: o.position.y, z: o.position.z },
-                    rotation: Xyz { x: 0.0, y: o.rotation_deg, z: 0.0 },
+                    position: Xyz {
+                        x: o.position.x,
+                        y: o.position.y,
+                        z: o.position.z,
+                    },
+                    rotation: Xyz {
+                        x: 0.0,
+                        y: o.rotation_deg,
+                        z: 0.0,
+                    },
                 })
                 .collect(),
             object_toggles: start_metadata
                 .objects
                 .iter()
                 .filter(|o| o.toggleable && o.state.is_on)
-                .map(|o| ObjectToggle { object_type: o.object_type.clone(), is_on: true })
+                .map(|o| ObjectToggle {
+                    object_type: o.object_type.clone(),
+                    is_on: true,
+                })
                 .collect(),
             dirty_and_empty: false,
             hearth_scene: scene_ref.clone(),
@@ -125,14 +153,30 @@ pub fn record_episode(env: &mut Option<Env>, config: &EnvConfig, req: &EpisodeRe
         };
         let annotations = annotate(&demo, seed, req.annotations);
         let traj = TrajData::from_demonstration(&demo, info, scene_info, annotations);
-        let frames = if req.frames { replay_frames(env, scene.clone(), &traj)? } else { Vec::new() };
-        return Ok(Recording { traj, frames, attempts: attempt as usize + 1 });
+        let frames = if req.frames {
+            replay_frames(env, scene.clone(), &traj)?
+        } else {
+            Vec::new()
+        };
+        return Ok(Recording {
+            traj,
+            frames,
+            attempts: attempt as usize + 1,
+        });
     }
-    Err(SimError::Expert(format!("episode {} of {}: no solvable {task_type} task in {} attempts (last: {last_error})", req.index, req.split, req.max_attempts)))
+    Err(SimError::Expert(format!(
+        "episode {} of {}: no solvable {task_type} task in {} attempts (last: {last_error})",
+        req.index, req.split, req.max_attempts
+    )))
 }
 
 /// Resets (or makes) the environment on `scene`.
-fn start<'e>(env: &'e mut Option<Env>, config: &EnvConfig, scene: Arc<Scene>, seed: u64) -> Result<&'e mut Env, SimError> {
+fn start<'e>(
+    env: &'e mut Option<Env>,
+    config: &EnvConfig,
+    scene: Arc<Scene>,
+    seed: u64,
+) -> Result<&'e mut Env, SimError> {
     match env {
         Some(e) => {
             e.reset(scene, seed);
@@ -149,25 +193,43 @@ fn draw_start(env: &mut Env, rng: &mut Rng) -> Option<AgentPose> {
         return None;
     }
     let p = cells[rng.below(cells.len())];
-    let turns = (360.0 / env.config().agent.rotate_step_deg).round().max(1.0) as usize;
+    let turns = (360.0 / env.config().agent.rotate_step_deg)
+        .round()
+        .max(1.0) as usize;
     let rotation = wrap_deg(rng.below(turns) as f32 * env.config().agent.rotate_step_deg);
-    let pose = AgentPose { position: p, rotation_deg: rotation, horizon_deg: env.agent().horizon_deg };
+    let pose = AgentPose {
+        position: p,
+        rotation_deg: rotation,
+        horizon_deg: env.agent().horizon_deg,
+    };
     env.place_agent(pose).ok()?;
     Some(pose)
 }
 
 /// Replays a recorded episode from its start, collecting the frame before each action and the
 /// last; fails if any action does not succeed as it did for the expert.
-pub fn replay_frames(env: &mut Env, scene: Arc<Scene>, traj: &TrajData) -> Result<Vec<Frame>, SimError> {
+pub fn replay_frames(
+    env: &mut Env,
+    scene: Arc<Scene>,
+    traj: &TrajData,
+) -> Result<Vec<Frame>, SimError> {
     let demo = traj.demonstration().map_err(SimError::Expert)?;
     env.reset(scene, traj.scene.random_seed);
     env.place_agent(traj.start()).map_err(SimError::Expert)?;
     let mut frames = Vec::with_capacity(demo.actions.len() + 1);
     for (k, a) in demo.actions.iter().enumerate() {
-        frames.push(env.current_frame().cloned().ok_or_else(|| SimError::Expert("replay needs rendering".into()))?);
+        frames.push(
+            env.current_frame()
+                .cloned()
+                .ok_or_else(|| SimError::Expert("replay needs rendering".into()))?,
+        );
         let r = env.step(&a.action);
         if !r.success {
-            return Err(SimError::Expert(format!("replay diverged at action {k} ({}): {}", a.action.name(), r.error.unwrap_or_default())));
+            return Err(SimError::Expert(format!(
+                "replay diverged at action {k} ({}): {}",
+                a.action.name(),
+                r.error.unwrap_or_default()
+            )));
         }
     }
     frames.extend(env.current_frame().cloned());

@@ -188,7 +188,12 @@ pub struct HearthInfo {
 
 impl TrajData {
     /// ALFRED's record of a demonstration.
-    pub fn from_demonstration(demo: &Demonstration, info: HearthInfo, scene: TrajScene, annotations: Vec<Annotation>) -> TrajData {
+    pub fn from_demonstration(
+        demo: &Demonstration,
+        info: HearthInfo,
+        scene: TrajScene,
+        annotations: Vec<Annotation>,
+    ) -> TrajData {
         let t = &demo.task;
         let mut high_pddl: Vec<HighPddl> = demo
             .subgoals
@@ -196,7 +201,10 @@ impl TrajData {
             .enumerate()
             .map(|(k, s)| HighPddl {
                 high_idx: k,
-                discrete_action: DiscreteHigh { action: s.kind.name().into(), args: s.args.iter().map(|a| a.to_lowercase()).collect() },
+                discrete_action: DiscreteHigh {
+                    action: s.kind.name().into(),
+                    args: s.args.iter().map(|a| a.to_lowercase()).collect(),
+                },
                 planner_action: PlannerAction {
                     action: s.kind.name().into(),
                     object_id: Some(s.object_id.clone()),
@@ -208,10 +216,22 @@ impl TrajData {
         let end = demo.subgoals.len();
         high_pddl.push(HighPddl {
             high_idx: end,
-            discrete_action: DiscreteHigh { action: "NoOp".into(), args: Vec::new() },
-            planner_action: PlannerAction { action: "End".into(), object_id: None, held_object_id: None, types: Vec::new() },
+            discrete_action: DiscreteHigh {
+                action: "NoOp".into(),
+                args: Vec::new(),
+            },
+            planner_action: PlannerAction {
+                action: "End".into(),
+                object_id: None,
+                held_object_id: None,
+                types: Vec::new(),
+            },
         });
-        let low_actions = demo.actions.iter().map(|a| low_json(a, info.frame_width)).collect();
+        let low_actions = demo
+            .actions
+            .iter()
+            .map(|a| low_json(a, info.frame_width))
+            .collect();
         TrajData {
             task_id: format!("trial_H{}_{:06}", info.split, info.index),
             task_type: t.task_type,
@@ -223,7 +243,10 @@ impl TrajData {
                 object_sliced: t.object_sliced,
             },
             scene,
-            plan: Plan { high_pddl, low_actions },
+            plan: Plan {
+                high_pddl,
+                low_actions,
+            },
             turk_annotations: TurkAnnotations { anns: annotations },
             images: Vec::new(),
             hearth: info,
@@ -251,7 +274,11 @@ impl TrajData {
     /// The start pose.
     pub fn start(&self) -> AgentPose {
         let i = &self.scene.init_action;
-        AgentPose { position: glam::Vec2::new(i.x, i.z), rotation_deg: i.rotation, horizon_deg: i.horizon }
+        AgentPose {
+            position: glam::Vec2::new(i.x, i.z),
+            rotation_deg: i.rotation,
+            horizon_deg: i.horizon,
+        }
     }
 
     /// The subgoals, without the final NoOp.
@@ -262,12 +289,26 @@ impl TrajData {
             .filter(|h| h.discrete_action.action != "NoOp")
             .enumerate()
             .map(|(k, h)| {
-                let kind = SubgoalKind::from_name(&h.discrete_action.action).ok_or_else(|| format!("high_pddl[{k}]: unknown subgoal {:?}", h.discrete_action.action))?;
-                let context = self.hearth.subgoal_contexts.get(k).cloned().ok_or_else(|| format!("high_pddl[{k}]: no hearth.subgoal_contexts entry"))?;
+                let kind = SubgoalKind::from_name(&h.discrete_action.action).ok_or_else(|| {
+                    format!(
+                        "high_pddl[{k}]: unknown subgoal {:?}",
+                        h.discrete_action.action
+                    )
+                })?;
+                let context = self
+                    .hearth
+                    .subgoal_contexts
+                    .get(k)
+                    .cloned()
+                    .ok_or_else(|| format!("high_pddl[{k}]: no hearth.subgoal_contexts entry"))?;
                 Ok(Subgoal {
                     kind,
                     args: h.planner_action.types.clone(),
-                    object_id: h.planner_action.object_id.clone().ok_or_else(|| format!("high_pddl[{k}]: no objectId"))?,
+                    object_id: h
+                        .planner_action
+                        .object_id
+                        .clone()
+                        .ok_or_else(|| format!("high_pddl[{k}]: no objectId"))?,
                     held_id: h.planner_action.held_object_id.clone(),
                     context,
                 })
@@ -285,25 +326,47 @@ impl TrajData {
             .map(|(k, a)| {
                 let name = a.discrete_action.action.as_str();
                 let action = match &a.discrete_action.args.mask {
-                    Some(runs) => Action::interaction(name, Target::Mask(Mask { width: w, height: h, runs: runs.clone() })),
-                    None => Action::parse_list(name).ok().and_then(|mut v| (v.len() == 1).then(|| v.remove(0))),
+                    Some(runs) => Action::interaction(
+                        name,
+                        Target::Mask(Mask {
+                            width: w,
+                            height: h,
+                            runs: runs.clone(),
+                        }),
+                    ),
+                    None => Action::parse_list(name)
+                        .ok()
+                        .and_then(|mut v| (v.len() == 1).then(|| v.remove(0))),
                 }
                 .ok_or_else(|| format!("low_actions[{k}]: unknown action {name:?}"))?;
-                Ok(LowAction { high_idx: a.high_idx, action, object_id: a.api_action.object_id.clone() })
+                Ok(LowAction {
+                    high_idx: a.high_idx,
+                    action,
+                    object_id: a.api_action.object_id.clone(),
+                })
             })
             .collect()
     }
 
     /// The whole demonstration back.
     pub fn demonstration(&self) -> Result<Demonstration, String> {
-        Ok(Demonstration { task: self.task(), start: self.start(), subgoals: self.subgoals()?, actions: self.actions()? })
+        Ok(Demonstration {
+            task: self.task(),
+            start: self.start(),
+            subgoals: self.subgoals()?,
+            actions: self.actions()?,
+        })
     }
 
     /// Reads a `traj_data.json`, checking that its plan parses.
     pub fn load(path: &std::path::Path) -> Result<TrajData, SimError> {
-        let bad = |message: String| SimError::Dataset { path: path.display().to_string(), message };
+        let bad = |message: String| SimError::Dataset {
+            path: path.display().to_string(),
+            message,
+        };
         let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
-        let t: TrajData = serde_json::from_str(&text).map_err(|e| bad(format!("line {} column {}: {e}", e.line(), e.column())))?;
+        let t: TrajData = serde_json::from_str(&text)
+            .map_err(|e| bad(format!("line {} column {}: {e}", e.line(), e.column())))?;
         t.demonstration().map_err(bad)?;
         Ok(t)
     }
@@ -311,13 +374,25 @@ impl TrajData {
 
 fn low_json(a: &LowAction, width: u32) -> LowActionJson {
     let (args, name) = match a.action.target() {
-        Some(Target::Mask(m)) => (LowArgs { bbox: bbox(m, width), mask: Some(m.runs.clone()) }, a.action.name()),
+        Some(Target::Mask(m)) => (
+            LowArgs {
+                bbox: bbox(m, width),
+                mask: Some(m.runs.clone()),
+            },
+            a.action.name(),
+        ),
         _ => (LowArgs::default(), a.action.name()),
     };
     LowActionJson {
         high_idx: a.high_idx,
-        discrete_action: DiscreteLow { action: name.into(), args },
-        api_action: ApiAction { action: name.into(), object_id: a.object_id.clone() },
+        discrete_action: DiscreteLow {
+            action: name.into(),
+            args,
+        },
+        api_action: ApiAction {
+            action: name.into(),
+            object_id: a.object_id.clone(),
+        },
     }
 }
 
@@ -330,7 +405,11 @@ fn bbox(m: &Mask, width: u32) -> Option<[u32; 4]> {
             continue;
         }
         let (y0, y1) = (start / w, (start + len - 1) / w);
-        let (x0, x1) = if y0 == y1 { (start % w, (start + len - 1) % w) } else { (0, w - 1) };
+        let (x0, x1) = if y0 == y1 {
+            (start % w, (start + len - 1) % w)
+        } else {
+            (0, w - 1)
+        };
         b = Some(match b {
             None => [x0, y0, x1, y1],
             Some([a, b_, c, d]) => [a.min(x0), b_.min(y0), c.max(x1), d.max(y1)],

@@ -7,16 +7,16 @@ use glam::{Vec2, Vec3};
 use super::env_config::EnvConfig;
 use super::step_result::{AgentMetadata, Metadata, ObjectMetadata, StepResult};
 use crate::action::Action;
+use crate::catalogue::ObjectType;
 use crate::containment::{parent_chain, resting_on};
 use crate::error::SimError;
-use crate::navigation::{check_move, check_stand, Blocked, NavGraph};
+use crate::navigation::{Blocked, NavGraph, check_move, check_stand};
 use crate::physics::{BodyRef, PhysicsWorld};
-use crate::render::{extract, Camera, Frame, MeshLibrary, Renderer};
+use crate::render::{Camera, Frame, MeshLibrary, Renderer, extract};
 use crate::rng::Rng;
-use crate::catalogue::ObjectType;
 use crate::scene::{Entity, Scene};
 use crate::state::ObjectState;
-use crate::types::{wrap_deg, AgentPose, Pose};
+use crate::types::{AgentPose, Pose, wrap_deg};
 
 /// What a validated action will change.
 pub(super) enum Effect {
@@ -87,7 +87,11 @@ impl Env {
         config.agent.validate().map_err(SimError::Config)?;
         let mut physics = PhysicsWorld::build(&scene, &config.physics, config.agent.shape());
         physics.sleep_all();
-        let renderer = if config.render.enabled { Some(Renderer::new(&config.render)?) } else { None };
+        let renderer = if config.render.enabled {
+            Some(Renderer::new(&config.render)?)
+        } else {
+            None
+        };
         let mut env = Env {
             meshes: MeshLibrary::new(&scene),
             renderer,
@@ -147,7 +151,11 @@ impl Env {
                 let p = grid[rng.below(grid.len())];
                 let turns = (360.0 / self.config.agent.rotate_step_deg).round().max(1.0) as usize;
                 let rotation = rng.below(turns) as f32 * self.config.agent.rotate_step_deg;
-                self.agent = AgentPose { position: p, rotation_deg: wrap_deg(rotation), horizon_deg: self.agent.horizon_deg };
+                self.agent = AgentPose {
+                    position: p,
+                    rotation_deg: wrap_deg(rotation),
+                    horizon_deg: self.agent.horizon_deg,
+                };
             }
         }
         self.observe()
@@ -178,11 +186,20 @@ impl Env {
     /// out of range.
     pub fn place_agent(&mut self, pose: AgentPose) -> Result<Metadata, String> {
         let cfg = &self.config.agent;
-        if !(pose.horizon_deg >= cfg.min_horizon_deg && pose.horizon_deg <= cfg.max_horizon_deg) || !pose.rotation_deg.is_finite() {
-            return Err(format!("horizon {}° outside [{}°, {}°] or bad rotation", pose.horizon_deg, cfg.min_horizon_deg, cfg.max_horizon_deg));
+        if !(pose.horizon_deg >= cfg.min_horizon_deg && pose.horizon_deg <= cfg.max_horizon_deg)
+            || !pose.rotation_deg.is_finite()
+        {
+            return Err(format!(
+                "horizon {}° outside [{}°, {}°] or bad rotation",
+                pose.horizon_deg, cfg.min_horizon_deg, cfg.max_horizon_deg
+            ));
         }
-        check_stand(&self.physics, &self.scene, pose.position, None).map_err(|b| self.blocked_message("place_agent", b))?;
-        self.agent = AgentPose { rotation_deg: wrap_deg(pose.rotation_deg), ..pose };
+        check_stand(&self.physics, &self.scene, pose.position, None)
+            .map_err(|b| self.blocked_message("place_agent", b))?;
+        self.agent = AgentPose {
+            rotation_deg: wrap_deg(pose.rotation_deg),
+            ..pose
+        };
         self.move_held();
         Ok(self.observe())
     }
@@ -190,7 +207,9 @@ impl Env {
     /// The reachable grid from the scene's start, built on first use and kept until something moves.
     pub fn nav_graph(&mut self) -> &NavGraph {
         let (physics, scene, step) = (&self.physics, &self.scene, self.config.agent.step_m);
-        self.nav.get_or_insert_with(|| NavGraph::build(physics, scene, scene.agent_start.position, step, None))
+        self.nav.get_or_insert_with(|| {
+            NavGraph::build(physics, scene, scene.agent_start.position, step, None)
+        })
     }
 
     /// Grid positions the agent can walk to from the scene's start, sorted by (x, z)
@@ -219,7 +238,12 @@ impl Env {
         let parents = self.parents();
         self.apply_state_rules(&parents);
         let metadata = self.observe_with(&parents);
-        StepResult { action: action.clone(), success: error.is_none(), error, metadata }
+        StepResult {
+            action: action.clone(),
+            success: error.is_none(),
+            error,
+            metadata,
+        }
     }
 
     /// The catalogue entry of entity `i`.
@@ -290,7 +314,10 @@ impl Env {
     fn draw_current(&mut self, metadata: &mut Metadata) {
         let camera = self.camera();
         let recycled: Vec<Frame> = self.frame.take().into_iter().collect();
-        if let Some(frame) = self.render_views(&metadata, &[camera], recycled).and_then(|mut f| f.pop()) {
+        if let Some(frame) = self
+            .render_views(&metadata, &[camera], recycled)
+            .and_then(|mut f| f.pop())
+        {
             let counts = frame.entity_pixel_counts(self.entities.len());
             let min_pixels = self.config.render.min_visible_pixels;
             let reach = self.config.agent.visibility_distance_m;
@@ -327,22 +354,43 @@ impl Env {
     pub fn probe(&mut self, pose: AgentPose, action: &Action) -> Probe {
         if pose == self.agent {
             self.refresh_frame();
-            let pixels = self.frame.as_ref().map(|f| f.entity_pixel_counts(self.entities.len())).unwrap_or_default();
-            return Probe { outcome: self.validate(action).map(|_| ()), pixels };
+            let pixels = self
+                .frame
+                .as_ref()
+                .map(|f| f.entity_pixel_counts(self.entities.len()))
+                .unwrap_or_default();
+            return Probe {
+                outcome: self.validate(action).map(|_| ()),
+                pixels,
+            };
         }
-        let saved = (self.agent, self.frame.take(), std::mem::take(&mut self.visible), self.stale);
+        let saved = (
+            self.agent,
+            self.frame.take(),
+            std::mem::take(&mut self.visible),
+            self.stale,
+        );
         self.agent = pose;
         self.move_held();
         let mut metadata = self.metadata();
         self.draw_current(&mut metadata);
-        let pixels = self.frame.as_ref().map(|f| f.entity_pixel_counts(self.entities.len())).unwrap_or_default();
+        let pixels = self
+            .frame
+            .as_ref()
+            .map(|f| f.entity_pixel_counts(self.entities.len()))
+            .unwrap_or_default();
         let outcome = self.validate(action).map(|_| ());
         (self.agent, self.frame, self.visible, self.stale) = saved;
         self.move_held();
         Probe { outcome, pixels }
     }
 
-    fn render_views(&mut self, metadata: &Metadata, cameras: &[Camera], recycled: Vec<Frame>) -> Option<Vec<Frame>> {
+    fn render_views(
+        &mut self,
+        metadata: &Metadata,
+        cameras: &[Camera],
+        recycled: Vec<Frame>,
+    ) -> Option<Vec<Frame>> {
         let renderer = self.renderer.as_mut()?;
         let frame_scene = extract(&self.scene, &self.entities, &self.meshes, metadata);
         self.triangles = frame_scene.triangles(&self.meshes);
@@ -400,21 +448,28 @@ impl Env {
             c.turned(0.0, a.horizon_step_deg),
         ];
         let metadata = self.metadata();
-        self.render_views(&metadata, &cameras, Vec::new()).unwrap_or_default()
+        self.render_views(&metadata, &cameras, Vec::new())
+            .unwrap_or_default()
     }
 
     /// Renders the world from any camera, without changing state (for maps, debugging, tests).
     pub fn render_from(&mut self, cameras: &[Camera]) -> Vec<Frame> {
         let metadata = self.metadata();
-        self.render_views(&metadata, cameras, Vec::new()).unwrap_or_default()
+        self.render_views(&metadata, cameras, Vec::new())
+            .unwrap_or_default()
     }
 
     fn blocked_message(&self, action: &str, blocked: Blocked) -> String {
         match blocked {
             Blocked::NoFloor => format!("{action} failed: there is no floor there"),
-            Blocked::By(BodyRef::Entity(i)) => format!("{action} blocked by {}", self.entities[i].id),
+            Blocked::By(BodyRef::Entity(i)) => {
+                format!("{action} blocked by {}", self.entities[i].id)
+            }
             Blocked::By(BodyRef::Wall(w)) => {
-                format!("{action} blocked by a wall of room {:?}", self.scene.rooms[self.scene.walls[w].room].name)
+                format!(
+                    "{action} blocked by a wall of room {:?}",
+                    self.scene.rooms[self.scene.walls[w].room].name
+                )
             }
             Blocked::By(BodyRef::Floor) => format!("{action} blocked by the floor"),
         }
@@ -435,10 +490,20 @@ impl Env {
             Action::MoveBack => step_to(-a.forward()),
             Action::MoveRight => step_to(a.right()),
             Action::MoveLeft => step_to(-a.right()),
-            Action::RotateLeft => Ok(Effect::Agent(AgentPose { rotation_deg: wrap_deg(a.rotation_deg - cfg.rotate_step_deg), ..a })),
-            Action::RotateRight => Ok(Effect::Agent(AgentPose { rotation_deg: wrap_deg(a.rotation_deg + cfg.rotate_step_deg), ..a })),
+            Action::RotateLeft => Ok(Effect::Agent(AgentPose {
+                rotation_deg: wrap_deg(a.rotation_deg - cfg.rotate_step_deg),
+                ..a
+            })),
+            Action::RotateRight => Ok(Effect::Agent(AgentPose {
+                rotation_deg: wrap_deg(a.rotation_deg + cfg.rotate_step_deg),
+                ..a
+            })),
             Action::LookUp | Action::LookDown => {
-                let sign = if matches!(action, Action::LookUp) { -1.0 } else { 1.0 };
+                let sign = if matches!(action, Action::LookUp) {
+                    -1.0
+                } else {
+                    1.0
+                };
                 let h = a.horizon_deg + sign * cfg.horizon_step_deg;
                 if h < cfg.min_horizon_deg - 1e-3 || h > cfg.max_horizon_deg + 1e-3 {
                     Err(format!(
@@ -448,20 +513,38 @@ impl Env {
                         cfg.max_horizon_deg
                     ))
                 } else {
-                    Ok(Effect::Agent(AgentPose { horizon_deg: h, ..a }))
+                    Ok(Effect::Agent(AgentPose {
+                        horizon_deg: h,
+                        ..a
+                    }))
                 }
             }
-            Action::Teleport { x, z, rotation_deg, horizon_deg } => {
+            Action::Teleport {
+                x,
+                z,
+                rotation_deg,
+                horizon_deg,
+            } => {
                 let values = [Some(*x), Some(*z), *rotation_deg, *horizon_deg];
-                if values.iter().flatten().any(|v| !v.is_finite() || v.abs() > crate::scene::MAX_COORD_M) {
-                    return Err("Teleport failed: coordinates must be finite numbers within ±500".into());
+                if values
+                    .iter()
+                    .flatten()
+                    .any(|v| !v.is_finite() || v.abs() > crate::scene::MAX_COORD_M)
+                {
+                    return Err(
+                        "Teleport failed: coordinates must be finite numbers within ±500".into(),
+                    );
                 }
                 let h = horizon_deg.unwrap_or(a.horizon_deg);
                 if h < cfg.min_horizon_deg || h > cfg.max_horizon_deg {
-                    return Err(format!("Teleport failed: horizon {h}° outside [{}°, {}°]", cfg.min_horizon_deg, cfg.max_horizon_deg));
+                    return Err(format!(
+                        "Teleport failed: horizon {h}° outside [{}°, {}°]",
+                        cfg.min_horizon_deg, cfg.max_horizon_deg
+                    ));
                 }
                 let to = Vec2::new(*x, *z);
-                check_stand(&self.physics, &self.scene, to, None).map_err(|b| self.blocked_message("Teleport", b))?;
+                check_stand(&self.physics, &self.scene, to, None)
+                    .map_err(|b| self.blocked_message("Teleport", b))?;
                 Ok(Effect::Agent(AgentPose {
                     position: to,
                     rotation_deg: wrap_deg(rotation_deg.unwrap_or(a.rotation_deg)),
@@ -486,7 +569,11 @@ impl Env {
 
     /// The camera's position, metres.
     pub fn camera_position(&self) -> Vec3 {
-        Vec3::new(self.agent.position.x, self.config.agent.camera_height_m, self.agent.position.y)
+        Vec3::new(
+            self.agent.position.x,
+            self.config.agent.camera_height_m,
+            self.agent.position.y,
+        )
     }
 
     /// Current pose of entity `i`.
@@ -498,13 +585,22 @@ impl Env {
     /// nothing; they are not surfaces either).
     pub(super) fn parents(&self) -> Vec<Option<usize>> {
         let n = self.entities.len();
-        let absent = |i: usize| self.removed[i] || Some(i) == self.held || self.carried.iter().any(|c| c.0 == i);
+        let absent = |i: usize| {
+            self.removed[i] || Some(i) == self.held || self.carried.iter().any(|c| c.0 == i)
+        };
         let poses: Vec<Pose> = (0..n).map(|i| self.pose(i)).collect();
-        let boxes: Vec<_> = (0..n).map(|i| self.entities[i].bounds_at(&poses[i])).collect();
+        let boxes: Vec<_> = (0..n)
+            .map(|i| self.entities[i].bounds_at(&poses[i]))
+            .collect();
         let mut surfaces = Vec::new();
         for i in 0..n {
             if self.object_type(i).is_receptacle() && !absent(i) {
-                surfaces.extend(self.entities[i].surfaces_at(&poses[i]).into_iter().map(|b| (i, b)));
+                surfaces.extend(
+                    self.entities[i]
+                        .surfaces_at(&poses[i])
+                        .into_iter()
+                        .map(|b| (i, b)),
+                );
             }
         }
         let mut parents = resting_on(&boxes, &surfaces);
@@ -545,8 +641,14 @@ impl Env {
                     toggleable: t.toggleable,
                     sliceable: t.sliceable,
                     state,
-                    parent_receptacles: parent_chain(parents, i).into_iter().map(|p| self.entities[p].id.clone()).collect(),
-                    receptacle_object_ids: (0..n).filter(|&j| parents[j] == Some(i)).map(|j| self.entities[j].id.clone()).collect(),
+                    parent_receptacles: parent_chain(parents, i)
+                        .into_iter()
+                        .map(|p| self.entities[p].id.clone())
+                        .collect(),
+                    receptacle_object_ids: (0..n)
+                        .filter(|&j| parents[j] == Some(i))
+                        .map(|j| self.entities[j].id.clone())
+                        .collect(),
                 }
             })
             .collect();
@@ -554,7 +656,11 @@ impl Env {
             scene: self.scene.name.clone(),
             step: self.step_count,
             agent: AgentMetadata {
-                position: Vec3::new(self.agent.position.x, self.config.agent.body_y_m, self.agent.position.y),
+                position: Vec3::new(
+                    self.agent.position.x,
+                    self.config.agent.body_y_m,
+                    self.agent.position.y,
+                ),
                 rotation_deg: self.agent.rotation_deg,
                 horizon_deg: self.agent.horizon_deg,
                 camera_position: camera,
@@ -567,6 +673,10 @@ impl Env {
 
 /// Pairs each StoveKnob with a StoveBurner, in file order.
 fn pair_knobs(scene: &Scene) -> Vec<(usize, usize)> {
-    let of = |name: &str| -> Vec<usize> { (0..scene.entities.len()).filter(|&i| scene.object_type(i).name == name).collect() };
+    let of = |name: &str| -> Vec<usize> {
+        (0..scene.entities.len())
+            .filter(|&i| scene.object_type(i).name == name)
+            .collect()
+    };
     of("StoveKnob").into_iter().zip(of("StoveBurner")).collect()
 }

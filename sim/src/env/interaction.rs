@@ -9,7 +9,7 @@ use crate::containment::{contents, parent_chain};
 use crate::physics::BodyRef;
 use crate::render::instance_entity;
 use crate::scene::{Entity, EntityKind};
-use crate::types::{sin_cos_deg, ObjectId, Pose};
+use crate::types::{ObjectId, Pose, sin_cos_deg};
 
 /// Grid spacing of the spots PutObject tries on a surface, metres.
 const PUT_SPACING_M: f32 = 0.03;
@@ -33,7 +33,10 @@ impl Env {
     fn resolve_mask(&self, mask: &Mask) -> Result<usize, String> {
         let frame = self.frame().ok_or("masks need rendering on")?;
         if (mask.width, mask.height) != (frame.width, frame.height) {
-            return Err(format!("bad interact mask: {}x{} does not match the {}x{} frame", mask.width, mask.height, frame.width, frame.height));
+            return Err(format!(
+                "bad interact mask: {}x{} does not match the {}x{} frame",
+                mask.width, mask.height, frame.width, frame.height
+            ));
         }
         let bits = mask.to_bitmap();
         let n = self.entities.len();
@@ -48,20 +51,28 @@ impl Env {
             }
         }
         (0..n)
-            .filter(|&i| inter[i] > 0 && Some(i) != self.held && self.object_type(i).is_interactable())
+            .filter(|&i| {
+                inter[i] > 0 && Some(i) != self.held && self.object_type(i).is_interactable()
+            })
             .map(|i| (inter[i] as f64 / (area[i] + mask_area - inter[i]) as f64, i))
             .max_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)))
             .map(|(_, i)| i)
-            .ok_or_else(|| "bad interact mask: it covers no object that can be interacted with".to_string())
+            .ok_or_else(|| {
+                "bad interact mask: it covers no object that can be interacted with".to_string()
+            })
     }
 
     /// AI2-THOR's precondition: visible in the current frame and within reach.
     fn check_reachable(&self, verb: &str, i: usize) -> Result<(), String> {
         let id = &self.entities[i].id;
-        let distance = self.entities[i].bounds_at(&self.pose(i)).distance(self.camera_position());
+        let distance = self.entities[i]
+            .bounds_at(&self.pose(i))
+            .distance(self.camera_position());
         let reach = self.config.agent.visibility_distance_m;
         if distance > reach {
-            return Err(format!("{verb} failed: {id} is too far ({distance:.2} m; reach is {reach} m)"));
+            return Err(format!(
+                "{verb} failed: {id} is too far ({distance:.2} m; reach is {reach} m)"
+            ));
         }
         if self.visible.get(i) != Some(&true) {
             return Err(format!("{verb} failed: {id} is not visible"));
@@ -71,16 +82,30 @@ impl Env {
 
     /// The closed openable receptacle `i` is inside, if any.
     fn enclosed_by(&self, i: usize) -> Option<usize> {
-        parent_chain(&self.parents(), i).into_iter().find(|&p| self.object_type(p).openable && !self.states[p].is_open)
+        parent_chain(&self.parents(), i)
+            .into_iter()
+            .find(|&p| self.object_type(p).openable && !self.states[p].is_open)
     }
 
     pub(super) fn validate_interaction(&self, action: &Action) -> Result<Effect, String> {
         let verb = action.name();
-        let target = action.target().ok_or_else(|| format!("{verb} is not an interaction"))?;
-        let i = self.resolve_target(target).map_err(|e| format!("{verb} failed: {e}"))?;
+        let target = action
+            .target()
+            .ok_or_else(|| format!("{verb} is not an interaction"))?;
+        let i = self
+            .resolve_target(target)
+            .map_err(|e| format!("{verb} failed: {e}"))?;
         let t = self.object_type(i);
         let id = self.entities[i].id.clone();
-        if Some(i) == self.held && !matches!(action, Action::OpenObject { .. } | Action::CloseObject { .. } | Action::ToggleObjectOn { .. } | Action::ToggleObjectOff { .. }) {
+        if Some(i) == self.held
+            && !matches!(
+                action,
+                Action::OpenObject { .. }
+                    | Action::CloseObject { .. }
+                    | Action::ToggleObjectOn { .. }
+                    | Action::ToggleObjectOff { .. }
+            )
+        {
             return Err(format!("{verb} failed: {id} is in the hand"));
         }
         if Some(i) != self.held {
@@ -92,21 +117,31 @@ impl Env {
                     return Err(format!("PickupObject failed: {id} is not pickupable"));
                 }
                 if let Some(h) = self.held {
-                    return Err(format!("PickupObject failed: the hand is full (holding {})", self.entities[h].id));
+                    return Err(format!(
+                        "PickupObject failed: the hand is full (holding {})",
+                        self.entities[h].id
+                    ));
                 }
                 if let Some(p) = self.enclosed_by(i) {
-                    return Err(format!("PickupObject failed: {id} is inside {}, which is closed", self.entities[p].id));
+                    return Err(format!(
+                        "PickupObject failed: {id} is inside {}, which is closed",
+                        self.entities[p].id
+                    ));
                 }
                 Ok(Effect::Pickup(i))
             }
             Action::PutObject { .. } => {
-                let Some(h) = self.held else { return Err("PutObject failed: the hand is empty".into()) };
+                let Some(h) = self.held else {
+                    return Err("PutObject failed: the hand is empty".into());
+                };
                 let held_type = &self.object_type(h).name;
                 if !t.is_receptacle() {
                     return Err(format!("PutObject failed: {id} is not a receptacle"));
                 }
                 if !t.accepts(held_type) {
-                    return Err(format!("PutObject failed: {id} does not accept {held_type}"));
+                    return Err(format!(
+                        "PutObject failed: {id} does not accept {held_type}"
+                    ));
                 }
                 if t.openable && !self.states[i].is_open {
                     return Err(format!("PutObject failed: {id} is closed"));
@@ -114,7 +149,12 @@ impl Env {
                 if self.carried.iter().any(|c| c.0 == i) {
                     return Err(format!("PutObject failed: {id} is being carried"));
                 }
-                let pose = self.free_spot(i, h).ok_or_else(|| format!("PutObject failed: no room for {} in or on {id}", self.entities[h].id))?;
+                let pose = self.free_spot(i, h).ok_or_else(|| {
+                    format!(
+                        "PutObject failed: no room for {} in or on {id}",
+                        self.entities[h].id
+                    )
+                })?;
                 Ok(Effect::Put(pose))
             }
             Action::OpenObject { .. } | Action::CloseObject { .. } => {
@@ -123,13 +163,21 @@ impl Env {
                     return Err(format!("{verb} failed: {id} cannot be opened or closed"));
                 }
                 if self.states[i].is_open == open {
-                    return Err(format!("{verb} failed: {id} is already {}", if open { "open" } else { "closed" }));
+                    return Err(format!(
+                        "{verb} failed: {id} is already {}",
+                        if open { "open" } else { "closed" }
+                    ));
                 }
                 if let Some(p) = self.enclosed_by(i) {
-                    return Err(format!("{verb} failed: {id} is inside {}, which is closed", self.entities[p].id));
+                    return Err(format!(
+                        "{verb} failed: {id} is inside {}, which is closed",
+                        self.entities[p].id
+                    ));
                 }
                 if open && self.door_hits_agent(i) {
-                    return Err(format!("OpenObject failed: {id} would hit the agent; step back first"));
+                    return Err(format!(
+                        "OpenObject failed: {id} would hit the agent; step back first"
+                    ));
                 }
                 Ok(Effect::Open(i, open))
             }
@@ -139,7 +187,10 @@ impl Env {
                     return Err(format!("{verb} failed: {id} cannot be switched on or off"));
                 }
                 if self.states[i].is_on == on {
-                    return Err(format!("{verb} failed: {id} is already {}", if on { "on" } else { "off" }));
+                    return Err(format!(
+                        "{verb} failed: {id} is already {}",
+                        if on { "on" } else { "off" }
+                    ));
                 }
                 Ok(Effect::Toggle(i, on))
             }
@@ -154,8 +205,16 @@ impl Env {
                 if !matches!(knife, Some("Knife") | Some("ButterKnife")) {
                     return Err("SliceObject failed: no knife in hand".into());
                 }
-                if self.scene.catalogue.sliced_type_of(self.entities[i].type_index).is_none() {
-                    return Err(format!("SliceObject failed: the catalogue has no sliced type for {}", t.name));
+                if self
+                    .scene
+                    .catalogue
+                    .sliced_type_of(self.entities[i].type_index)
+                    .is_none()
+                {
+                    return Err(format!(
+                        "SliceObject failed: the catalogue has no sliced type for {}",
+                        t.name
+                    ));
                 }
                 Ok(Effect::Slice(i))
             }
@@ -173,10 +232,13 @@ impl Env {
         let a = self.agent.position;
         let cfg = &self.config.agent;
         (1..=4).any(|k| {
-            e.parts_at(&pose, k as f32 / 4.0).iter().filter(|(link, _, _)| *link != 0).any(|(_, b, _)| {
-                let y = b.center.y.clamp(cfg.clearance_m, cfg.height_m);
-                b.distance(Vec3::new(a.x, y, a.y)) < cfg.radius_m
-            })
+            e.parts_at(&pose, k as f32 / 4.0)
+                .iter()
+                .filter(|(link, _, _)| *link != 0)
+                .any(|(_, b, _)| {
+                    let y = b.center.y.clamp(cfg.clearance_m, cfg.height_m);
+                    b.distance(Vec3::new(a.x, y, a.y)) < cfg.radius_m
+                })
         })
     }
 
@@ -187,11 +249,14 @@ impl Env {
         let rpose = self.pose(r);
         let held = &self.entities[h];
         let half = held.size_m * 0.5;
-        let ignore: Vec<usize> = std::iter::once(h).chain(self.carried.iter().map(|c| c.0)).collect();
+        let ignore: Vec<usize> = std::iter::once(h)
+            .chain(self.carried.iter().map(|c| c.0))
+            .collect();
         let camera = self.camera_position();
         let mut candidates: Vec<(f32, Pose)> = Vec::new();
         for s in self.entities[r].surfaces_at(&rpose) {
-            let room = (s.half_extents - Vec3::new(half.x.max(half.z), 0.0, half.x.max(half.z))).max(Vec3::ZERO);
+            let room = (s.half_extents - Vec3::new(half.x.max(half.z), 0.0, half.x.max(half.z)))
+                .max(Vec3::ZERO);
             // At most 81 spots along each side: long counters get a coarser grid, not a shorter one.
             let spacing = |extent: f32| PUT_SPACING_M.max(extent / 40.0);
             let (sx, sz) = (spacing(room.x), spacing(room.z));
@@ -199,16 +264,34 @@ impl Env {
             for ix in -nx..=nx {
                 for iz in -nz..=nz {
                     let local = Vec3::new(ix as f32 * sx, s.half_extents.y, iz as f32 * sz);
-                    let on = Pose { position: s.center, yaw_deg: s.yaw_deg }.transform_point(local) + Vec3::new(0.0, 0.001, 0.0);
+                    let on = Pose {
+                        position: s.center,
+                        yaw_deg: s.yaw_deg,
+                    }
+                    .transform_point(local)
+                        + Vec3::new(0.0, 0.001, 0.0);
                     let d = (on + Vec3::new(0.0, half.y, 0.0)).distance(camera);
-                    candidates.push((d, Pose { position: on, yaw_deg: s.yaw_deg }));
+                    candidates.push((
+                        d,
+                        Pose {
+                            position: on,
+                            yaw_deg: s.yaw_deg,
+                        },
+                    ));
                 }
             }
         }
-        candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.position.x.total_cmp(&b.1.position.x)).then(a.1.position.z.total_cmp(&b.1.position.z)));
+        candidates.sort_by(|a, b| {
+            a.0.total_cmp(&b.0)
+                .then(a.1.position.x.total_cmp(&b.1.position.x))
+                .then(a.1.position.z.total_cmp(&b.1.position.z))
+        });
         candidates.into_iter().map(|(_, p)| p).find(|p| {
             let b = held.bounds_at(p);
-            self.physics.box_blockers(&b, PUT_TOLERANCE_M, &ignore).iter().all(|hit| *hit == BodyRef::Floor)
+            self.physics
+                .box_blockers(&b, PUT_TOLERANCE_M, &ignore)
+                .iter()
+                .all(|hit| *hit == BodyRef::Floor)
         })
     }
 
@@ -216,7 +299,10 @@ impl Env {
     fn hand_pose(&self) -> Pose {
         let (s, c) = sin_cos_deg(self.agent.rotation_deg);
         let cam = self.camera_position();
-        Pose { position: Vec3::new(cam.x + s * 0.45, cam.y - 0.45, cam.z + c * 0.45), yaw_deg: self.agent.rotation_deg + self.held_yaw_deg }
+        Pose {
+            position: Vec3::new(cam.x + s * 0.45, cam.y - 0.45, cam.z + c * 0.45),
+            yaw_deg: self.agent.rotation_deg + self.held_yaw_deg,
+        }
     }
 
     /// Moves the held object (and what it carries) to the hand.
@@ -226,7 +312,10 @@ impl Env {
         self.physics.set_entity_pose(h, &hand);
         for k in 0..self.carried.len() {
             let (c, local) = self.carried[k];
-            let pose = Pose { position: hand.transform_point(local.position), yaw_deg: hand.yaw_deg + local.yaw_deg };
+            let pose = Pose {
+                position: hand.transform_point(local.position),
+                yaw_deg: hand.yaw_deg + local.yaw_deg,
+            };
             self.physics.set_entity_pose(c, &pose);
         }
     }
@@ -241,7 +330,13 @@ impl Env {
                     .into_iter()
                     .map(|j| {
                         let p = self.pose(j);
-                        (j, Pose { position: pose.inverse_transform_point(p.position), yaw_deg: p.yaw_deg - pose.yaw_deg })
+                        (
+                            j,
+                            Pose {
+                                position: pose.inverse_transform_point(p.position),
+                                yaw_deg: p.yaw_deg - pose.yaw_deg,
+                            },
+                        )
                     })
                     .collect();
                 self.held = Some(i);
@@ -251,23 +346,32 @@ impl Env {
                     self.physics.set_detached(self.carried[k].0, true);
                 }
                 self.move_held();
-                self.nav = None;
+                // Taking an object can only free space; the reachable grid changes only when it
+                // stood on the floor itself (objects on furniture lie within its footprint).
+                if parents[i].is_none() {
+                    self.nav = None;
+                }
             }
             Effect::Put(pose) => {
                 let Some(h) = self.held.take() else { return };
                 self.physics.set_entity_pose(h, &pose);
                 self.physics.set_detached(h, false);
                 for (c, local) in std::mem::take(&mut self.carried) {
-                    let p = Pose { position: pose.transform_point(local.position), yaw_deg: pose.yaw_deg + local.yaw_deg };
+                    let p = Pose {
+                        position: pose.transform_point(local.position),
+                        yaw_deg: pose.yaw_deg + local.yaw_deg,
+                    };
                     self.physics.set_entity_pose(c, &p);
                     self.physics.set_detached(c, false);
                 }
-                self.nav = None;
+                // The spot lies within the receptacle's surface, inside its footprint, so the
+                // reachable grid stays as it was.
             }
             Effect::Open(i, open) => {
                 self.states[i].is_open = open;
                 let e = self.entities[i].clone();
-                self.physics.set_openness(i, &e, if open { 1.0 } else { 0.0 });
+                self.physics
+                    .set_openness(i, &e, if open { 1.0 } else { 0.0 });
                 self.nav = None;
             }
             Effect::Toggle(i, on) => {
@@ -285,7 +389,9 @@ impl Env {
     /// horizontal axis (an egg cracks into one).
     fn slice(&mut self, i: usize) {
         let catalogue = self.scene.catalogue.clone();
-        let Some(piece_type) = catalogue.sliced_type_of(self.entities[i].type_index) else { return };
+        let Some(piece_type) = catalogue.sliced_type_of(self.entities[i].type_index) else {
+            return;
+        };
         let original = self.entities[i].clone();
         let pose = self.pose(i);
         let name = catalogue.get(piece_type).name.clone();
@@ -295,7 +401,11 @@ impl Env {
             _ => 3,
         };
         let along_x = original.size_m.x >= original.size_m.z;
-        let length = if along_x { original.size_m.x } else { original.size_m.z };
+        let length = if along_x {
+            original.size_m.x
+        } else {
+            original.size_m.z
+        };
         let piece_len = length / count as f32;
         let size = if count == 1 {
             catalogue.get(piece_type).size_m.into()
@@ -310,21 +420,33 @@ impl Env {
         self.removed[i] = true;
         for k in 0..count {
             let offset = (k as f32 + 0.5) * piece_len - length * 0.5;
-            let local = if along_x { Vec3::new(offset, 0.0, 0.0) } else { Vec3::new(0.0, 0.0, offset) };
-            let n = (1..).find(|n| self.entity_index(&format!("{name}_{n}")).is_none()).unwrap_or(1);
+            let local = if along_x {
+                Vec3::new(offset, 0.0, 0.0)
+            } else {
+                Vec3::new(0.0, 0.0, offset)
+            };
+            let n = (1..)
+                .find(|n| self.entity_index(&format!("{name}_{n}")).is_none())
+                .unwrap_or(1);
             let piece = Entity {
                 id: ObjectId(format!("{name}_{n}")),
                 type_index: piece_type,
                 kind: EntityKind::Object,
                 label: format!("sliced from {}", original.id),
-                pose: Pose { position: pose.transform_point(local) + Vec3::new(0.0, 0.002, 0.0), yaw_deg: pose.yaw_deg },
+                pose: Pose {
+                    position: pose.transform_point(local) + Vec3::new(0.0, 0.002, 0.0),
+                    yaw_deg: pose.yaw_deg,
+                },
                 size_m: size,
                 colour: catalogue.get(piece_type).colour,
                 asset: None,
                 model: None,
                 initial_state: Default::default(),
             };
-            let mut state = crate::state::ObjectState { temperature: self.states[i].temperature, ..Default::default() };
+            let mut state = crate::state::ObjectState {
+                temperature: self.states[i].temperature,
+                ..Default::default()
+            };
             state.was_heated = self.states[i].was_heated;
             state.was_cooled = self.states[i].was_cooled;
             state.was_cleaned = self.states[i].was_cleaned;

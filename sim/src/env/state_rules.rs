@@ -32,7 +32,16 @@ impl Env {
                     let at = self.pose(r).position;
                     let basin = (0..n)
                         .filter(|&b| name(self, b) == "SinkBasin")
-                        .map(|b| (glam::Vec2::new(self.pose(b).position.x - at.x, self.pose(b).position.z - at.z).length(), b))
+                        .map(|b| {
+                            (
+                                glam::Vec2::new(
+                                    self.pose(b).position.x - at.x,
+                                    self.pose(b).position.z - at.z,
+                                )
+                                .length(),
+                                b,
+                            )
+                        })
                         .filter(|(d, _)| *d <= FAUCET_REACH_M)
                         .min_by(|a, b| a.0.total_cmp(&b.0));
                     if let Some((_, b)) = basin {

@@ -3,5 +3,5 @@
 mod runner;
 mod subgoal_check;
 
-pub use runner::{run_episode, run_subgoal, EvalLimits};
+pub use runner::{EvalLimits, run_episode, run_subgoal};
 pub use subgoal_check::subgoal_done;

@@ -28,14 +28,21 @@ pub struct EvalLimits {
 
 impl Default for EvalLimits {
     fn default() -> Self {
-        EvalLimits { max_steps: 1000, max_failures: 10 }
+        EvalLimits {
+            max_steps: 1000,
+            max_failures: 10,
+        }
     }
 }
 
 /// Resets `env` to the episode's start.
 fn start(env: &mut Env, scene: Arc<Scene>, traj: &TrajData) -> Result<(), SimError> {
     env.reset(scene, traj.scene.random_seed);
-    env.place_agent(traj.start()).map_err(|e| SimError::Dataset { path: traj.task_id.clone(), message: format!("start pose: {e}") })?;
+    env.place_agent(traj.start())
+        .map_err(|e| SimError::Dataset {
+            path: traj.task_id.clone(),
+            message: format!("start pose: {e}"),
+        })?;
     Ok(())
 }
 
@@ -58,12 +65,29 @@ fn control(
     let (mut steps, mut failures, mut last_success) = (0, 0, true);
     loop {
         if steps >= limits.max_steps {
-            return Control { steps, failures, stop: StopReason::MaxSteps, done_early: false };
+            return Control {
+                steps,
+                failures,
+                stop: StopReason::MaxSteps,
+                done_early: false,
+            };
         }
         let want_frame = agent.wants_frame() || frames.is_some();
-        let surround = if agent.wants_surround() { env.surround_views() } else { Vec::new() };
-        let metadata = if agent.privileged() { Some(env.metadata()) } else { None };
-        let frame = if want_frame { env.current_frame().cloned() } else { None };
+        let surround = if agent.wants_surround() {
+            env.surround_views()
+        } else {
+            Vec::new()
+        };
+        let metadata = if agent.privileged() {
+            Some(env.metadata())
+        } else {
+            None
+        };
+        let frame = if want_frame {
+            env.current_frame().cloned()
+        } else {
+            None
+        };
         if let (Some(f), Some(store)) = (&frame, frames.as_deref_mut()) {
             store.push(f.clone());
         }
@@ -82,7 +106,12 @@ fn control(
         };
         let action = agent.act(&obs);
         if action == Action::Done {
-            return Control { steps, failures, stop: StopReason::Stop, done_early: false };
+            return Control {
+                steps,
+                failures,
+                stop: StopReason::Stop,
+                done_early: false,
+            };
         }
         let r = env.step(&action);
         steps += 1;
@@ -90,11 +119,21 @@ fn control(
         if !r.success {
             failures += 1;
             if failures >= limits.max_failures {
-                return Control { steps, failures, stop: StopReason::MaxFailures, done_early: false };
+                return Control {
+                    steps,
+                    failures,
+                    stop: StopReason::MaxFailures,
+                    done_early: false,
+                };
             }
         }
         if until(env) {
-            return Control { steps, failures, stop: StopReason::Stop, done_early: true };
+            return Control {
+                steps,
+                failures,
+                stop: StopReason::Stop,
+                done_early: true,
+            };
         }
     }
 }
@@ -114,7 +153,12 @@ pub fn run_episode(
     let ann = traj.turk_annotations.anns.first();
     let goal = ann.map(|a| a.task_desc.as_str()).unwrap_or("");
     let instructions: &[String] = ann.map(|a| a.high_descs.as_slice()).unwrap_or(&[]);
-    agent.reset(&EpisodeInfo { goal, instructions, demonstration: agent.privileged().then_some(demo), start_action: 0 });
+    agent.reset(&EpisodeInfo {
+        goal,
+        instructions,
+        demonstration: agent.privileged().then_some(demo),
+        start_action: 0,
+    });
     let c = control(env, agent, limits, frames.as_deref_mut(), &|_| false);
     let end = env.metadata_with_visibility();
     if let Some(store) = frames {
@@ -153,15 +197,26 @@ pub fn run_subgoal(
         if !r.success {
             return Err(SimError::Dataset {
                 path: traj.task_id.clone(),
-                message: format!("the expert's action {i} ({}) failed on replay: {}", a.action.name(), r.error.unwrap_or_default()),
+                message: format!(
+                    "the expert's action {i} ({}) failed on replay: {}",
+                    a.action.name(),
+                    r.error.unwrap_or_default()
+                ),
             });
         }
     }
     let ann = traj.turk_annotations.anns.first();
     let goal = ann.map(|a| a.task_desc.as_str()).unwrap_or("");
     let instructions: &[String] = ann.map(|a| a.high_descs.as_slice()).unwrap_or(&[]);
-    agent.reset(&EpisodeInfo { goal, instructions, demonstration: agent.privileged().then_some(demo), start_action: first });
+    agent.reset(&EpisodeInfo {
+        goal,
+        instructions,
+        demonstration: agent.privileged().then_some(demo),
+        start_action: first,
+    });
     let subgoal = &demo.subgoals[k];
-    let c = control(env, agent, limits, None, &|env: &mut Env| subgoal_done(subgoal, &env.metadata_with_visibility()));
+    let c = control(env, agent, limits, None, &|env: &mut Env| {
+        subgoal_done(subgoal, &env.metadata_with_visibility())
+    });
     Ok(c.done_early)
 }

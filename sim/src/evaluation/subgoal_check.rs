@@ -14,25 +14,44 @@ use crate::expert::{Subgoal, SubgoalKind};
 /// - ToggleObject: the lamp the expert switched on is on.
 pub fn subgoal_done(s: &Subgoal, m: &Metadata) -> bool {
     let arg = |k: usize| s.args.get(k).map(String::as_str).unwrap_or("");
-    let held = m.held_object.as_ref().and_then(|h| m.objects.iter().find(|o| &o.id == h));
+    let held = m
+        .held_object
+        .as_ref()
+        .and_then(|h| m.objects.iter().find(|o| &o.id == h));
     match s.kind {
-        SubgoalKind::GotoLocation => m.objects.iter().any(|o| o.id == s.object_id && o.visible == Some(true)),
+        SubgoalKind::GotoLocation => m
+            .objects
+            .iter()
+            .any(|o| o.id == s.object_id && o.visible == Some(true)),
         SubgoalKind::PickupObject => held.is_some_and(|o| o.object_type == arg(0)),
         SubgoalKind::PutObject => {
             held.is_none()
                 && m.objects.iter().any(|o| {
                     s.held_id.as_ref().is_none_or(|h| &o.id == h)
                         && o.object_type == arg(0)
-                        && o.parent_receptacles.first().is_some_and(|p| m.objects.iter().any(|r| &r.id == p && r.object_type == arg(1)))
+                        && o.parent_receptacles.first().is_some_and(|p| {
+                            m.objects
+                                .iter()
+                                .any(|r| &r.id == p && r.object_type == arg(1))
+                        })
                 })
         }
-        SubgoalKind::CleanObject => held.is_some_and(|o| o.object_type == arg(0) && o.state.was_cleaned),
-        SubgoalKind::HeatObject => held.is_some_and(|o| o.object_type == arg(0) && o.state.was_heated),
-        SubgoalKind::CoolObject => held.is_some_and(|o| o.object_type == arg(0) && o.state.was_cooled),
+        SubgoalKind::CleanObject => {
+            held.is_some_and(|o| o.object_type == arg(0) && o.state.was_cleaned)
+        }
+        SubgoalKind::HeatObject => {
+            held.is_some_and(|o| o.object_type == arg(0) && o.state.was_heated)
+        }
+        SubgoalKind::CoolObject => {
+            held.is_some_and(|o| o.object_type == arg(0) && o.state.was_cooled)
+        }
         SubgoalKind::SliceObject => {
             let sliced = format!("{}Sliced", arg(0));
             m.objects.iter().any(|o| o.object_type == sliced)
         }
-        SubgoalKind::ToggleObject => m.objects.iter().any(|o| o.id == s.object_id && o.state.is_on),
+        SubgoalKind::ToggleObject => m
+            .objects
+            .iter()
+            .any(|o| o.id == s.object_id && o.state.is_on),
     }
 }

@@ -37,6 +37,9 @@ impl Demonstration {
 
     /// Index of the first action of subgoal `k` (the number of actions before it).
     pub fn first_action_of(&self, k: usize) -> usize {
-        self.actions.iter().position(|a| a.high_idx >= k).unwrap_or(self.actions.len())
+        self.actions
+            .iter()
+            .position(|a| a.high_idx >= k)
+            .unwrap_or(self.actions.len())
     }
 }

@@ -8,13 +8,13 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{find_view, Demonstration, LowAction, Subgoal, SubgoalContext, SubgoalKind};
-use crate::catalogue::{Placement, TypeSource};
+use super::{Demonstration, LowAction, Subgoal, SubgoalContext, SubgoalKind, find_view};
 use crate::action::{Action, Mask, Target};
+use crate::catalogue::{Placement, TypeSource};
 use crate::env::Env;
 use crate::error::SimError;
 use crate::render::entity_instance;
-use crate::task::{evaluate, TaskParams, TaskType};
+use crate::task::{TaskParams, TaskType, evaluate};
 
 /// Settings of the expert.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -32,26 +32,49 @@ pub struct ExpertConfig {
 
 impl Default for ExpertConfig {
     fn default() -> Self {
-        ExpertConfig { max_probes: 24, preferred_pixels: 60, max_instances: 4, max_actions: 900 }
+        ExpertConfig {
+            max_probes: 24,
+            preferred_pixels: 60,
+            max_instances: 4,
+            max_actions: 900,
+        }
     }
 }
 
 /// Solves `task` from the environment's current state, stepping it. Fails (and the task should
 /// not be emitted) when some interaction has no pose that works or the goal is not met at the
 /// end. Needs rendering on (the masks come from the instance buffer).
-pub fn solve(env: &mut Env, task: &TaskParams, config: &ExpertConfig) -> Result<Demonstration, SimError> {
+pub fn solve(
+    env: &mut Env,
+    task: &TaskParams,
+    config: &ExpertConfig,
+) -> Result<Demonstration, SimError> {
     if env.current_frame().is_none() {
         return Err(SimError::Expert("the expert needs rendering on".into()));
     }
     if evaluate(task, &env.metadata_with_visibility()).success {
-        return Err(SimError::Expert("the goal is already met at the start".into()));
+        return Err(SimError::Expert(
+            "the goal is already met at the start".into(),
+        ));
     }
     let start = env.agent();
-    let mut run = Run { env, config, demo: Demonstration { task: task.clone(), start, subgoals: Vec::new(), actions: Vec::new() } };
+    let mut run = Run {
+        env,
+        config,
+        demo: Demonstration {
+            task: task.clone(),
+            start,
+            subgoals: Vec::new(),
+            actions: Vec::new(),
+        },
+    };
     run.plan(task).map_err(SimError::Expert)?;
     let report = evaluate(task, &run.env.metadata_with_visibility());
     if !report.success {
-        return Err(SimError::Expert(format!("the plan ran but met {} of {} goal conditions", report.met, report.total)));
+        return Err(SimError::Expert(format!(
+            "the plan ran but met {} of {} goal conditions",
+            report.met, report.total
+        )));
     }
     Ok(run.demo)
 }
@@ -85,10 +108,21 @@ impl Run<'_> {
         if task.object_sliced {
             let knife = self.pickup_any(&["Knife", "ButterKnife"], &[])?;
             let whole = self.of_type(&task.object_target);
-            let options = whole.iter().map(|&i| Option_ { instance: i, first: (SLICE, i) }).collect();
+            let options = whole
+                .iter()
+                .map(|&i| Option_ {
+                    instance: i,
+                    first: (SLICE, i),
+                })
+                .collect();
             let target = self.goto(options)?;
             let before = self.env.entities().len();
-            let k = self.subgoal(SubgoalKind::SliceObject, vec![task.object_target.clone()], target, None);
+            let k = self.subgoal(
+                SubgoalKind::SliceObject,
+                vec![task.object_target.clone()],
+                target,
+                None,
+            );
             self.act(k, SLICE, target)?;
             if self.env.entities().len() == before {
                 return Err("slicing made no pieces".into());
@@ -106,7 +140,16 @@ impl Run<'_> {
             TaskType::PickTwoObjAndPlace => {
                 let first = self.pickup_any(&[goal], &[])?;
                 // A receptacle that holds no target yet, so that both placements count.
-                let empty: Vec<usize> = self.of_type(parent).into_iter().filter(|&r| !self.contents_of(r).iter().any(|&c| self.type_name(c) == goal)).collect();
+                let empty: Vec<usize> = self
+                    .of_type(parent)
+                    .into_iter()
+                    .filter(|&r| {
+                        !self
+                            .contents_of(r)
+                            .iter()
+                            .any(|&c| self.type_name(c) == goal)
+                    })
+                    .collect();
                 let r = self.place_in(empty)?;
                 let exclude: Vec<usize> = self.contents_of(r).into_iter().chain([first]).collect();
                 self.pickup_any(&[goal], &exclude)?;
@@ -115,26 +158,60 @@ impl Run<'_> {
             TaskType::LookAtObjInLight => {
                 self.pickup_any(&[goal], &[])?;
                 let lamps = self.of_type(&task.toggle_target);
-                let off: Vec<usize> = lamps.iter().copied().filter(|&l| !self.env.object_state(l).is_on).collect();
+                let off: Vec<usize> = lamps
+                    .iter()
+                    .copied()
+                    .filter(|&l| !self.env.object_state(l).is_on)
+                    .collect();
                 if off.is_empty() {
                     // A lamp is already lit: going where it is in view and in reach is enough
                     // (a switch-off that would work is the test of "in view and in reach").
-                    let options = lamps.iter().map(|&l| Option_ { instance: l, first: (OFF, l) }).collect();
+                    let options = lamps
+                        .iter()
+                        .map(|&l| Option_ {
+                            instance: l,
+                            first: (OFF, l),
+                        })
+                        .collect();
                     self.goto(options)?;
                 } else {
-                    let options = off.iter().map(|&l| Option_ { instance: l, first: (ON, l) }).collect();
+                    let options = off
+                        .iter()
+                        .map(|&l| Option_ {
+                            instance: l,
+                            first: (ON, l),
+                        })
+                        .collect();
                     let lamp = self.goto(options)?;
-                    let k = self.subgoal(SubgoalKind::ToggleObject, vec![task.toggle_target.clone()], lamp, None);
+                    let k = self.subgoal(
+                        SubgoalKind::ToggleObject,
+                        vec![task.toggle_target.clone()],
+                        lamp,
+                        None,
+                    );
                     self.act(k, ON, lamp)?;
                 }
             }
             TaskType::PickCleanThenPlaceInRecep => {
                 let x = self.pickup_any(&[goal], &[])?;
                 let basins = self.of_type("SinkBasin");
-                let options = basins.iter().map(|&b| Option_ { instance: b, first: (PUT, b) }).collect();
+                let options = basins
+                    .iter()
+                    .map(|&b| Option_ {
+                        instance: b,
+                        first: (PUT, b),
+                    })
+                    .collect();
                 let basin = self.goto(options)?;
-                let faucet = self.nearest_of_type("Faucet", basin).ok_or("no faucet by the sink")?;
-                let k = self.subgoal(SubgoalKind::CleanObject, vec![goal.to_string()], basin, Some(x));
+                let faucet = self
+                    .nearest_of_type("Faucet", basin)
+                    .ok_or("no faucet by the sink")?;
+                let k = self.subgoal(
+                    SubgoalKind::CleanObject,
+                    vec![goal.to_string()],
+                    basin,
+                    Some(x),
+                );
                 for (verb, i) in [(PUT, basin), (ON, faucet), (OFF, faucet), (PICKUP, x)] {
                     self.act(k, verb, i)?;
                 }
@@ -145,9 +222,19 @@ impl Run<'_> {
                 let x = self.pickup_any(&[goal], &[])?;
                 let appliance = if heat { "Microwave" } else { "Fridge" };
                 let units = self.of_type(appliance);
-                let options = units.iter().map(|&u| Option_ { instance: u, first: (if self.is_open(u) { PUT } else { OPEN }, u) }).collect();
+                let options = units
+                    .iter()
+                    .map(|&u| Option_ {
+                        instance: u,
+                        first: (if self.is_open(u) { PUT } else { OPEN }, u),
+                    })
+                    .collect();
                 let unit = self.goto(options)?;
-                let kind = if heat { SubgoalKind::HeatObject } else { SubgoalKind::CoolObject };
+                let kind = if heat {
+                    SubgoalKind::HeatObject
+                } else {
+                    SubgoalKind::CoolObject
+                };
                 let k = self.subgoal(kind, vec![goal.to_string()], unit, Some(x));
                 let mut verbs = Vec::new();
                 if !self.is_open(unit) {
@@ -166,9 +253,20 @@ impl Run<'_> {
             TaskType::PickAndPlaceWithMovableRecep => {
                 let x = self.pickup_any(&[goal], &[])?;
                 let holders: Vec<usize> = self.of_type(&task.mrecep_target);
-                let options = holders.iter().map(|&m| Option_ { instance: m, first: (if self.needs_opening(m) { OPEN } else { PUT }, m) }).collect();
+                let options = holders
+                    .iter()
+                    .map(|&m| Option_ {
+                        instance: m,
+                        first: (if self.needs_opening(m) { OPEN } else { PUT }, m),
+                    })
+                    .collect();
                 let m = self.goto(options)?;
-                let k = self.subgoal(SubgoalKind::PutObject, vec![goal.to_string(), task.mrecep_target.clone()], m, Some(x));
+                let k = self.subgoal(
+                    SubgoalKind::PutObject,
+                    vec![goal.to_string(), task.mrecep_target.clone()],
+                    m,
+                    Some(x),
+                );
                 if self.needs_opening(m) {
                     self.act(k, OPEN, m)?;
                     self.act(k, PUT, m)?;
@@ -176,7 +274,12 @@ impl Run<'_> {
                 } else {
                     self.act(k, PUT, m)?;
                 }
-                let k = self.subgoal(SubgoalKind::PickupObject, vec![task.mrecep_target.clone()], m, None);
+                let k = self.subgoal(
+                    SubgoalKind::PickupObject,
+                    vec![task.mrecep_target.clone()],
+                    m,
+                    None,
+                );
                 self.act(k, PICKUP, m)?;
                 self.place(parent)?;
             }
@@ -225,9 +328,20 @@ impl Run<'_> {
 
     fn place_in(&mut self, receptacles: Vec<usize>) -> Result<usize, String> {
         let held = self.env.held().ok_or("nothing in hand to put down")?;
-        let options = receptacles.iter().map(|&r| Option_ { instance: r, first: (if self.needs_opening(r) { OPEN } else { PUT }, r) }).collect();
+        let options = receptacles
+            .iter()
+            .map(|&r| Option_ {
+                instance: r,
+                first: (if self.needs_opening(r) { OPEN } else { PUT }, r),
+            })
+            .collect();
         let r = self.goto(options)?;
-        let k = self.subgoal(SubgoalKind::PutObject, vec![self.type_name(held), self.type_name(r)], r, Some(held));
+        let k = self.subgoal(
+            SubgoalKind::PutObject,
+            vec![self.type_name(held), self.type_name(r)],
+            r,
+            Some(held),
+        );
         if self.needs_opening(r) {
             self.act(k, OPEN, r)?;
             self.act(k, PUT, r)?;
@@ -245,7 +359,12 @@ impl Run<'_> {
         let surfaces: Vec<usize> = (0..n)
             .filter(|&r| {
                 let t = self.env.object_type(r);
-                !self.env.is_removed(r) && t.accepts(&name) && !t.openable && !t.pickupable && t.name != "SinkBasin" && t.name != "GarbageCan"
+                !self.env.is_removed(r)
+                    && t.accepts(&name)
+                    && !t.openable
+                    && !t.pickupable
+                    && t.name != "SinkBasin"
+                    && t.name != "GarbageCan"
             })
             .collect();
         let mut surfaces = surfaces;
@@ -264,7 +383,11 @@ impl Run<'_> {
             let p = env.object_pose(i).position;
             (glam::Vec2::new(p.x, p.z) - here).length()
         };
-        options.sort_by(|a, b| pos(self.env, a.instance).total_cmp(&pos(self.env, b.instance)).then(a.instance.cmp(&b.instance)));
+        options.sort_by(|a, b| {
+            pos(self.env, a.instance)
+                .total_cmp(&pos(self.env, b.instance))
+                .then(a.instance.cmp(&b.instance))
+        });
         for o in options.iter().take(self.config.max_instances) {
             let (verb, target) = o.first;
             let action = self.by_id(verb, target);
@@ -272,7 +395,13 @@ impl Run<'_> {
             if self.env.probe(agent, &action).outcome.is_ok() {
                 return Ok(o.instance);
             }
-            if let Some(view) = find_view(self.env, target, &action, self.config.max_probes, self.config.preferred_pixels) {
+            if let Some(view) = find_view(
+                self.env,
+                target,
+                &action,
+                self.config.max_probes,
+                self.config.preferred_pixels,
+            ) {
                 let location = self.location_name(target);
                 let k = self.subgoal(SubgoalKind::GotoLocation, vec![location], target, None);
                 for a in view.actions {
@@ -281,7 +410,11 @@ impl Run<'_> {
                 return Ok(o.instance);
             }
         }
-        Err(format!("no pose from which to {} {}", options[0].first.0, self.env.entities()[options[0].first.1].id))
+        Err(format!(
+            "no pose from which to {} {}",
+            options[0].first.0,
+            self.env.entities()[options[0].first.1].id
+        ))
     }
 
     // ----- low level -----
@@ -292,7 +425,14 @@ impl Run<'_> {
         let agent = self.env.agent();
         let probe = self.env.probe(agent, &action);
         if let Err(why) = probe.outcome {
-            let view = find_view(self.env, i, &action, self.config.max_probes, self.config.preferred_pixels).ok_or(why)?;
+            let view = find_view(
+                self.env,
+                i,
+                &action,
+                self.config.max_probes,
+                self.config.preferred_pixels,
+            )
+            .ok_or(why)?;
             for a in view.actions {
                 self.step(k, a, None)?;
             }
@@ -302,30 +442,56 @@ impl Run<'_> {
         let bits: Vec<u8> = frame.instance.iter().map(|&p| u8::from(p == id)).collect();
         let mask = Mask::from_bitmap(&bits, frame.width, frame.height);
         if mask.runs.is_empty() {
-            return Err(format!("{} is not in the frame for {verb}", self.env.entities()[i].id));
+            return Err(format!(
+                "{} is not in the frame for {verb}",
+                self.env.entities()[i].id
+            ));
         }
         let action = Action::interaction(verb, Target::Mask(mask)).expect("a known verb");
         let id = self.env.entities()[i].id.clone();
         self.step(k, action, Some(id))
     }
 
-    fn step(&mut self, k: usize, action: Action, object_id: Option<crate::types::ObjectId>) -> Step {
+    fn step(
+        &mut self,
+        k: usize,
+        action: Action,
+        object_id: Option<crate::types::ObjectId>,
+    ) -> Step {
         if self.demo.actions.len() >= self.config.max_actions {
             return Err(format!("more than {} actions", self.config.max_actions));
         }
         let r = self.env.step(&action);
         if !r.success {
-            return Err(r.error.unwrap_or_else(|| format!("{} failed", action.name())));
+            return Err(r
+                .error
+                .unwrap_or_else(|| format!("{} failed", action.name())));
         }
-        self.demo.actions.push(LowAction { high_idx: k, action, object_id });
+        self.demo.actions.push(LowAction {
+            high_idx: k,
+            action,
+            object_id,
+        });
         Ok(())
     }
 
-    fn subgoal(&mut self, kind: SubgoalKind, args: Vec<String>, target: usize, held: Option<usize>) -> usize {
+    fn subgoal(
+        &mut self,
+        kind: SubgoalKind,
+        args: Vec<String>,
+        target: usize,
+        held: Option<usize>,
+    ) -> usize {
         let object_id = self.env.entities()[target].id.clone();
         let held_id = held.map(|h| self.env.entities()[h].id.clone());
         let context = self.context(target);
-        self.demo.subgoals.push(Subgoal { kind, args, object_id, held_id, context });
+        self.demo.subgoals.push(Subgoal {
+            kind,
+            args,
+            object_id,
+            held_id,
+            context,
+        });
         self.demo.subgoals.len() - 1
     }
 
@@ -338,7 +504,11 @@ impl Run<'_> {
         let landmark = (0..entities.len())
             .filter(|&i| {
                 let t = self.env.object_type(i);
-                i != target && Some(i) != on && !self.env.is_removed(i) && t.placement == Placement::Floor && t.source == TypeSource::Alfred
+                i != target
+                    && Some(i) != on
+                    && !self.env.is_removed(i)
+                    && t.placement == Placement::Floor
+                    && t.source == TypeSource::Alfred
             })
             .map(|i| (self.env.object_pose(i).position.distance(at), i))
             .filter(|(d, _)| *d < 2.5)
@@ -357,7 +527,11 @@ impl Run<'_> {
     }
 
     fn by_id(&self, verb: &str, i: usize) -> Action {
-        Action::interaction(verb, Target::ObjectId(self.env.entities()[i].id.to_string())).expect("a known verb")
+        Action::interaction(
+            verb,
+            Target::ObjectId(self.env.entities()[i].id.to_string()),
+        )
+        .expect("a known verb")
     }
 
     fn type_name(&self, i: usize) -> String {
@@ -366,8 +540,9 @@ impl Run<'_> {
 
     /// Instances of type `name` still in the world, nearest first.
     fn of_type(&self, name: &str) -> Vec<usize> {
-        let mut v: Vec<usize> =
-            (0..self.env.entities().len()).filter(|&i| !self.env.is_removed(i) && self.env.object_type(i).name == name).collect();
+        let mut v: Vec<usize> = (0..self.env.entities().len())
+            .filter(|&i| !self.env.is_removed(i) && self.env.object_type(i).name == name)
+            .collect();
         self.sort_by_distance(&mut v);
         v
     }
@@ -402,16 +577,26 @@ impl Run<'_> {
     /// Receptacles `i` rests in, nearest first, as indices.
     fn parents_of(&self, i: usize) -> Vec<usize> {
         let m = self.env.metadata();
-        m.objects[i].parent_receptacles.iter().filter_map(|p| self.env.entity_index(p.as_str())).collect()
+        m.objects[i]
+            .parent_receptacles
+            .iter()
+            .filter_map(|p| self.env.entity_index(p.as_str()))
+            .collect()
     }
 
     fn closed_container(&self, i: usize) -> Option<usize> {
-        self.parents_of(i).into_iter().find(|&p| self.needs_opening(p))
+        self.parents_of(i)
+            .into_iter()
+            .find(|&p| self.needs_opening(p))
     }
 
     fn contents_of(&self, r: usize) -> Vec<usize> {
         let m = self.env.metadata();
-        m.objects[r].receptacle_object_ids.iter().filter_map(|c| self.env.entity_index(c.as_str())).collect()
+        m.objects[r]
+            .receptacle_object_ids
+            .iter()
+            .filter_map(|c| self.env.entity_index(c.as_str()))
+            .collect()
     }
 
     /// ALFRED names a GotoLocation by where it leads: the receptacle itself, or the one the
@@ -421,6 +606,9 @@ impl Run<'_> {
         if t.is_receptacle() && !t.pickupable {
             return t.name.clone();
         }
-        self.parents_of(target).first().map(|&p| self.type_name(p)).unwrap_or_else(|| t.name.clone())
+        self.parents_of(target)
+            .first()
+            .map(|&p| self.type_name(p))
+            .unwrap_or_else(|| t.name.clone())
     }
 }

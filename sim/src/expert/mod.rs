@@ -6,6 +6,6 @@ mod subgoal;
 mod viewpoint;
 
 pub use demonstration::{Demonstration, LowAction};
-pub use expert::{solve, ExpertConfig};
+pub use expert::{ExpertConfig, solve};
 pub use subgoal::{Subgoal, SubgoalContext, SubgoalKind};
-pub use viewpoint::{find_view, View};
+pub use viewpoint::{View, find_view};

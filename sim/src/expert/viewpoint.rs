@@ -5,7 +5,7 @@ use glam::Vec3;
 
 use crate::action::Action;
 use crate::env::Env;
-use crate::types::{wrap_deg, AgentPose};
+use crate::types::{AgentPose, wrap_deg};
 
 /// A pose to go to and the way there.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,7 +21,13 @@ pub struct View {
 /// succeeds. Poses are proposed geometrically (within reach, heading and horizon towards the
 /// target) and checked with [`Env::probe`], at most `max_probes` of them; the first that shows
 /// at least `preferred_pixels` of the target wins, else the first that works at all.
-pub fn find_view(env: &mut Env, target: usize, action: &Action, max_probes: usize, preferred_pixels: u32) -> Option<View> {
+pub fn find_view(
+    env: &mut Env,
+    target: usize,
+    action: &Action,
+    max_probes: usize,
+    preferred_pixels: u32,
+) -> Option<View> {
     let agent = env.agent();
     let cfg = env.config().agent.clone();
     let graph = env.nav_graph().clone();
@@ -41,7 +47,8 @@ pub fn find_view(env: &mut Env, target: usize, action: &Action, max_probes: usiz
         let flat = (to.x * to.x + to.z * to.z).sqrt();
         let pitch = (-to.y).atan2(flat).to_degrees();
         let step = cfg.horizon_step_deg;
-        let horizon = ((pitch / step).round() * step).clamp(cfg.min_horizon_deg, cfg.max_horizon_deg);
+        let horizon =
+            ((pitch / step).round() * step).clamp(cfg.min_horizon_deg, cfg.max_horizon_deg);
         let nearest = (yaw / 90.0).round();
         let mut headings = vec![nearest];
         // Near a diagonal the neighbouring heading may frame it as well.
@@ -51,18 +58,31 @@ pub fn find_view(env: &mut Env, target: usize, action: &Action, max_probes: usiz
         }
         for h in headings {
             let heading = (h as i64).rem_euclid(4) as usize;
-            let Some(cost) = tree.cost(cell, heading) else { continue };
+            let Some(cost) = tree.cost(cell, heading) else {
+                continue;
+            };
             let looks = ((horizon - agent.horizon_deg).abs() / step).round() as u32;
             candidates.push((cost + looks, d, cell, heading, horizon));
         }
     }
-    candidates.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)).then(a.3.cmp(&b.3)));
+    candidates.sort_by(|a, b| {
+        a.0.cmp(&b.0)
+            .then(a.1.total_cmp(&b.1))
+            .then(a.2.cmp(&b.2))
+            .then(a.3.cmp(&b.3))
+    });
     let mut fallback: Option<(AgentPose, usize, usize, u32)> = None;
     for &(_, _, cell, heading, horizon) in candidates.iter().take(max_probes) {
-        let pose = AgentPose { position: graph.position(cell), rotation_deg: wrap_deg(heading as f32 * 90.0), horizon_deg: horizon };
+        let pose = AgentPose {
+            position: graph.position(cell),
+            rotation_deg: wrap_deg(heading as f32 * 90.0),
+            horizon_deg: horizon,
+        };
         let probe = env.probe(pose, action);
         if let Err(e) = &probe.outcome {
-            if std::env::var_os("HEARTH_DEBUG_EXPERT").is_some() { eprintln!("  probe {pose:?}: {e}"); }
+            if std::env::var_os("HEARTH_DEBUG_EXPERT").is_some() {
+                eprintln!("  probe {pose:?}: {e}");
+            }
             continue;
         }
         let pixels = probe.pixels.get(target).copied().unwrap_or(0);
@@ -76,7 +96,15 @@ pub fn find_view(env: &mut Env, target: usize, action: &Action, max_probes: usiz
     let mut actions = tree.path_to(cell, heading)?;
     let step = cfg.horizon_step_deg;
     let looks = ((pose.horizon_deg - agent.horizon_deg) / step).round() as i32;
-    let look = if looks > 0 { Action::LookDown } else { Action::LookUp };
+    let look = if looks > 0 {
+        Action::LookDown
+    } else {
+        Action::LookUp
+    };
     actions.extend(std::iter::repeat_n(look, looks.unsigned_abs() as usize));
-    Some(View { pose, actions, pixels })
+    Some(View {
+        pose,
+        actions,
+        pixels,
+    })
 }

@@ -3,11 +3,14 @@
 
 use std::path::Path;
 
-use super::layout::{item, Layout, Rect, Surface};
+use super::layout::{Layout, Rect, Surface, item};
 use crate::catalogue::Catalogue;
 use crate::error::SimError;
 use crate::rng::Rng;
-use crate::scene::{load_scene_str, AgentStartDesc, DoorwayDesc, LightDesc, LoadOptions, RoomDesc, RoomType, Scene, SceneFile};
+use crate::scene::{
+    AgentStartDesc, DoorwayDesc, LightDesc, LoadOptions, RoomDesc, RoomType, Scene, SceneFile,
+    load_scene_str,
+};
 
 /// Most attempts (derived seeds) before giving up on a seed.
 pub const MAX_ATTEMPTS: u64 = 32;
@@ -37,13 +40,70 @@ pub fn room_slug(room: RoomType) -> &'static str {
 fn required_objects(room: RoomType) -> &'static [&'static str] {
     match room {
         RoomType::Kitchen => &[
-            "Apple", "Tomato", "Potato", "Bread", "Lettuce", "Egg", "Knife", "ButterKnife", "Mug", "Cup", "Bowl", "Plate", "Pan", "Pot",
-            "Fork", "Spoon", "Spatula", "DishSponge", "SoapBottle", "SaltShaker", "PepperShaker",
+            "Apple",
+            "Tomato",
+            "Potato",
+            "Bread",
+            "Lettuce",
+            "Egg",
+            "Knife",
+            "ButterKnife",
+            "Mug",
+            "Cup",
+            "Bowl",
+            "Plate",
+            "Pan",
+            "Pot",
+            "Fork",
+            "Spoon",
+            "Spatula",
+            "DishSponge",
+            "SoapBottle",
+            "SaltShaker",
+            "PepperShaker",
         ],
-        RoomType::LivingRoom => &["Laptop", "RemoteControl", "KeyChain", "CreditCard", "Pillow", "Statue", "Vase", "Newspaper", "Watch", "Box", "Plate", "Bowl"],
-        RoomType::Bedroom => &["CD", "Laptop", "Pen", "Pencil", "CellPhone", "Book", "Pillow", "CreditCard", "AlarmClock", "KeyChain", "Mug", "Bowl", "Box", "BaseballBat"],
+        RoomType::LivingRoom => &[
+            "Laptop",
+            "RemoteControl",
+            "KeyChain",
+            "CreditCard",
+            "Pillow",
+            "Statue",
+            "Vase",
+            "Newspaper",
+            "Watch",
+            "Box",
+            "Plate",
+            "Bowl",
+        ],
+        RoomType::Bedroom => &[
+            "CD",
+            "Laptop",
+            "Pen",
+            "Pencil",
+            "CellPhone",
+            "Book",
+            "Pillow",
+            "CreditCard",
+            "AlarmClock",
+            "KeyChain",
+            "Mug",
+            "Bowl",
+            "Box",
+            "BaseballBat",
+        ],
         // Towels and toilet paper hang on their holders (placed with them).
-        RoomType::Bathroom => &["SoapBar", "SoapBottle", "Cloth", "SprayBottle", "Candle", "ScrubBrush", "Plunger", "TissueBox", "DishSponge"],
+        RoomType::Bathroom => &[
+            "SoapBar",
+            "SoapBottle",
+            "Cloth",
+            "SprayBottle",
+            "Candle",
+            "ScrubBrush",
+            "Plunger",
+            "TissueBox",
+            "DishSponge",
+        ],
     }
 }
 
@@ -60,7 +120,10 @@ impl Gen<'_> {
     }
 
     fn freq(&self, kind: &str) -> f32 {
-        self.cat.by_name(kind).and_then(|t| t.room_frequency.get(room_key(self.room)).copied()).unwrap_or(0.0)
+        self.cat
+            .by_name(kind)
+            .and_then(|t| t.room_frequency.get(room_key(self.room)).copied())
+            .unwrap_or(0.0)
     }
 
     fn chance(&mut self, p: f32) -> bool {
@@ -70,7 +133,9 @@ impl Gen<'_> {
     /// A floor piece against a wall; adds its top as a surface when it is a receptacle.
     fn wall_piece(&mut self, kind: &str, size: Option<(f32, f32, f32)>) -> Option<(f32, f32, f32)> {
         let (w, h, d) = size.unwrap_or_else(|| self.size(kind));
-        let (x, z, yaw, rect) = self.l.place_on_wall(&mut self.rng, &[0, 1, 2, 3], w, d, 60)?;
+        let (x, z, yaw, rect) = self
+            .l
+            .place_on_wall(&mut self.rng, &[0, 1, 2, 3], w, d, 60)?;
         self.add_furniture(kind, x, 0.0, z, yaw, size, rect, h);
         Some((x, z, yaw))
     }
@@ -83,7 +148,17 @@ impl Gen<'_> {
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn add_furniture(&mut self, kind: &str, x: f32, y: f32, z: f32, yaw: f32, size: Option<(f32, f32, f32)>, rect: Rect, h: f32) {
+    fn add_furniture(
+        &mut self,
+        kind: &str,
+        x: f32,
+        y: f32,
+        z: f32,
+        yaw: f32,
+        size: Option<(f32, f32, f32)>,
+        rect: Rect,
+        h: f32,
+    ) {
         let mut it = item(kind, x, y, z, yaw, size);
         let t = self.cat.by_name(kind);
         let yaw = crate::types::wrap_deg(yaw);
@@ -93,16 +168,31 @@ impl Gen<'_> {
         self.l.furniture.push(it);
         self.l.furniture_tops.push((rect, y + h));
         if t.is_some_and(|t| t.is_receptacle() && t.asset.is_none()) {
-            self.l.surfaces.push(Surface { rect, yaw, top_m: y + h, owner: kind.to_string(), taken: Vec::new() });
+            self.l.surfaces.push(Surface {
+                rect,
+                yaw,
+                top_m: y + h,
+                owner: kind.to_string(),
+                taken: Vec::new(),
+            });
         }
     }
 
     /// A piece standing on a surface owned by one of `owners`.
     fn on_furniture(&mut self, kind: &str, owners: &[&str]) -> bool {
         let (w, h, d) = self.size(kind);
-        let Some((x, y, z, yaw)) = self.l.place_on_surface(&mut self.rng, w / 2.0, d / 2.0, |o| owners.contains(&o), 40) else { return false };
+        let Some((x, y, z, yaw)) =
+            self.l
+                .place_on_surface(&mut self.rng, w / 2.0, d / 2.0, |o| owners.contains(&o), 40)
+        else {
+            return false;
+        };
         let turned = (yaw / 90.0).round() as i32 % 2 != 0;
-        let rect = if turned { Rect::around(x, z, d / 2.0, w / 2.0) } else { Rect::around(x, z, w / 2.0, d / 2.0) };
+        let rect = if turned {
+            Rect::around(x, z, d / 2.0, w / 2.0)
+        } else {
+            Rect::around(x, z, w / 2.0, d / 2.0)
+        };
         self.add_furniture(kind, x, y, z, yaw, None, rect, h);
         true
     }
@@ -121,7 +211,8 @@ impl Gen<'_> {
         let len = self.l.wall_length(wall);
         let units = (((len - 1.0) / 0.6).floor() as usize).clamp(3, 6);
         let run = units as f32 * 0.6;
-        let t0 = ((0.1 + (len - run - 0.2) * self.rng.below(1000) as f32 / 1000.0) * 20.0).round() / 20.0;
+        let t0 = ((0.1 + (len - run - 0.2) * self.rng.below(1000) as f32 / 1000.0) * 20.0).round()
+            / 20.0;
         let (_, _, yaw, rect) = self.l.against(wall, t0 + run / 2.0, run, 0.65);
         if !self.l.is_free(&rect, 0.05) {
             return false;
@@ -138,31 +229,74 @@ impl Gen<'_> {
             let t = t0 + 0.3 + u as f32 * 0.6;
             let (x, z, yaw, _) = self.l.against(wall, t, 0.6, 0.55);
             let kind = if u == sink { "Sink" } else { "Cabinet" };
-            self.l.furniture.push(item(kind, x, 0.0, z, yaw, Some((0.6, 0.85, 0.55))));
+            self.l
+                .furniture
+                .push(item(kind, x, 0.0, z, yaw, Some((0.6, 0.85, 0.55))));
             let (sx, sz, _, _) = self.l.against(wall, t, 0.6, 0.65);
             if u == sink {
                 let (_, _, _, brect) = self.l.against(wall, t, 0.45, 0.7);
-                self.l.furniture.push(item("SinkBasin", sx, 0.87, sz, yaw, Some((0.45, 0.04, 0.38))));
+                self.l.furniture.push(item(
+                    "SinkBasin",
+                    sx,
+                    0.87,
+                    sz,
+                    yaw,
+                    Some((0.45, 0.04, 0.38)),
+                ));
                 let (fx, fz, _, _) = self.l.against(wall, t, 0.06, 0.1);
-                self.l.furniture.push(item("Faucet", fx, 0.9, fz, yaw, Some((0.06, 0.25, 0.08))));
-                let basin = Rect::around(sx, sz, if wall % 2 == 0 { 0.225 } else { 0.19 }, if wall % 2 == 0 { 0.19 } else { 0.225 });
-                self.l.surfaces.push(Surface { rect: basin, yaw, top_m: 0.91, owner: "SinkBasin".into(), taken: Vec::new() });
+                self.l
+                    .furniture
+                    .push(item("Faucet", fx, 0.9, fz, yaw, Some((0.06, 0.25, 0.08))));
+                let basin = Rect::around(
+                    sx,
+                    sz,
+                    if wall % 2 == 0 { 0.225 } else { 0.19 },
+                    if wall % 2 == 0 { 0.19 } else { 0.225 },
+                );
+                self.l.surfaces.push(Surface {
+                    rect: basin,
+                    yaw,
+                    top_m: 0.91,
+                    owner: "SinkBasin".into(),
+                    taken: Vec::new(),
+                });
                 taken.push(brect);
             }
             if u == stove {
                 // Four burners in a square, knobs along the front edge.
-                for (k, (dt, dd)) in [(-0.15, 0.08), (0.15, 0.08), (-0.15, -0.17), (0.15, -0.17)].into_iter().enumerate() {
+                for (k, (dt, dd)) in [(-0.15, 0.08), (0.15, 0.08), (-0.15, -0.17), (0.15, -0.17)]
+                    .into_iter()
+                    .enumerate()
+                {
                     let (bx, bz, _, _) = self.l.against(wall, t + dt, 0.24, 0.65 - 2.0 * dd);
-                    self.l.furniture.push(item("StoveBurner", bx, 0.9, bz, yaw, None));
-                    self.l.surfaces.push(Surface { rect: Rect::around(bx, bz, 0.12, 0.12), yaw, top_m: 0.92, owner: "StoveBurner".into(), taken: Vec::new() });
-                    let (kx, kz, _, _) = self.l.against(wall, t - 0.225 + k as f32 * 0.15, 0.05, 1.21);
-                    self.l.furniture.push(item("StoveKnob", kx, 0.9, kz, yaw, None));
+                    self.l
+                        .furniture
+                        .push(item("StoveBurner", bx, 0.9, bz, yaw, None));
+                    self.l.surfaces.push(Surface {
+                        rect: Rect::around(bx, bz, 0.12, 0.12),
+                        yaw,
+                        top_m: 0.92,
+                        owner: "StoveBurner".into(),
+                        taken: Vec::new(),
+                    });
+                    let (kx, kz, _, _) =
+                        self.l
+                            .against(wall, t - 0.225 + k as f32 * 0.15, 0.05, 1.21);
+                    self.l
+                        .furniture
+                        .push(item("StoveKnob", kx, 0.9, kz, yaw, None));
                 }
                 let (_, _, _, srect) = self.l.against(wall, t, 0.6, 0.65);
                 taken.push(srect);
             }
         }
-        self.l.surfaces.push(Surface { rect, yaw, top_m: 0.9, owner: "CounterTop".into(), taken });
+        self.l.surfaces.push(Surface {
+            rect,
+            yaw,
+            top_m: 0.9,
+            owner: "CounterTop".into(),
+            taken,
+        });
         true
     }
 
@@ -181,7 +315,9 @@ impl Gen<'_> {
                     }
                 }
                 self.wall_piece("GarbageCan", None);
-                if self.island("DiningTable", 0.75).is_none() && self.wall_piece("DiningTable", None).is_none() {
+                if self.island("DiningTable", 0.75).is_none()
+                    && self.wall_piece("DiningTable", None).is_none()
+                {
                     return false;
                 }
                 if self.chance(self.freq("Chair")) {
@@ -192,8 +328,12 @@ impl Gen<'_> {
                 }
             }
             RoomType::LivingRoom => {
-                let Some(_) = self.wall_piece("Sofa", None) else { return false };
-                if self.wall_piece("TVStand", None).is_none() || !self.on_furniture("Television", &["TVStand"]) {
+                let Some(_) = self.wall_piece("Sofa", None) else {
+                    return false;
+                };
+                if self.wall_piece("TVStand", None).is_none()
+                    || !self.on_furniture("Television", &["TVStand"])
+                {
                     return false;
                 }
                 if self.island("CoffeeTable", 0.7).is_none() {
@@ -215,13 +355,18 @@ impl Gen<'_> {
                 }
             }
             RoomType::Bedroom => {
-                if self.wall_piece("Bed", None).is_none() || self.wall_piece("SideTable", None).is_none() {
+                if self.wall_piece("Bed", None).is_none()
+                    || self.wall_piece("SideTable", None).is_none()
+                {
                     return false;
                 }
                 if self.chance(self.freq("DeskLamp")) {
                     self.on_furniture("DeskLamp", &["SideTable"]);
                 }
-                if self.chance(self.freq("Desk")) && self.wall_piece("Desk", None).is_some() && self.chance(0.7) {
+                if self.chance(self.freq("Desk"))
+                    && self.wall_piece("Desk", None).is_some()
+                    && self.chance(0.7)
+                {
                     self.on_furniture("DeskLamp", &["Desk"]);
                 }
                 if self.wall_piece("Dresser", None).is_none() {
@@ -237,23 +382,74 @@ impl Gen<'_> {
                     return false;
                 }
                 // The vanity: a sink base under a short counter top with a basin and faucet.
-                let Some((x, z, yaw)) = self.wall_piece("Sink", Some((0.9, 0.8, 0.55))) else { return false };
-                let (hx, hz) = if yaw == 90.0 || yaw == 270.0 { (0.275, 0.45) } else { (0.45, 0.275) };
-                self.l.furniture.push(item("CounterTop", x, 0.8, z, yaw, Some((0.9, 0.05, 0.55))));
-                self.l.furniture.push(item("SinkBasin", x, 0.81, z, yaw, Some((0.4, 0.04, 0.3))));
+                let Some((x, z, yaw)) = self.wall_piece("Sink", Some((0.9, 0.8, 0.55))) else {
+                    return false;
+                };
+                let (hx, hz) = if yaw == 90.0 || yaw == 270.0 {
+                    (0.275, 0.45)
+                } else {
+                    (0.45, 0.275)
+                };
+                self.l
+                    .furniture
+                    .push(item("CounterTop", x, 0.8, z, yaw, Some((0.9, 0.05, 0.55))));
+                self.l
+                    .furniture
+                    .push(item("SinkBasin", x, 0.81, z, yaw, Some((0.4, 0.04, 0.3))));
                 let (s, c) = crate::types::sin_cos_deg(yaw);
-                self.l.furniture.push(item("Faucet", x - s * 0.22, 0.85, z - c * 0.22, yaw, Some((0.06, 0.2, 0.08))));
+                self.l.furniture.push(item(
+                    "Faucet",
+                    x - s * 0.22,
+                    0.85,
+                    z - c * 0.22,
+                    yaw,
+                    Some((0.06, 0.2, 0.08)),
+                ));
                 let rect = Rect::around(x, z, hx, hz);
-                let basin = Rect::around(x, z, if hx > hz { 0.2 } else { 0.15 }, if hx > hz { 0.15 } else { 0.2 });
-                self.l.surfaces.push(Surface { rect: basin, yaw, top_m: 0.85, owner: "SinkBasin".into(), taken: Vec::new() });
-                self.l.surfaces.push(Surface { rect, yaw, top_m: 0.85, owner: "CounterTop".into(), taken: vec![basin, Rect::around(x - s * 0.22, z - c * 0.22, 0.05, 0.05)] });
+                let basin = Rect::around(
+                    x,
+                    z,
+                    if hx > hz { 0.2 } else { 0.15 },
+                    if hx > hz { 0.15 } else { 0.2 },
+                );
+                self.l.surfaces.push(Surface {
+                    rect: basin,
+                    yaw,
+                    top_m: 0.85,
+                    owner: "SinkBasin".into(),
+                    taken: Vec::new(),
+                });
+                self.l.surfaces.push(Surface {
+                    rect,
+                    yaw,
+                    top_m: 0.85,
+                    owner: "CounterTop".into(),
+                    taken: vec![basin, Rect::around(x - s * 0.22, z - c * 0.22, 0.05, 0.05)],
+                });
                 if self.chance(self.freq("Bathtub")) {
                     if let Some((bx, bz, byaw)) = self.wall_piece("Bathtub", None) {
                         let (w, _, d) = self.size("Bathtub");
                         let (sw, sd) = (w - 0.2, d - 0.15);
-                        self.l.furniture.push(item("BathtubBasin", bx, 0.51, bz, byaw, Some((sw, 0.04, sd))));
-                        let (hw, hd) = if byaw == 90.0 || byaw == 270.0 { (sd / 2.0, sw / 2.0) } else { (sw / 2.0, sd / 2.0) };
-                        self.l.surfaces.push(Surface { rect: Rect::around(bx, bz, hw, hd), yaw: byaw, top_m: 0.55, owner: "BathtubBasin".into(), taken: Vec::new() });
+                        self.l.furniture.push(item(
+                            "BathtubBasin",
+                            bx,
+                            0.51,
+                            bz,
+                            byaw,
+                            Some((sw, 0.04, sd)),
+                        ));
+                        let (hw, hd) = if byaw == 90.0 || byaw == 270.0 {
+                            (sd / 2.0, sw / 2.0)
+                        } else {
+                            (sw / 2.0, sd / 2.0)
+                        };
+                        self.l.surfaces.push(Surface {
+                            rect: Rect::around(bx, bz, hw, hd),
+                            yaw: byaw,
+                            top_m: 0.55,
+                            owner: "BathtubBasin".into(),
+                            taken: Vec::new(),
+                        });
                     }
                 }
                 self.wall_piece("GarbageCan", None);
@@ -261,7 +457,11 @@ impl Gen<'_> {
                     self.wall_piece("Cabinet", Some((0.6, 0.8, 0.4)));
                 }
                 // Holders hang on walls with what they hold resting on them.
-                for (holder, held, y) in [("TowelHolder", "Towel", 1.2), ("HandTowelHolder", "HandTowel", 1.1), ("ToiletPaperHanger", "ToiletPaper", 0.7)] {
+                for (holder, held, y) in [
+                    ("TowelHolder", "Towel", 1.2),
+                    ("HandTowelHolder", "HandTowel", 1.1),
+                    ("ToiletPaperHanger", "ToiletPaper", 0.7),
+                ] {
                     let (w, h, d) = self.size(holder);
                     if let Some((hx, hz, hyaw)) = self.l.hang(&mut self.rng, w, h, d + 0.1, y, 40) {
                         // Stand the holder off the wall so what it holds clears the wall.
@@ -275,7 +475,14 @@ impl Gen<'_> {
         }
         // Walls: a window, a painting or mirror, a light switch.
         self.hang("Window", 1.0);
-        self.hang(if matches!(self.room, RoomType::Bathroom | RoomType::Bedroom) { "Mirror" } else { "Painting" }, 1.35);
+        self.hang(
+            if matches!(self.room, RoomType::Bathroom | RoomType::Bedroom) {
+                "Mirror"
+            } else {
+                "Painting"
+            },
+            1.35,
+        );
         self.hang("LightSwitch", 1.2);
         true
     }
@@ -285,7 +492,10 @@ impl Gen<'_> {
     fn stock(&mut self) -> bool {
         let required = required_objects(self.room).len();
         let room = room_key(self.room);
-        let mut kinds: Vec<String> = required_objects(self.room).iter().map(|s| s.to_string()).collect();
+        let mut kinds: Vec<String> = required_objects(self.room)
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
         let optional: Vec<(String, f32)> = self
             .cat
             .types()
@@ -302,22 +512,53 @@ impl Gen<'_> {
             }
         }
         for (n, kind) in kinds.into_iter().enumerate() {
-            let Some(t) = self.cat.by_name(&kind) else { continue };
+            let Some(t) = self.cat.by_name(&kind) else {
+                continue;
+            };
             let (w, _, d) = t.size_m;
             // A pan goes on the back-left burner, its handle along the wall; the stove is then
             // full, so the pan's footprint is kept clear on every surface under it.
             if kind == "Pan" {
-                if let Some(b) = self.l.surfaces.iter().position(|s| s.owner == "StoveBurner" && s.taken.is_empty()) {
+                if let Some(b) = self
+                    .l
+                    .surfaces
+                    .iter()
+                    .position(|s| s.owner == "StoveBurner" && s.taken.is_empty())
+                {
                     let (x, z, top, yaw) = {
                         let s = &self.l.surfaces[b];
-                        ((s.rect.x0 + s.rect.x1) / 2.0, (s.rect.z0 + s.rect.z1) / 2.0, s.top_m, s.yaw)
+                        (
+                            (s.rect.x0 + s.rect.x1) / 2.0,
+                            (s.rect.z0 + s.rect.z1) / 2.0,
+                            s.top_m,
+                            s.yaw,
+                        )
                     };
                     let along = (yaw / 90.0).round() as i32 % 2 == 0;
-                    let footprint = if along { Rect::around(x, z, d / 2.0, w / 2.0) } else { Rect::around(x, z, w / 2.0, d / 2.0) };
-                    for s in self.l.surfaces.iter_mut().filter(|s| s.rect.overlaps(&footprint.grow(0.3)) && s.owner != "SinkBasin") {
-                        s.taken.push(if s.owner == "StoveBurner" { s.rect } else { footprint.grow(0.02) });
+                    let footprint = if along {
+                        Rect::around(x, z, d / 2.0, w / 2.0)
+                    } else {
+                        Rect::around(x, z, w / 2.0, d / 2.0)
+                    };
+                    for s in
+                        self.l.surfaces.iter_mut().filter(|s| {
+                            s.rect.overlaps(&footprint.grow(0.3)) && s.owner != "SinkBasin"
+                        })
+                    {
+                        s.taken.push(if s.owner == "StoveBurner" {
+                            s.rect
+                        } else {
+                            footprint.grow(0.02)
+                        });
                     }
-                    self.l.objects.push(item(&kind, x, top, z, crate::types::wrap_deg(yaw + 90.0), None));
+                    self.l.objects.push(item(
+                        &kind,
+                        x,
+                        top,
+                        z,
+                        crate::types::wrap_deg(yaw + 90.0),
+                        None,
+                    ));
                     continue;
                 }
             }
@@ -331,7 +572,13 @@ impl Gen<'_> {
                 continue;
             }
             let accepts = |owner: &str| self.cat.by_name(owner).is_some_and(|o| o.accepts(&kind));
-            let placed = self.l.place_on_surface(&mut self.rng, w / 2.0, d / 2.0, accepts, if n < required { 120 } else { 30 });
+            let placed = self.l.place_on_surface(
+                &mut self.rng,
+                w / 2.0,
+                d / 2.0,
+                accepts,
+                if n < required { 120 } else { 30 },
+            );
             let Some((x, y, z, yaw)) = placed else {
                 if n < required {
                     return false;
@@ -339,7 +586,12 @@ impl Gen<'_> {
                 continue;
             };
             let mut it = item(&kind, x, y, z, yaw, None);
-            if t.dirtyable && matches!(kind.as_str(), "Mug" | "Cup" | "Bowl" | "Plate" | "Pan" | "Pot") {
+            if t.dirtyable
+                && matches!(
+                    kind.as_str(),
+                    "Mug" | "Cup" | "Bowl" | "Plate" | "Pan" | "Pot"
+                )
+            {
                 it.dirty = self.chance(0.3);
             }
             self.l.objects.push(it);
@@ -350,11 +602,19 @@ impl Gen<'_> {
     /// A start on the 0.25 m grid, at least 0.45 m from every footprint.
     fn agent_start(&mut self) -> Option<AgentStartDesc> {
         let mut cells = Vec::new();
-        let (nx, nz) = ((self.l.width_m / 0.25) as i32, (self.l.depth_m / 0.25) as i32);
+        let (nx, nz) = (
+            (self.l.width_m / 0.25) as i32,
+            (self.l.depth_m / 0.25) as i32,
+        );
         for i in 2..nx - 1 {
             for j in 2..nz - 1 {
                 let (x, z) = (i as f32 * 0.25, j as f32 * 0.25);
-                if self.l.occupied.iter().all(|r| !r.grow(0.45).contains_point(x, z)) {
+                if self
+                    .l
+                    .occupied
+                    .iter()
+                    .all(|r| !r.grow(0.45).contains_point(x, z))
+                {
                     cells.push((x, z));
                 }
             }
@@ -363,12 +623,22 @@ impl Gen<'_> {
             return None;
         }
         let (x, z) = cells[self.rng.below(cells.len())];
-        Some(AgentStartDesc { position: (x, z), rotation_deg: (self.rng.below(4) * 90) as f32, horizon_deg: 30.0 })
+        Some(AgentStartDesc {
+            position: (x, z),
+            rotation_deg: (self.rng.below(4) * 90) as f32,
+            horizon_deg: 30.0,
+        })
     }
 }
 
 /// One attempt at a scene of `room` from `seed`; `None` when the furniture did not fit.
-fn attempt(cat: &Catalogue, room: RoomType, seed: u64, variant: u64, name: &str) -> Option<SceneFile> {
+fn attempt(
+    cat: &Catalogue,
+    room: RoomType,
+    seed: u64,
+    variant: u64,
+    name: &str,
+) -> Option<SceneFile> {
     let mut rng = Rng::new(seed ^ (room as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
     let (min_w, min_d) = match room {
         RoomType::Kitchen => (4.0, 3.5),
@@ -383,7 +653,16 @@ fn attempt(cat: &Catalogue, room: RoomType, seed: u64, variant: u64, name: &str)
         cat,
         rng,
         room,
-        l: Layout { width_m: width, depth_m: depth, occupied: Vec::new(), hangings: Vec::new(), furniture: Vec::new(), furniture_tops: Vec::new(), objects: Vec::new(), surfaces: Vec::new() },
+        l: Layout {
+            width_m: width,
+            depth_m: depth,
+            occupied: Vec::new(),
+            hangings: Vec::new(),
+            furniture: Vec::new(),
+            furniture_tops: Vec::new(),
+            objects: Vec::new(),
+            surfaces: Vec::new(),
+        },
     };
     let len = g.l.wall_length(door_wall);
     let t = ((0.8 + (len - 1.6) * g.rng.below(1000) as f32 / 1000.0) * 4.0).round() / 4.0;
@@ -412,48 +691,91 @@ fn attempt(cat: &Catalogue, room: RoomType, seed: u64, variant: u64, name: &str)
         version: 1,
         name: Some(name.to_string()),
         room_type: room,
-        description: format!("Generated {} {:.2} x {:.2} m (seed {seed}).", room_slug(room).replace('_', " "), width, depth),
+        description: format!(
+            "Generated {} {:.2} x {:.2} m (seed {seed}).",
+            room_slug(room).replace('_', " "),
+            width,
+            depth
+        ),
         rooms: vec![RoomDesc {
             name: Some(room_slug(room).to_string()),
             outline: vec![(0.0, 0.0), (width, 0.0), (width, depth), (0.0, depth)],
             wall_height_m: 2.6,
-            floor_colour: [(182, 160, 130), (150, 118, 86), (168, 140, 110), (200, 205, 210)][room as usize],
+            floor_colour: [
+                (182, 160, 130),
+                (150, 118, 86),
+                (168, 140, 110),
+                (200, 205, 210),
+            ][room as usize],
             wall_colour: (236, 232, 222),
         }],
-        doorways: vec![DoorwayDesc { at, width_m: 0.9, height_m: 2.1 }],
+        doorways: vec![DoorwayDesc {
+            at,
+            width_m: 0.9,
+            height_m: 2.1,
+        }],
         furniture: g.l.furniture,
         objects: g.l.objects,
         agent,
-        lights: vec![LightDesc { position: (width / 2.0, 2.4, depth / 2.0), intensity: 1.0, colour: (255, 244, 229) }],
+        lights: vec![LightDesc {
+            position: (width / 2.0, 2.4, depth / 2.0),
+            intensity: 1.0,
+            colour: (255, 244, 229),
+        }],
     })
 }
 
 /// RON text of a scene file, as `hearth scene generate` writes it.
 pub fn to_ron(file: &SceneFile) -> Result<String, SimError> {
-    let config = ron::ser::PrettyConfig::new().struct_names(true).extensions(ron::extensions::Extensions::IMPLICIT_SOME);
-    let body = ron::ser::to_string_pretty(file, config).map_err(|e| SimError::Render(e.to_string()))?;
-    Ok(format!("// Generated by `hearth scene generate`; edit freely, then `hearth scene check`.\n{body}\n"))
+    let config = ron::ser::PrettyConfig::new()
+        .struct_names(true)
+        .extensions(ron::extensions::Extensions::IMPLICIT_SOME);
+    let body =
+        ron::ser::to_string_pretty(file, config).map_err(|e| SimError::Render(e.to_string()))?;
+    Ok(format!(
+        "// Generated by `hearth scene generate`; edit freely, then `hearth scene check`.\n{body}\n"
+    ))
 }
 
 /// A scene of `room` from `seed` that passes every check of `scene check`: attempts derived from
 /// the seed are tried in order until one validates. Same seed, same bytes.
-pub fn generate(room: RoomType, seed: u64, options: &LoadOptions) -> Result<(String, Scene), SimError> {
+pub fn generate(
+    room: RoomType,
+    seed: u64,
+    options: &LoadOptions,
+) -> Result<(String, Scene), SimError> {
     generate_layout(room, seed, 0, options)
 }
 
 /// Layout `variant` of the floor plan `seed` gives: the same room and furniture, other objects
 /// and start (variant 0 is [`generate`]'s scene).
-pub fn generate_layout(room: RoomType, seed: u64, variant: u64, options: &LoadOptions) -> Result<(String, Scene), SimError> {
-    let name = if variant == 0 { format!("gen_{}_{seed}", room_slug(room)) } else { format!("gen_{}_{seed}_v{variant}", room_slug(room)) };
+pub fn generate_layout(
+    room: RoomType,
+    seed: u64,
+    variant: u64,
+    options: &LoadOptions,
+) -> Result<(String, Scene), SimError> {
+    let name = if variant == 0 {
+        format!("gen_{}_{seed}", room_slug(room))
+    } else {
+        format!("gen_{}_{seed}_v{variant}", room_slug(room))
+    };
     let mut last = None;
     for k in 0..MAX_ATTEMPTS {
         let derived = seed.wrapping_mul(0x1000_0000_01B3).wrapping_add(k);
-        let Some(file) = attempt(&options.catalogue, room, derived, variant, &name) else { continue };
+        let Some(file) = attempt(&options.catalogue, room, derived, variant, &name) else {
+            continue;
+        };
         let text = to_ron(&file)?;
         match load_scene_str(&text, Path::new(&format!("{name}.ron")), options) {
             Ok(scene) => return Ok((text, scene)),
             Err(e) => last = Some(e),
         }
     }
-    Err(last.unwrap_or_else(|| SimError::Config(format!("no layout of a {} fitted for seed {seed}", room_slug(room)))))
+    Err(last.unwrap_or_else(|| {
+        SimError::Config(format!(
+            "no layout of a {} fitted for seed {seed}",
+            room_slug(room)
+        ))
+    }))
 }

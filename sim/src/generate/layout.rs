@@ -14,11 +14,21 @@ pub(crate) struct Rect {
 
 impl Rect {
     pub fn around(x: f32, z: f32, half_x: f32, half_z: f32) -> Rect {
-        Rect { x0: x - half_x, z0: z - half_z, x1: x + half_x, z1: z + half_z }
+        Rect {
+            x0: x - half_x,
+            z0: z - half_z,
+            x1: x + half_x,
+            z1: z + half_z,
+        }
     }
 
     pub fn grow(&self, by: f32) -> Rect {
-        Rect { x0: self.x0 - by, z0: self.z0 - by, x1: self.x1 + by, z1: self.z1 + by }
+        Rect {
+            x0: self.x0 - by,
+            z0: self.z0 - by,
+            x1: self.x1 + by,
+            z1: self.z1 + by,
+        }
     }
 
     pub fn overlaps(&self, o: &Rect) -> bool {
@@ -60,7 +70,14 @@ pub(crate) struct Layout {
 }
 
 /// An item of `kind` at bottom-centre (x, y, z).
-pub(crate) fn item(kind: &str, x: f32, y: f32, z: f32, yaw: f32, size: Option<(f32, f32, f32)>) -> ItemDesc {
+pub(crate) fn item(
+    kind: &str,
+    x: f32,
+    y: f32,
+    z: f32,
+    yaw: f32,
+    size: Option<(f32, f32, f32)>,
+) -> ItemDesc {
     let r = |v: f32| (v * 1000.0).round() / 1000.0;
     ItemDesc {
         kind: kind.to_string(),
@@ -78,28 +95,69 @@ pub(crate) fn item(kind: &str, x: f32, y: f32, z: f32, yaw: f32, size: Option<(f
 
 impl Layout {
     pub fn wall_length(&self, wall: WallIndex) -> f32 {
-        if wall % 2 == 0 { self.width_m } else { self.depth_m }
+        if wall % 2 == 0 {
+            self.width_m
+        } else {
+            self.depth_m
+        }
     }
 
     /// Centre (x, z), yaw and footprint of a piece `width` wide and `depth` deep with its back to
     /// `wall`, `t` metres along it.
-    pub fn against(&self, wall: WallIndex, t: f32, width: f32, depth: f32) -> (f32, f32, f32, Rect) {
+    pub fn against(
+        &self,
+        wall: WallIndex,
+        t: f32,
+        width: f32,
+        depth: f32,
+    ) -> (f32, f32, f32, Rect) {
         let (w, d) = (self.width_m, self.depth_m);
         match wall {
-            0 => (t, depth / 2.0, 0.0, Rect::around(t, depth / 2.0, width / 2.0, depth / 2.0)),
-            1 => (w - depth / 2.0, t, 270.0, Rect::around(w - depth / 2.0, t, depth / 2.0, width / 2.0)),
-            2 => (t, d - depth / 2.0, 180.0, Rect::around(t, d - depth / 2.0, width / 2.0, depth / 2.0)),
-            _ => (depth / 2.0, t, 90.0, Rect::around(depth / 2.0, t, depth / 2.0, width / 2.0)),
+            0 => (
+                t,
+                depth / 2.0,
+                0.0,
+                Rect::around(t, depth / 2.0, width / 2.0, depth / 2.0),
+            ),
+            1 => (
+                w - depth / 2.0,
+                t,
+                270.0,
+                Rect::around(w - depth / 2.0, t, depth / 2.0, width / 2.0),
+            ),
+            2 => (
+                t,
+                d - depth / 2.0,
+                180.0,
+                Rect::around(t, d - depth / 2.0, width / 2.0, depth / 2.0),
+            ),
+            _ => (
+                depth / 2.0,
+                t,
+                90.0,
+                Rect::around(depth / 2.0, t, depth / 2.0, width / 2.0),
+            ),
         }
     }
 
     pub fn is_free(&self, r: &Rect, clearance: f32) -> bool {
         let g = r.grow(clearance);
-        r.x0 >= 0.0 && r.z0 >= 0.0 && r.x1 <= self.width_m && r.z1 <= self.depth_m && !self.occupied.iter().any(|o| o.overlaps(&g))
+        r.x0 >= 0.0
+            && r.z0 >= 0.0
+            && r.x1 <= self.width_m
+            && r.z1 <= self.depth_m
+            && !self.occupied.iter().any(|o| o.overlaps(&g))
     }
 
     /// Puts a floor piece with its back to a wall (any of `walls`); returns (x, z, yaw, rect).
-    pub fn place_on_wall(&mut self, rng: &mut Rng, walls: &[WallIndex], width: f32, depth: f32, tries: usize) -> Option<(f32, f32, f32, Rect)> {
+    pub fn place_on_wall(
+        &mut self,
+        rng: &mut Rng,
+        walls: &[WallIndex],
+        width: f32,
+        depth: f32,
+        tries: usize,
+    ) -> Option<(f32, f32, f32, Rect)> {
         for _ in 0..tries {
             let wall = walls[rng.below(walls.len())];
             let len = self.wall_length(wall);
@@ -119,17 +177,30 @@ impl Layout {
     }
 
     /// Puts a floor piece away from the walls with `clearance` all round.
-    pub fn place_island(&mut self, rng: &mut Rng, width: f32, depth: f32, clearance: f32, tries: usize) -> Option<(f32, f32, f32, Rect)> {
+    pub fn place_island(
+        &mut self,
+        rng: &mut Rng,
+        width: f32,
+        depth: f32,
+        clearance: f32,
+        tries: usize,
+    ) -> Option<(f32, f32, f32, Rect)> {
         for _ in 0..tries {
             let turn = rng.below(2) == 1;
-            let (hx, hz) = if turn { (depth / 2.0, width / 2.0) } else { (width / 2.0, depth / 2.0) };
+            let (hx, hz) = if turn {
+                (depth / 2.0, width / 2.0)
+            } else {
+                (width / 2.0, depth / 2.0)
+            };
             let (lo_x, hi_x) = (clearance + hx, self.width_m - clearance - hx);
             let (lo_z, hi_z) = (clearance + hz, self.depth_m - clearance - hz);
             if lo_x >= hi_x || lo_z >= hi_z {
                 return None;
             }
-            let x = ((lo_x + (hi_x - lo_x) * rng.below(1000) as f32 / 1000.0) * 20.0).round() / 20.0;
-            let z = ((lo_z + (hi_z - lo_z) * rng.below(1000) as f32 / 1000.0) * 20.0).round() / 20.0;
+            let x =
+                ((lo_x + (hi_x - lo_x) * rng.below(1000) as f32 / 1000.0) * 20.0).round() / 20.0;
+            let z =
+                ((lo_z + (hi_z - lo_z) * rng.below(1000) as f32 / 1000.0) * 20.0).round() / 20.0;
             let rect = Rect::around(x, z, hx, hz);
             if self.is_free(&rect, clearance) {
                 self.occupied.push(rect);
@@ -140,22 +211,40 @@ impl Layout {
     }
 
     /// Hangs a thin piece on a wall at `y` (bottom) metres; returns (x, z, yaw).
-    pub fn hang(&mut self, rng: &mut Rng, width: f32, height: f32, thickness: f32, y: f32, tries: usize) -> Option<(f32, f32, f32)> {
+    pub fn hang(
+        &mut self,
+        rng: &mut Rng,
+        width: f32,
+        height: f32,
+        thickness: f32,
+        y: f32,
+        tries: usize,
+    ) -> Option<(f32, f32, f32)> {
         for _ in 0..tries {
             let wall = rng.below(4);
             let len = self.wall_length(wall);
             if len < width + 0.4 {
                 continue;
             }
-            let t = ((0.2 + width / 2.0 + (len - width - 0.4) * rng.below(1000) as f32 / 1000.0) * 20.0).round() / 20.0;
-            let clash = self.hangings.iter().any(|&(w, a, b, lo, hi)| w == wall && t - width / 2.0 < b + 0.05 && a - 0.05 < t + width / 2.0 && y < hi && lo < y + height);
+            let t = ((0.2 + width / 2.0 + (len - width - 0.4) * rng.below(1000) as f32 / 1000.0)
+                * 20.0)
+                .round()
+                / 20.0;
+            let clash = self.hangings.iter().any(|&(w, a, b, lo, hi)| {
+                w == wall
+                    && t - width / 2.0 < b + 0.05
+                    && a - 0.05 < t + width / 2.0
+                    && y < hi
+                    && lo < y + height
+            });
             // Keep clear of furniture standing against this wall that reaches up to it.
             let (x, z, yaw, rect) = self.against(wall, t, width, thickness + 0.02);
             let below = self.furniture_heights(&rect);
             if clash || below > y - 0.05 {
                 continue;
             }
-            self.hangings.push((wall, t - width / 2.0, t + width / 2.0, y, y + height));
+            self.hangings
+                .push((wall, t - width / 2.0, t + width / 2.0, y, y + height));
             let inset = thickness / 2.0 - 0.01;
             let (x, z) = match wall {
                 0 => (x, inset),
@@ -170,17 +259,35 @@ impl Layout {
 
     /// The tallest furniture top over `rect` (0 when none).
     fn furniture_heights(&self, rect: &Rect) -> f32 {
-        self.surfaces.iter().filter(|s| s.rect.overlaps(rect)).map(|s| s.top_m).fold(0.0, f32::max).max(
-            self.furniture_tops.iter().filter(|(r, _)| r.overlaps(rect)).map(|(_, h)| *h).fold(0.0, f32::max),
-        )
+        self.surfaces
+            .iter()
+            .filter(|s| s.rect.overlaps(rect))
+            .map(|s| s.top_m)
+            .fold(0.0, f32::max)
+            .max(
+                self.furniture_tops
+                    .iter()
+                    .filter(|(r, _)| r.overlaps(rect))
+                    .map(|(_, h)| *h)
+                    .fold(0.0, f32::max),
+            )
     }
 
     /// Sets an object of footprint (hx, hz) on a random free spot of a surface whose owner
     /// satisfies `accepts`; returns its centre and height.
     /// `hx`, `hz` are half the object's size along its own axes; it is turned like the surface's
     /// owner, whose yaw is returned too.
-    pub fn place_on_surface(&mut self, rng: &mut Rng, hx: f32, hz: f32, accepts: impl Fn(&str) -> bool, tries: usize) -> Option<(f32, f32, f32, f32)> {
-        let candidates: Vec<usize> = (0..self.surfaces.len()).filter(|&i| accepts(&self.surfaces[i].owner)).collect();
+    pub fn place_on_surface(
+        &mut self,
+        rng: &mut Rng,
+        hx: f32,
+        hz: f32,
+        accepts: impl Fn(&str) -> bool,
+        tries: usize,
+    ) -> Option<(f32, f32, f32, f32)> {
+        let candidates: Vec<usize> = (0..self.surfaces.len())
+            .filter(|&i| accepts(&self.surfaces[i].owner))
+            .collect();
         if candidates.is_empty() {
             return None;
         }

@@ -3,4 +3,4 @@
 mod generator;
 mod layout;
 
-pub use generator::{generate, generate_layout, room_key, room_slug, to_ron, MAX_ATTEMPTS};
+pub use generator::{MAX_ATTEMPTS, generate, generate_layout, room_key, room_slug, to_ron};

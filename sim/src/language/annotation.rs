@@ -51,7 +51,11 @@ impl Words<'_> {
     fn noun(&mut self, type_name: &str) -> String {
         let n = nouns(type_name).len();
         // The first name is the common one: give it half the draws.
-        let k = if self.chance(50) { 0 } else { self.rng.below(n) };
+        let k = if self.chance(50) {
+            0
+        } else {
+            self.rng.below(n)
+        };
         noun(type_name, k)
     }
 }
@@ -82,7 +86,10 @@ fn articles(s: &str) -> String {
     let words: Vec<&str> = s.split(' ').collect();
     let mut out = Vec::with_capacity(words.len());
     for (i, w) in words.iter().enumerate() {
-        let next_vowel = words.get(i + 1).and_then(|n| n.chars().next()).is_some_and(|c| "aeiouAEIOU".contains(c));
+        let next_vowel = words
+            .get(i + 1)
+            .and_then(|n| n.chars().next())
+            .is_some_and(|c| "aeiouAEIOU".contains(c));
         out.push(match *w {
             "a" if next_vowel => "an",
             "A" if next_vowel => "An",
@@ -95,10 +102,28 @@ fn articles(s: &str) -> String {
 /// "in" for containers, "on" for surfaces.
 fn prep(receptacle: &str) -> &'static str {
     const INSIDE: [&str; 16] = [
-        "Fridge", "Drawer", "Cabinet", "Microwave", "Box", "GarbageCan", "SinkBasin", "BathtubBasin", "Mug", "Cup", "Bowl", "Pot",
-        "LaundryHamper", "Safe", "Pan", "Toilet",
+        "Fridge",
+        "Drawer",
+        "Cabinet",
+        "Microwave",
+        "Box",
+        "GarbageCan",
+        "SinkBasin",
+        "BathtubBasin",
+        "Mug",
+        "Cup",
+        "Bowl",
+        "Pot",
+        "LaundryHamper",
+        "Safe",
+        "Pan",
+        "Toilet",
     ];
-    if INSIDE.contains(&receptacle) { "in" } else { "on" }
+    if INSIDE.contains(&receptacle) {
+        "in"
+    } else {
+        "on"
+    }
 }
 
 fn write(demo: &Demonstration, mut w: Words<'_>, k: usize) -> Annotation {
@@ -106,10 +131,22 @@ fn write(demo: &Demonstration, mut w: Words<'_>, k: usize) -> Annotation {
     let object = task.goal_object();
     let o = w.noun(&object);
     let os = plural(&w.noun(&object));
-    let r = if task.parent_target.is_empty() { String::new() } else { w.noun(&task.parent_target) };
+    let r = if task.parent_target.is_empty() {
+        String::new()
+    } else {
+        w.noun(&task.parent_target)
+    };
     let p = prep(&task.parent_target);
-    let m = if task.mrecep_target.is_empty() { String::new() } else { w.noun(&task.mrecep_target) };
-    let l = if task.toggle_target.is_empty() { String::new() } else { w.noun(&task.toggle_target) };
+    let m = if task.mrecep_target.is_empty() {
+        String::new()
+    } else {
+        w.noun(&task.mrecep_target)
+    };
+    let l = if task.toggle_target.is_empty() {
+        String::new()
+    } else {
+        w.noun(&task.toggle_target)
+    };
     let goal = match task.task_type {
         TaskType::PickAndPlaceSimple => GOAL_SIMPLE,
         TaskType::PickTwoObjAndPlace => GOAL_TWO,
@@ -119,16 +156,35 @@ fn write(demo: &Demonstration, mut w: Words<'_>, k: usize) -> Annotation {
         TaskType::PickCoolThenPlaceInRecep => GOAL_COOL,
         TaskType::PickAndPlaceWithMovableRecep => GOAL_MRECEP,
     };
-    let mut task_desc = fill(w.pick(goal), &[("o", &o), ("os", &os), ("r", &r), ("p", p), ("m", &m), ("l", &l)]);
+    let mut task_desc = fill(
+        w.pick(goal),
+        &[
+            ("o", &o),
+            ("os", &os),
+            ("r", &r),
+            ("p", p),
+            ("m", &m),
+            ("l", &l),
+        ],
+    );
     if task.object_sliced && w.chance(50) {
         let whole = w.noun(&task.object_target);
         let prefix = fill(w.pick(GOAL_SLICED_PREFIX), &[("w", &whole)]);
         let mut rest = task_desc.chars();
-        let lowered: String = rest.next().map(|c| c.to_lowercase().chain(rest).collect()).unwrap_or_default();
+        let lowered: String = rest
+            .next()
+            .map(|c| c.to_lowercase().chain(rest).collect())
+            .unwrap_or_default();
         task_desc = format!("{prefix}{lowered}");
     }
-    let high_descs = (0..demo.subgoals.len()).map(|i| sentence(&describe(demo, i, &mut w))).collect();
-    Annotation { assignment_id: format!("hearth_{k}"), task_desc: sentence(&task_desc), high_descs }
+    let high_descs = (0..demo.subgoals.len())
+        .map(|i| sentence(&describe(demo, i, &mut w)))
+        .collect();
+    Annotation {
+        assignment_id: format!("hearth_{k}"),
+        task_desc: sentence(&task_desc),
+        high_descs,
+    }
 }
 
 /// A referring expression for a subgoal's target: its name, sometimes with its colour, where it
@@ -141,9 +197,14 @@ fn refer(s: &Subgoal, w: &mut Words<'_>) -> String {
     match roll {
         0 => format!("{} {name}", colour_name(c.target_colour)),
         1 => {
-            let to = c.target_position - glam::Vec3::new(c.agent.position.x, 0.0, c.agent.position.y);
+            let to =
+                c.target_position - glam::Vec3::new(c.agent.position.x, 0.0, c.agent.position.y);
             let bearing = wrap_deg(to.x.atan2(to.z).to_degrees() - c.agent.rotation_deg);
-            let bearing = if bearing > 180.0 { bearing - 360.0 } else { bearing };
+            let bearing = if bearing > 180.0 {
+                bearing - 360.0
+            } else {
+                bearing
+            };
             let side = if bearing.abs() < 30.0 {
                 "in front of you"
             } else if bearing.abs() > 135.0 {
@@ -170,14 +231,24 @@ fn describe(demo: &Demonstration, i: usize, w: &mut Words<'_>) -> String {
         SubgoalKind::PickupObject => {
             let o = refer(s, w);
             match (&s.context.on, w.chance(35)) {
-                (Some(on), true) => fill(w.pick(PICKUP_FROM), &[("o", &w.noun(&s.context.target_type)), ("on", &w.noun(on))]),
+                (Some(on), true) => fill(
+                    w.pick(PICKUP_FROM),
+                    &[("o", &w.noun(&s.context.target_type)), ("on", &w.noun(on))],
+                ),
                 _ => fill(w.pick(PICKUP), &[("o", &o)]),
             }
         }
         SubgoalKind::PutObject => {
             let held = s.args.first().cloned().unwrap_or_default();
             let recep = s.args.get(1).cloned().unwrap_or_default();
-            fill(w.pick(PUT), &[("o", &w.noun(&held)), ("r", &w.noun(&recep)), ("p", prep(&recep))])
+            fill(
+                w.pick(PUT),
+                &[
+                    ("o", &w.noun(&held)),
+                    ("r", &w.noun(&recep)),
+                    ("p", prep(&recep)),
+                ],
+            )
         }
         SubgoalKind::CleanObject => fill(w.pick(CLEAN), &[("o", &w.noun(&s.args[0]))]),
         SubgoalKind::HeatObject => fill(w.pick(HEAT), &[("o", &w.noun(&s.args[0]))]),
@@ -191,9 +262,18 @@ fn describe(demo: &Demonstration, i: usize, w: &mut Words<'_>) -> String {
 /// to, and a landmark near the destination.
 fn navigation(demo: &Demonstration, i: usize, w: &mut Words<'_>) -> String {
     let s = &demo.subgoals[i];
-    let location = s.args.first().cloned().unwrap_or_else(|| s.context.target_type.clone());
+    let location = s
+        .args
+        .first()
+        .cloned()
+        .unwrap_or_else(|| s.context.target_type.clone());
     let mut dest = w.noun(&location);
-    if let Some(x) = s.context.landmark.as_ref().filter(|x| **x != location && !location.starts_with(x.as_str())) {
+    if let Some(x) = s
+        .context
+        .landmark
+        .as_ref()
+        .filter(|x| **x != location && !location.starts_with(x.as_str()))
+    {
         if w.chance(40) {
             dest = format!("{dest} {}", fill(w.pick(NEAR), &[("x", &w.noun(x))]));
         }
@@ -261,7 +341,11 @@ fn navigation(demo: &Demonstration, i: usize, w: &mut Words<'_>) -> String {
                 leg.push_str(", then keep going");
             }
             let to = fill(w.pick(TO_DEST), &[("dest", &dest)]);
-            if leg.is_empty() { leg = format!("go {to}") } else { leg = format!("{leg} {to}") }
+            if leg.is_empty() {
+                leg = format!("go {to}")
+            } else {
+                leg = format!("{leg} {to}")
+            }
         }
         if !leg.is_empty() {
             parts.push(leg);
@@ -305,7 +389,10 @@ impl LanguageStats {
             n += 1;
             goals.insert(a.task_desc.clone());
             for t in std::iter::once(&a.task_desc).chain(&a.high_descs) {
-                for word in t.split(|c: char| !c.is_alphanumeric()).filter(|w| !w.is_empty()) {
+                for word in t
+                    .split(|c: char| !c.is_alphanumeric())
+                    .filter(|w| !w.is_empty())
+                {
                     words.insert(word.to_lowercase());
                 }
             }
@@ -314,7 +401,13 @@ impl LanguageStats {
                 steps.insert(h.clone());
             }
         }
-        let pct = |a: usize, b: usize| if b == 0 { 0.0 } else { 100.0 * a as f64 / b as f64 };
+        let pct = |a: usize, b: usize| {
+            if b == 0 {
+                0.0
+            } else {
+                100.0 * a as f64 / b as f64
+            }
+        };
         LanguageStats {
             annotations: n,
             instructions,

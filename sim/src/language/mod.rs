@@ -4,5 +4,5 @@ mod annotation;
 mod names;
 mod phrases;
 
-pub use annotation::{annotate, Annotation, LanguageStats};
+pub use annotation::{Annotation, LanguageStats, annotate};
 pub use names::{colour_name, noun, plural};

@@ -22,12 +22,18 @@ const SYNONYMS: &[(&str, &[&str])] = &[
     ("Dresser", &["dresser", "chest of drawers"]),
     ("FloorLamp", &["floor lamp", "lamp", "standing lamp"]),
     ("Fridge", &["fridge", "refrigerator"]),
-    ("GarbageCan", &["trash can", "garbage can", "bin", "trash bin"]),
+    (
+        "GarbageCan",
+        &["trash can", "garbage can", "bin", "trash bin"],
+    ),
     ("HandTowel", &["hand towel", "towel"]),
     ("HousePlant", &["plant", "house plant"]),
     ("KeyChain", &["keys", "key chain", "set of keys"]),
     ("Laptop", &["laptop", "computer"]),
-    ("LaundryHamper", &["laundry basket", "hamper", "laundry hamper"]),
+    (
+        "LaundryHamper",
+        &["laundry basket", "hamper", "laundry hamper"],
+    ),
     ("Microwave", &["microwave", "microwave oven"]),
     ("Mug", &["mug", "coffee mug", "cup"]),
     ("Newspaper", &["newspaper", "paper"]),
@@ -46,7 +52,10 @@ const SYNONYMS: &[(&str, &[&str])] = &[
     ("TissueBox", &["tissue box", "box of tissues"]),
     ("Toilet", &["toilet", "toilet seat"]),
     ("ToiletPaper", &["toilet paper", "roll of toilet paper"]),
-    ("ToiletPaperHanger", &["toilet paper holder", "toilet paper hanger"]),
+    (
+        "ToiletPaperHanger",
+        &["toilet paper holder", "toilet paper hanger"],
+    ),
     ("TowelHolder", &["towel rack", "towel holder"]),
     ("Watch", &["watch", "wristwatch"]),
     ("WateringCan", &["watering can"]),
@@ -56,7 +65,10 @@ const SYNONYMS: &[(&str, &[&str])] = &[
 /// The names of `type_name`, most common first. Sliced types are "slice of X" and "X slice".
 pub fn nouns(type_name: &str) -> Vec<String> {
     if let Some(base) = type_name.strip_suffix("Sliced") {
-        return nouns(base).into_iter().flat_map(|n| [format!("{n} slice"), format!("slice of {n}")]).collect();
+        return nouns(base)
+            .into_iter()
+            .flat_map(|n| [format!("{n} slice"), format!("slice of {n}")])
+            .collect();
     }
     if let Some((_, list)) = SYNONYMS.iter().find(|(t, _)| *t == type_name) {
         return list.iter().map(|s| s.to_string()).collect();
@@ -76,7 +88,11 @@ pub fn plural(noun: &str) -> String {
         Some(i) => (&noun[..i], &noun[i..]),
         None => (noun, ""),
     };
-    let head = if head.ends_with('s') || head.ends_with("sh") || head.ends_with("ch") || head.ends_with('x') {
+    let head = if head.ends_with('s')
+        || head.ends_with("sh")
+        || head.ends_with("ch")
+        || head.ends_with('x')
+    {
         format!("{head}es")
     } else if head.ends_with('y') && !head.ends_with("ey") && !head.ends_with("ay") {
         format!("{}ies", &head[..head.len() - 1])

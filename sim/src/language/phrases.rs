@@ -11,7 +11,12 @@ pub const PICKUP: &[&str] = &[
     "Lift the {o}",
     "Get the {o}",
 ];
-pub const PICKUP_FROM: &[&str] = &["Pick up the {o} from the {on}", "Take the {o} off the {on}", "Grab the {o} that is on the {on}", "Remove the {o} from the {on}"];
+pub const PICKUP_FROM: &[&str] = &[
+    "Pick up the {o} from the {on}",
+    "Take the {o} off the {on}",
+    "Grab the {o} that is on the {on}",
+    "Remove the {o} from the {on}",
+];
 pub const PUT: &[&str] = &[
     "Put the {o} {p} the {r}",
     "Place the {o} {p} the {r}",
@@ -41,17 +46,66 @@ pub const COOL: &[&str] = &[
     "Cool the {o} in the refrigerator and remove it",
     "Place the {o} in the fridge, close it, then take the {o} out",
 ];
-pub const SLICE: &[&str] = &["Slice the {o}", "Cut the {o} into slices", "Use the knife to slice the {o}", "Cut up the {o}", "Slice up the {o} with the knife"];
-pub const TOGGLE: &[&str] = &["Turn on the {l}", "Switch on the {l}", "Turn the {l} on", "Click the {l} on", "Switch the {l} on"];
+pub const SLICE: &[&str] = &[
+    "Slice the {o}",
+    "Cut the {o} into slices",
+    "Use the knife to slice the {o}",
+    "Cut up the {o}",
+    "Slice up the {o} with the knife",
+];
+pub const TOGGLE: &[&str] = &[
+    "Turn on the {l}",
+    "Switch on the {l}",
+    "Turn the {l} on",
+    "Click the {l} on",
+    "Switch the {l} on",
+];
 
 pub const TURN_LEFT: &[&str] = &["turn left", "turn to your left", "go left", "hang a left"];
-pub const TURN_RIGHT: &[&str] = &["turn right", "turn to your right", "go right", "hang a right"];
-pub const TURN_AROUND: &[&str] = &["turn around", "turn to face the other way", "spin around", "turn back"];
-pub const AHEAD_SHORT: &[&str] = &["take a step forward", "step ahead", "move forward a little", "take a step"];
-pub const AHEAD: &[&str] = &["walk forward {d}", "go straight {d}", "walk ahead {d}", "head forward {d}", "move forward {d}"];
-pub const TO_DEST: &[&str] = &["to the {dest}", "until you reach the {dest}", "up to the {dest}", "over to the {dest}"];
-pub const SHORT_GOTO: &[&str] = &["Go to the {dest}", "Head to the {dest}", "Walk over to the {dest}", "Make your way to the {dest}", "Move to the {dest}"];
-pub const NEAR: &[&str] = &["by the {x}", "next to the {x}", "near the {x}", "beside the {x}"];
+pub const TURN_RIGHT: &[&str] = &[
+    "turn right",
+    "turn to your right",
+    "go right",
+    "hang a right",
+];
+pub const TURN_AROUND: &[&str] = &[
+    "turn around",
+    "turn to face the other way",
+    "spin around",
+    "turn back",
+];
+pub const AHEAD_SHORT: &[&str] = &[
+    "take a step forward",
+    "step ahead",
+    "move forward a little",
+    "take a step",
+];
+pub const AHEAD: &[&str] = &[
+    "walk forward {d}",
+    "go straight {d}",
+    "walk ahead {d}",
+    "head forward {d}",
+    "move forward {d}",
+];
+pub const TO_DEST: &[&str] = &[
+    "to the {dest}",
+    "until you reach the {dest}",
+    "up to the {dest}",
+    "over to the {dest}",
+];
+pub const SHORT_GOTO: &[&str] = &[
+    "Go to the {dest}",
+    "Head to the {dest}",
+    "Walk over to the {dest}",
+    "Make your way to the {dest}",
+    "Move to the {dest}",
+];
+pub const NEAR: &[&str] = &[
+    "by the {x}",
+    "next to the {x}",
+    "near the {x}",
+    "beside the {x}",
+];
 pub const LOOK_DOWN: &[&str] = &["look down", "look down at it", "face down"];
 pub const LOOK_UP: &[&str] = &["look up", "raise your view"];
 
@@ -99,4 +153,8 @@ pub const GOAL_MRECEP: &[&str] = &[
     "Place the {m} holding the {o} {p} the {r}.",
     "Put the {o} in a {m} and set them {p} the {r}.",
 ];
-pub const GOAL_SLICED_PREFIX: &[&str] = &["Slice a {w} and ", "Cut up a {w}, then ", "After slicing a {w}, "];
+pub const GOAL_SLICED_PREFIX: &[&str] = &[
+    "Slice a {w} and ",
+    "Cut up a {w}, then ",
+    "After slicing a {w}, ",
+];

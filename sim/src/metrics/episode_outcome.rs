@@ -42,13 +42,21 @@ pub struct EpisodeOutcome {
 /// for longer ones. With L* = t = 0 it is 1 (and the episode weighs nothing in a split's sums).
 pub fn path_weight(expert_actions: usize, steps: usize) -> f64 {
     let longest = expert_actions.max(steps);
-    if longest == 0 { 1.0 } else { expert_actions as f64 / longest as f64 }
+    if longest == 0 {
+        1.0
+    } else {
+        expert_actions as f64 / longest as f64
+    }
 }
 
 impl EpisodeOutcome {
     /// The goal-condition ratio of this episode.
     pub fn gc_ratio(&self) -> f64 {
-        if self.gc_total == 0 { 0.0 } else { self.gc_met as f64 / self.gc_total as f64 }
+        if self.gc_total == 0 {
+            0.0
+        } else {
+            self.gc_met as f64 / self.gc_total as f64
+        }
     }
 }
 

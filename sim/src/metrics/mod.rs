@@ -3,5 +3,5 @@
 mod episode_outcome;
 mod split_metrics;
 
-pub use episode_outcome::{path_weight, EpisodeOutcome, StopReason};
+pub use episode_outcome::{EpisodeOutcome, StopReason, path_weight};
 pub use split_metrics::{MetricSet, SplitMetrics, SubgoalRate};

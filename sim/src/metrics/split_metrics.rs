@@ -4,7 +4,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use super::{path_weight, EpisodeOutcome};
+use super::{EpisodeOutcome, path_weight};
 
 /// SR, GC, PLWSR and PLWGC in percent over some episodes.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -24,7 +24,8 @@ pub struct MetricSet {
 impl MetricSet {
     /// The metrics of `outcomes`.
     pub fn of<'a>(outcomes: impl IntoIterator<Item = &'a EpisodeOutcome>) -> MetricSet {
-        let (mut n, mut s, mut met, mut total, mut lsum, mut plwsr, mut plwgc) = (0usize, 0usize, 0u64, 0u64, 0f64, 0f64, 0f64);
+        let (mut n, mut s, mut met, mut total, mut lsum, mut plwsr, mut plwgc) =
+            (0usize, 0usize, 0u64, 0u64, 0f64, 0f64, 0f64);
         for o in outcomes {
             n += 1;
             s += usize::from(o.success);
@@ -37,7 +38,13 @@ impl MetricSet {
             plwgc += o.gc_ratio() * w * l;
         }
         let pct = |a: f64, b: f64| if b > 0.0 { 100.0 * a / b } else { 0.0 };
-        MetricSet { episodes: n, sr: pct(s as f64, n as f64), gc: pct(met as f64, total as f64), plwsr: pct(plwsr, lsum), plwgc: pct(plwgc, lsum) }
+        MetricSet {
+            episodes: n,
+            sr: pct(s as f64, n as f64),
+            gc: pct(met as f64, total as f64),
+            plwsr: pct(plwsr, lsum),
+            plwgc: pct(plwgc, lsum),
+        }
     }
 }
 
@@ -70,11 +77,17 @@ pub struct SplitMetrics {
 
 impl SplitMetrics {
     /// Aggregates episode outcomes and subgoal results (type name, completed).
-    pub fn new(split: &str, agent: &str, outcomes: Vec<EpisodeOutcome>, subgoals: &[(String, bool)]) -> SplitMetrics {
+    pub fn new(
+        split: &str,
+        agent: &str,
+        outcomes: Vec<EpisodeOutcome>,
+        subgoals: &[(String, bool)],
+    ) -> SplitMetrics {
         let all = MetricSet::of(&outcomes);
         let mut by_task_type = BTreeMap::new();
         for t in crate::task::TaskType::ALL {
-            let of_type: Vec<&EpisodeOutcome> = outcomes.iter().filter(|o| o.task_type == t).collect();
+            let of_type: Vec<&EpisodeOutcome> =
+                outcomes.iter().filter(|o| o.task_type == t).collect();
             if !of_type.is_empty() {
                 by_task_type.insert(t.name().to_string(), MetricSet::of(of_type));
             }
@@ -99,28 +112,55 @@ impl SplitMetrics {
             plwgc: all.plwgc,
             by_task_type,
             by_subgoal,
-            all_closed: if outcomes.is_empty() { 0.0 } else { 100.0 * closed as f64 / outcomes.len() as f64 },
+            all_closed: if outcomes.is_empty() {
+                0.0
+            } else {
+                100.0 * closed as f64 / outcomes.len() as f64
+            },
             outcomes,
         }
     }
 
     /// The results as a table for people.
     pub fn table(&self) -> String {
-        let mut s = format!("{} split, {} agent, {} episodes\n", self.split, self.agent, self.episodes);
-        s += &format!("{:<36} {:>8} {:>7} {:>7} {:>7} {:>7}\n", "task type", "episodes", "SR", "GC", "PLWSR", "PLWGC");
-        let row = |name: &str, m: &MetricSet| format!("{:<36} {:>8} {:>7.2} {:>7.2} {:>7.2} {:>7.2}\n", name, m.episodes, m.sr, m.gc, m.plwsr, m.plwgc);
+        let mut s = format!(
+            "{} split, {} agent, {} episodes\n",
+            self.split, self.agent, self.episodes
+        );
+        s += &format!(
+            "{:<36} {:>8} {:>7} {:>7} {:>7} {:>7}\n",
+            "task type", "episodes", "SR", "GC", "PLWSR", "PLWGC"
+        );
+        let row = |name: &str, m: &MetricSet| {
+            format!(
+                "{:<36} {:>8} {:>7.2} {:>7.2} {:>7.2} {:>7.2}\n",
+                name, m.episodes, m.sr, m.gc, m.plwsr, m.plwgc
+            )
+        };
         for (name, m) in &self.by_task_type {
             s += &row(name, m);
         }
-        let all = MetricSet { episodes: self.episodes, sr: self.sr, gc: self.gc, plwsr: self.plwsr, plwgc: self.plwgc };
+        let all = MetricSet {
+            episodes: self.episodes,
+            sr: self.sr,
+            gc: self.gc,
+            plwsr: self.plwsr,
+            plwgc: self.plwgc,
+        };
         s += &row("all", &all);
         if !self.by_subgoal.is_empty() {
-            s += &format!("\n{:<36} {:>8} {:>7}\n", "subgoal (expert leads up to it)", "subgoals", "SR");
+            s += &format!(
+                "\n{:<36} {:>8} {:>7}\n",
+                "subgoal (expert leads up to it)", "subgoals", "SR"
+            );
             for (name, r) in &self.by_subgoal {
                 s += &format!("{:<36} {:>8} {:>7.2}\n", name, r.subgoals, r.sr);
             }
         }
-        s += &format!("\nepisodes ending with every receptacle closed: {:.2}%\n", self.all_closed);
+        s += &format!(
+            "\nepisodes ending with every receptacle closed: {:.2}%\n",
+            self.all_closed
+        );
         s
     }
 }
@@ -151,7 +191,10 @@ mod tests {
         let o = vec![outcome(true, 3, 3, 10, 20), outcome(false, 1, 2, 30, 1000)];
         let m = MetricSet::of(&o);
         assert_eq!(m.sr, 50.0);
-        assert!((m.gc - 80.0).abs() < 1e-9, "4 of 5 conditions, not the mean of 100% and 50%");
+        assert!(
+            (m.gc - 80.0).abs() < 1e-9,
+            "4 of 5 conditions, not the mean of 100% and 50%"
+        );
         // PLWSR = (1 × 0.5 × 10) / 40 = 12.5%; PLWGC adds 0.5 × 0.03 × 30 = 0.45.
         assert!((m.plwsr - 12.5).abs() < 1e-9);
         assert!((m.plwgc - 100.0 * (5.0 + 0.45) / 40.0).abs() < 1e-9);

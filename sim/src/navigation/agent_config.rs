@@ -53,7 +53,11 @@ impl Default for AgentConfig {
 impl AgentConfig {
     /// The body's collision shape.
     pub fn shape(&self) -> AgentShape {
-        AgentShape { radius_m: self.radius_m, height_m: self.height_m, clearance_m: self.clearance_m }
+        AgentShape {
+            radius_m: self.radius_m,
+            height_m: self.height_m,
+            clearance_m: self.clearance_m,
+        }
     }
 
     /// Checks the values make sense, so that stepping never meets a nonsensical config.
@@ -72,7 +76,9 @@ impl AgentConfig {
                 return Err(format!("agent.{name} must be a positive number, got {v}"));
             }
         }
-        if !(self.min_horizon_deg <= self.max_horizon_deg) || self.height_m <= 2.0 * self.radius_m + self.clearance_m {
+        if !(self.min_horizon_deg <= self.max_horizon_deg)
+            || self.height_m <= 2.0 * self.radius_m + self.clearance_m
+        {
             return Err("agent: horizon range or body size is inconsistent".into());
         }
         Ok(())

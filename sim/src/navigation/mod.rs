@@ -5,5 +5,5 @@ mod nav_graph;
 mod reachable;
 
 pub use agent_config::AgentConfig;
-pub use nav_graph::{NavGraph, PathTree, MAX_GRID_CELLS};
-pub use reachable::{check_move, check_stand, Blocked};
+pub use nav_graph::{MAX_GRID_CELLS, NavGraph, PathTree};
+pub use reachable::{Blocked, check_move, check_stand};

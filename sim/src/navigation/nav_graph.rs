@@ -14,7 +14,12 @@ use crate::types::AgentPose;
 pub const MAX_GRID_CELLS: usize = 250_000;
 
 /// Grid steps for the four headings, in rotation order: 0° (+z), 90° (+x), 180° (-z), 270° (-x).
-const HEADINGS: [IVec2; 4] = [IVec2::new(0, 1), IVec2::new(1, 0), IVec2::new(0, -1), IVec2::new(-1, 0)];
+const HEADINGS: [IVec2; 4] = [
+    IVec2::new(0, 1),
+    IVec2::new(1, 0),
+    IVec2::new(0, -1),
+    IVec2::new(-1, 0),
+];
 
 /// Every grid position reachable from a start, and which neighbours each can step to.
 #[derive(Clone, Debug)]
@@ -30,8 +35,20 @@ pub struct NavGraph {
 impl NavGraph {
     /// Explores the grid of spacing `step_m` anchored at `start`, moving the agent's body
     /// (all or nothing) between neighbouring cells. Empty when the agent cannot stand at `start`.
-    pub fn build(physics: &PhysicsWorld, scene: &Scene, start: Vec2, step_m: f32, ignore: Option<usize>) -> NavGraph {
-        let mut g = NavGraph { origin: start, step_m, cells: Vec::new(), index: HashMap::new(), edges: Vec::new() };
+    pub fn build(
+        physics: &PhysicsWorld,
+        scene: &Scene,
+        start: Vec2,
+        step_m: f32,
+        ignore: Option<usize>,
+    ) -> NavGraph {
+        let mut g = NavGraph {
+            origin: start,
+            step_m,
+            cells: Vec::new(),
+            index: HashMap::new(),
+            edges: Vec::new(),
+        };
         if check_stand(physics, scene, start, ignore).is_err() {
             return g;
         }
@@ -103,15 +120,23 @@ impl NavGraph {
     pub fn cell_at(&self, p: Vec2) -> Option<usize> {
         let rel = (p - self.origin) / self.step_m;
         let c = rel.round().as_ivec2();
-        ((self.at(c) - p).length() < 0.01).then(|| self.index.get(&c).copied()).flatten()
+        ((self.at(c) - p).length() < 0.01)
+            .then(|| self.index.get(&c).copied())
+            .flatten()
     }
 
     /// The shortest sequence of MoveAhead / RotateLeft / RotateRight from `from` to a pose that
     /// satisfies `goal(cell, heading)`, heading being 0..4 for 0°, 90°, 180°, 270°. `None` when
     /// `from` is off the grid or not a multiple of 90°, or no goal pose is reachable.
-    pub fn plan(&self, from: AgentPose, goal: impl Fn(usize, usize) -> bool) -> Option<Vec<Action>> {
+    pub fn plan(
+        &self,
+        from: AgentPose,
+        goal: impl Fn(usize, usize) -> bool,
+    ) -> Option<Vec<Action>> {
         let tree = self.search(from)?;
-        let best = (0..self.cells.len() * 4).filter(|&s| tree.cost[s] != u32::MAX && goal(s / 4, s % 4)).min_by_key(|&s| (tree.cost[s], s))?;
+        let best = (0..self.cells.len() * 4)
+            .filter(|&s| tree.cost[s] != u32::MAX && goal(s / 4, s % 4))
+            .min_by_key(|&s| (tree.cost[s], s))?;
         tree.path_to(best / 4, best % 4)
     }
 
@@ -125,7 +150,10 @@ impl NavGraph {
         }
         let start_heading = (h.round() as i64).rem_euclid(4) as usize;
         let n = self.cells.len() * 4;
-        let mut tree = PathTree { cost: vec![u32::MAX; n], came: vec![None; n] };
+        let mut tree = PathTree {
+            cost: vec![u32::MAX; n],
+            came: vec![None; n],
+        };
         let s0 = start_cell * 4 + start_heading;
         tree.cost[s0] = 0;
         let mut queue = VecDeque::from([s0]);
@@ -133,7 +161,10 @@ impl NavGraph {
             let (cell, heading) = (s / 4, s % 4);
             // Order matters for ties: forward first, then left, then right.
             let next = [
-                (self.edges[cell][heading].map(|n| n * 4 + heading), Step::Ahead),
+                (
+                    self.edges[cell][heading].map(|n| n * 4 + heading),
+                    Step::Ahead,
+                ),
                 (Some(cell * 4 + (heading + 3) % 4), Step::Left),
                 (Some(cell * 4 + (heading + 1) % 4), Step::Right),
             ];
@@ -166,7 +197,10 @@ pub struct PathTree {
 impl PathTree {
     /// Actions needed to reach (cell, heading); `None` when unreachable.
     pub fn cost(&self, cell: usize, heading: usize) -> Option<u32> {
-        self.cost.get(cell * 4 + heading).copied().filter(|&c| c != u32::MAX)
+        self.cost
+            .get(cell * 4 + heading)
+            .copied()
+            .filter(|&c| c != u32::MAX)
     }
 
     /// The actions to (cell, heading); `None` when unreachable.

@@ -15,7 +15,13 @@ pub enum Blocked {
 }
 
 /// Checks a straight move of the agent's body from `from` to `to` (x, z): all or nothing.
-pub fn check_move(physics: &PhysicsWorld, scene: &Scene, from: Vec2, to: Vec2, ignore: Option<usize>) -> Result<(), Blocked> {
+pub fn check_move(
+    physics: &PhysicsWorld,
+    scene: &Scene,
+    from: Vec2,
+    to: Vec2,
+    ignore: Option<usize>,
+) -> Result<(), Blocked> {
     if !scene.on_floor(to) {
         return Err(Blocked::NoFloor);
     }
@@ -26,7 +32,12 @@ pub fn check_move(physics: &PhysicsWorld, scene: &Scene, from: Vec2, to: Vec2, i
 }
 
 /// Checks the agent's body can stand at `p`.
-pub fn check_stand(physics: &PhysicsWorld, scene: &Scene, p: Vec2, ignore: Option<usize>) -> Result<(), Blocked> {
+pub fn check_stand(
+    physics: &PhysicsWorld,
+    scene: &Scene,
+    p: Vec2,
+    ignore: Option<usize>,
+) -> Result<(), Blocked> {
     if !scene.on_floor(p) {
         return Err(Blocked::NoFloor);
     }

@@ -8,12 +8,18 @@ use super::image::RgbImage;
 use crate::error::SimError;
 
 fn io_err(path: &Path, e: impl std::fmt::Display) -> SimError {
-    SimError::Io { path: path.display().to_string(), message: e.to_string() }
+    SimError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
 }
 
 /// Writes `bytes` to `path` atomically.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SimError> {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
     let mut f = std::fs::File::create(&tmp).map_err(|e| io_err(&tmp, e))?;
     f.write_all(bytes).map_err(|e| io_err(&tmp, e))?;
@@ -29,8 +35,11 @@ pub fn encode_png(image: &RgbImage) -> Result<Vec<u8>, SimError> {
         let mut enc = png::Encoder::new(&mut out, image.width, image.height);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        let mut w = enc.write_header().map_err(|e| SimError::Render(e.to_string()))?;
-        w.write_image_data(&image.pixels).map_err(|e| SimError::Render(e.to_string()))?;
+        let mut w = enc
+            .write_header()
+            .map_err(|e| SimError::Render(e.to_string()))?;
+        w.write_image_data(&image.pixels)
+            .map_err(|e| SimError::Render(e.to_string()))?;
     }
     Ok(out)
 }
@@ -50,7 +59,12 @@ pub fn read_png(path: &Path) -> Result<RgbImage, SimError> {
     if (w as u64) * (h as u64) > 64 * 1024 * 1024 {
         return Err(io_err(path, "image too large"));
     }
-    let mut buf = vec![0; reader.output_buffer_size().ok_or_else(|| io_err(path, "image too large"))?];
+    let mut buf = vec![
+        0;
+        reader
+            .output_buffer_size()
+            .ok_or_else(|| io_err(path, "image too large"))?
+    ];
     let info = reader.next_frame(&mut buf).map_err(|e| io_err(path, e))?;
     let data = &buf[..info.buffer_size()];
     let channels = info.color_type.samples();
@@ -61,21 +75,30 @@ pub fn read_png(path: &Path) -> Result<RgbImage, SimError> {
             _ => [p[0], p[1], p[2]],
         })
         .collect();
-    Ok(RgbImage { width: w, height: h, pixels })
+    Ok(RgbImage {
+        width: w,
+        height: h,
+        pixels,
+    })
 }
 
 /// Encodes frames as an animated GIF, `delay_cs` hundredths of a second each, looping.
 pub fn encode_gif(frames: &[RgbImage], delay_cs: u16) -> Result<Vec<u8>, SimError> {
-    let first = frames.first().ok_or_else(|| SimError::Render("a GIF needs at least one frame".into()))?;
+    let first = frames
+        .first()
+        .ok_or_else(|| SimError::Render("a GIF needs at least one frame".into()))?;
     let mut out = Vec::new();
     {
         let (w, h) = (first.width as u16, first.height as u16);
-        let mut enc = gif::Encoder::new(&mut out, w, h, &[]).map_err(|e| SimError::Render(e.to_string()))?;
-        enc.set_repeat(gif::Repeat::Infinite).map_err(|e| SimError::Render(e.to_string()))?;
+        let mut enc =
+            gif::Encoder::new(&mut out, w, h, &[]).map_err(|e| SimError::Render(e.to_string()))?;
+        enc.set_repeat(gif::Repeat::Infinite)
+            .map_err(|e| SimError::Render(e.to_string()))?;
         for f in frames {
             let mut frame = gif::Frame::from_rgb_speed(w, h, &f.pixels, 10);
             frame.delay = delay_cs;
-            enc.write_frame(&frame).map_err(|e| SimError::Render(e.to_string()))?;
+            enc.write_frame(&frame)
+                .map_err(|e| SimError::Render(e.to_string()))?;
         }
     }
     Ok(out)

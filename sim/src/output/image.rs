@@ -14,7 +14,11 @@ pub struct RgbImage {
 impl RgbImage {
     /// A blank image of one colour.
     pub fn filled(width: u32, height: u32, colour: [u8; 3]) -> RgbImage {
-        RgbImage { width, height, pixels: colour.repeat((width * height) as usize) }
+        RgbImage {
+            width,
+            height,
+            pixels: colour.repeat((width * height) as usize),
+        }
     }
 
     /// Sets a pixel; coordinates outside are ignored.
@@ -28,12 +32,22 @@ impl RgbImage {
 
 /// The frame's colour buffer.
 pub fn rgb_image(frame: &Frame) -> RgbImage {
-    RgbImage { width: frame.width, height: frame.height, pixels: frame.rgb.clone() }
+    RgbImage {
+        width: frame.width,
+        height: frame.height,
+        pixels: frame.rgb.clone(),
+    }
 }
 
 /// A perceptual colour map (near: yellow, far: dark blue), black where nothing was drawn.
 pub fn depth_image(frame: &Frame, max_m: f32) -> RgbImage {
-    let stops: [[f32; 3]; 5] = [[253.0, 231.0, 37.0], [94.0, 201.0, 98.0], [33.0, 145.0, 140.0], [59.0, 82.0, 139.0], [68.0, 1.0, 84.0]];
+    let stops: [[f32; 3]; 5] = [
+        [253.0, 231.0, 37.0],
+        [94.0, 201.0, 98.0],
+        [33.0, 145.0, 140.0],
+        [59.0, 82.0, 139.0],
+        [68.0, 1.0, 84.0],
+    ];
     let mut pixels = Vec::with_capacity(frame.depth_m.len() * 3);
     for &d in &frame.depth_m {
         if d <= 0.0 {
@@ -47,7 +61,11 @@ pub fn depth_image(frame: &Frame, max_m: f32) -> RgbImage {
             pixels.push((stops[i][k] * (1.0 - f) + stops[i + 1][k] * f) as u8);
         }
     }
-    RgbImage { width: frame.width, height: frame.height, pixels }
+    RgbImage {
+        width: frame.width,
+        height: frame.height,
+        pixels,
+    }
 }
 
 /// A stable, distinct colour for an instance id.
@@ -63,11 +81,23 @@ pub fn instance_colour(id: u32) -> [u8; 3] {
     h ^= h >> 15;
     h = h.wrapping_mul(0x85EB_CA77);
     h ^= h >> 13;
-    [(h & 0xff) as u8 | 0x30, ((h >> 8) & 0xff) as u8 | 0x30, ((h >> 16) & 0xff) as u8 | 0x30]
+    [
+        (h & 0xff) as u8 | 0x30,
+        ((h >> 8) & 0xff) as u8 | 0x30,
+        ((h >> 16) & 0xff) as u8 | 0x30,
+    ]
 }
 
 /// The instance buffer, each instance in its own colour.
 pub fn instance_image(frame: &Frame) -> RgbImage {
-    let pixels = frame.instance.iter().flat_map(|&id| instance_colour(id)).collect();
-    RgbImage { width: frame.width, height: frame.height, pixels }
+    let pixels = frame
+        .instance
+        .iter()
+        .flat_map(|&id| instance_colour(id))
+        .collect();
+    RgbImage {
+        width: frame.width,
+        height: frame.height,
+        pixels,
+    }
 }

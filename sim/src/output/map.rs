@@ -5,7 +5,7 @@ use glam::Vec2;
 
 use super::image::RgbImage;
 use crate::env::Metadata;
-use crate::geometry::{point_in_polygon, OrientedBox};
+use crate::geometry::{OrientedBox, point_in_polygon};
 use crate::scene::{EntityKind, Scene};
 
 /// Pixels per metre.
@@ -20,26 +20,47 @@ struct Canvas {
 impl Canvas {
     /// World (x, z) → pixel; +x right, +z up, as seen from above.
     fn px(&self, p: Vec2) -> (f32, f32) {
-        ((p.x - self.origin.x) * SCALE, self.image.height as f32 - (p.y - self.origin.y) * SCALE)
+        (
+            (p.x - self.origin.x) * SCALE,
+            self.image.height as f32 - (p.y - self.origin.y) * SCALE,
+        )
     }
 
     fn world(&self, x: i32, y: i32) -> Vec2 {
-        Vec2::new(self.origin.x + (x as f32 + 0.5) / SCALE, self.origin.y + (self.image.height as f32 - y as f32 - 0.5) / SCALE)
+        Vec2::new(
+            self.origin.x + (x as f32 + 0.5) / SCALE,
+            self.origin.y + (self.image.height as f32 - y as f32 - 0.5) / SCALE,
+        )
     }
 
     fn fill_box(&mut self, b: &OrientedBox, colour: [u8; 3], outline: Option<[u8; 3]>) {
         let corners = b.footprint().map(|c| self.px(c));
-        let (x0, x1) = corners.iter().fold((f32::MAX, f32::MIN), |(lo, hi), c| (lo.min(c.0), hi.max(c.0)));
-        let (y0, y1) = corners.iter().fold((f32::MAX, f32::MIN), |(lo, hi), c| (lo.min(c.1), hi.max(c.1)));
+        let (x0, x1) = corners.iter().fold((f32::MAX, f32::MIN), |(lo, hi), c| {
+            (lo.min(c.0), hi.max(c.0))
+        });
+        let (y0, y1) = corners.iter().fold((f32::MAX, f32::MIN), |(lo, hi), c| {
+            (lo.min(c.1), hi.max(c.1))
+        });
         for y in y0.floor() as i32..=y1.ceil() as i32 {
             for x in x0.floor() as i32..=x1.ceil() as i32 {
                 let w = self.world(x, y);
                 if b.footprint_contains(w) {
                     let edge = outline.is_some() && {
-                        let inner = OrientedBox { half_extents: b.half_extents - glam::Vec3::splat(1.5 / SCALE), ..*b };
+                        let inner = OrientedBox {
+                            half_extents: b.half_extents - glam::Vec3::splat(1.5 / SCALE),
+                            ..*b
+                        };
                         !inner.footprint_contains(w)
                     };
-                    self.image.put(x, y, if edge { outline.unwrap_or(colour) } else { colour });
+                    self.image.put(
+                        x,
+                        y,
+                        if edge {
+                            outline.unwrap_or(colour)
+                        } else {
+                            colour
+                        },
+                    );
                 }
             }
         }
@@ -77,7 +98,9 @@ impl Canvas {
         let x0 = cx as i32 - (s.len() as i32 * 8) / 2;
         let y0 = cy as i32 - 4;
         for (k, ch) in s.chars().enumerate() {
-            let Some(glyph) = font8x8::BASIC_FONTS.get(ch) else { continue };
+            let Some(glyph) = font8x8::BASIC_FONTS.get(ch) else {
+                continue;
+            };
             for (row, bits) in glyph.iter().enumerate() {
                 for col in 0..8 {
                     let x = x0 + k as i32 * 8 + col;
@@ -98,7 +121,10 @@ pub fn top_down_map(scene: &Scene, metadata: &Metadata, reachable: &[Vec2]) -> R
     let (lo, hi) = scene.floor_bounds();
     let origin = lo - Vec2::splat(MARGIN_M);
     let size = (hi - lo + Vec2::splat(2.0 * MARGIN_M)) * SCALE;
-    let mut c = Canvas { image: RgbImage::filled(size.x.ceil() as u32, size.y.ceil() as u32, [32, 34, 40]), origin };
+    let mut c = Canvas {
+        image: RgbImage::filled(size.x.ceil() as u32, size.y.ceil() as u32, [32, 34, 40]),
+        origin,
+    };
     for y in 0..c.image.height as i32 {
         for x in 0..c.image.width as i32 {
             let w = c.world(x, y);
@@ -116,11 +142,19 @@ pub fn top_down_map(scene: &Scene, metadata: &Metadata, reachable: &[Vec2]) -> R
     }
     // Furniture first, then objects on top; labels last so nothing covers them.
     let mut order: Vec<usize> = (0..scene.entities.len()).collect();
-    order.sort_by_key(|&i| (scene.entities[i].kind == EntityKind::Object, metadata.objects[i].position.y.to_bits()));
+    order.sort_by_key(|&i| {
+        (
+            scene.entities[i].kind == EntityKind::Object,
+            metadata.objects[i].position.y.to_bits(),
+        )
+    });
     for &i in &order {
         let e = &scene.entities[i];
         let o = &metadata.objects[i];
-        let b = e.bounds_at(&crate::types::Pose { position: o.position, yaw_deg: o.rotation_deg });
+        let b = e.bounds_at(&crate::types::Pose {
+            position: o.position,
+            yaw_deg: o.rotation_deg,
+        });
         let col = [e.colour.0, e.colour.1, e.colour.2];
         c.fill_box(&b, col, Some([15, 15, 15]));
     }
@@ -128,7 +162,9 @@ pub fn top_down_map(scene: &Scene, metadata: &Metadata, reachable: &[Vec2]) -> R
     // overlap a label already drawn.
     let mut placed: Vec<(f32, f32, f32, f32)> = Vec::new();
     let mut labelled: Vec<usize> = (0..scene.entities.len())
-        .filter(|&i| scene.entities[i].kind == EntityKind::Furniture && scene.object_type(i).is_receptacle())
+        .filter(|&i| {
+            scene.entities[i].kind == EntityKind::Furniture && scene.object_type(i).is_receptacle()
+        })
         .collect();
     labelled.sort_by_key(|&i| scene.object_type(i).placement != crate::catalogue::Placement::Floor);
     for i in labelled {
@@ -137,7 +173,10 @@ pub fn top_down_map(scene: &Scene, metadata: &Metadata, reachable: &[Vec2]) -> R
         let (x, y) = c.px(Vec2::new(p.x, p.z));
         let half = label.len() as f32 * 4.0 + 2.0;
         let rect = (x - half, y - 6.0, x + half, y + 6.0);
-        if placed.iter().any(|r| rect.0 < r.2 && r.0 < rect.2 && rect.1 < r.3 && r.1 < rect.3) {
+        if placed
+            .iter()
+            .any(|r| rect.0 < r.2 && r.0 < rect.2 && rect.1 < r.3 && r.1 < rect.3)
+        {
             continue;
         }
         placed.push(rect);

@@ -5,5 +5,5 @@ mod image;
 mod map;
 
 pub use files::{encode_gif, encode_png, read_png, write_atomic, write_png};
-pub use image::{depth_image, instance_colour, instance_image, rgb_image, RgbImage};
+pub use image::{RgbImage, depth_image, instance_colour, instance_image, rgb_image};
 pub use map::top_down_map;

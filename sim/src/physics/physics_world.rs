@@ -29,7 +29,13 @@ pub struct PhysicsConfig {
 
 impl Default for PhysicsConfig {
     fn default() -> Self {
-        PhysicsConfig { dt_s: 1.0 / 60.0, max_settle_steps: 600, rest_speed: 0.005, rest_steps: 10, friction: 0.8 }
+        PhysicsConfig {
+            dt_s: 1.0 / 60.0,
+            max_settle_steps: 600,
+            rest_speed: 0.005,
+            rest_steps: 10,
+            friction: 0.8,
+        }
     }
 }
 
@@ -94,13 +100,17 @@ impl PhysicsWorld {
         let half = (hi - lo) * 0.5 + Vec2::splat(1.0);
         world.insert(
             rp::RigidBodyBuilder::fixed().translation(Vec3::new(centre.x, -0.1, centre.y)),
-            rp::ColliderBuilder::cuboid(half.x, 0.1, half.y).friction(friction).user_data(BodyRef::Floor.to_user_data()),
+            rp::ColliderBuilder::cuboid(half.x, 0.1, half.y)
+                .friction(friction)
+                .user_data(BodyRef::Floor.to_user_data()),
         );
         for (i, wall) in scene.walls.iter().enumerate() {
             let h = wall.bounds.half_extents;
             world.insert(
                 rp::RigidBodyBuilder::fixed().pose(to_rp_pose(&wall.bounds)),
-                rp::ColliderBuilder::cuboid(h.x, h.y, h.z).friction(friction).user_data(BodyRef::Wall(i).to_user_data()),
+                rp::ColliderBuilder::cuboid(h.x, h.y, h.z)
+                    .friction(friction)
+                    .user_data(BodyRef::Wall(i).to_user_data()),
             );
         }
         let mut bodies = Vec::new();
@@ -109,7 +119,8 @@ impl PhysicsWorld {
         let mut half_heights = Vec::new();
         let mut dynamic = Vec::new();
         for (i, e) in scene.entities.iter().enumerate() {
-            let (body, cols, joints) = insert_entity(&mut world, i, e, e.initial_state.is_open, friction);
+            let (body, cols, joints) =
+                insert_entity(&mut world, i, e, e.initial_state.is_open, friction);
             if e.kind == EntityKind::Object {
                 dynamic.push(i);
             }
@@ -152,7 +163,10 @@ impl PhysicsWorld {
             self.dirty = false;
         }
         if self.all_asleep() {
-            return SettleOutcome { steps, at_rest: true };
+            return SettleOutcome {
+                steps,
+                at_rest: true,
+            };
         }
         while steps < self.config.max_settle_steps {
             self.world.step();
@@ -161,13 +175,19 @@ impl PhysicsWorld {
                 calm += 1;
                 if calm >= self.config.rest_steps {
                     self.sleep_all();
-                    return SettleOutcome { steps, at_rest: true };
+                    return SettleOutcome {
+                        steps,
+                        at_rest: true,
+                    };
                 }
             } else {
                 calm = 0;
             }
         }
-        SettleOutcome { steps, at_rest: false }
+        SettleOutcome {
+            steps,
+            at_rest: false,
+        }
     }
 
     /// Puts every dynamic body to sleep: for worlds built from an already settled scene.
@@ -180,13 +200,20 @@ impl PhysicsWorld {
     }
 
     fn all_asleep(&self) -> bool {
-        self.dynamic.iter().all(|&i| self.world.bodies.get(self.bodies[i]).is_none_or(|b| b.is_sleeping()))
+        self.dynamic.iter().all(|&i| {
+            self.world
+                .bodies
+                .get(self.bodies[i])
+                .is_none_or(|b| b.is_sleeping())
+        })
     }
 
     fn all_slow(&self) -> bool {
         let v = self.config.rest_speed;
         self.dynamic.iter().all(|&i| {
-            self.world.bodies.get(self.bodies[i]).is_none_or(|b| b.is_sleeping() || (b.linvel().length() < v && b.angvel().length() < v))
+            self.world.bodies.get(self.bodies[i]).is_none_or(|b| {
+                b.is_sleeping() || (b.linvel().length() < v && b.angvel().length() < v)
+            })
         })
     }
 
@@ -194,7 +221,10 @@ impl PhysicsWorld {
     pub fn entity_pose(&self, i: usize) -> Pose {
         let b = &self.world.bodies[self.bodies[i]];
         let p = b.position();
-        Pose { position: p.translation - Vec3::new(0.0, self.half_heights[i], 0.0), yaw_deg: yaw_deg_of(p.rotation) }
+        Pose {
+            position: p.translation - Vec3::new(0.0, self.half_heights[i], 0.0),
+            yaw_deg: yaw_deg_of(p.rotation),
+        }
     }
 
     /// Whether entity `i` is a dynamic body still moving.
@@ -213,9 +243,17 @@ impl PhysicsWorld {
         let mut hits = Vec::new();
         for &h in own {
             let collider = &self.world.colliders[h];
-            let Some(cuboid) = collider.shape().as_cuboid() else { continue };
-            let shrunk = Cuboid::new((cuboid.half_extents - Vec3::splat(tolerance_m)).max(Vec3::splat(0.001)));
-            hits.extend(qp.intersect_shape(*collider.position(), &shrunk).map(|(_, c)| BodyRef::from_user_data(c.user_data)).filter(|b| *b != BodyRef::Floor));
+            let Some(cuboid) = collider.shape().as_cuboid() else {
+                continue;
+            };
+            let shrunk = Cuboid::new(
+                (cuboid.half_extents - Vec3::splat(tolerance_m)).max(Vec3::splat(0.001)),
+            );
+            hits.extend(
+                qp.intersect_shape(*collider.position(), &shrunk)
+                    .map(|(_, c)| BodyRef::from_user_data(c.user_data))
+                    .filter(|b| *b != BodyRef::Floor),
+            );
         }
         hits.sort();
         hits.dedup();
@@ -223,13 +261,26 @@ impl PhysicsWorld {
     }
 
     /// What a box (shrunk by `tolerance_m`) would intersect, ignoring the colliders of `ignore`.
-    pub fn box_blockers(&self, b: &OrientedBox, tolerance_m: f32, ignore: &[usize]) -> Vec<BodyRef> {
-        let skip: Vec<rp::ColliderHandle> = ignore.iter().flat_map(|&i| self.colliders[i].iter().copied()).collect();
+    pub fn box_blockers(
+        &self,
+        b: &OrientedBox,
+        tolerance_m: f32,
+        ignore: &[usize],
+    ) -> Vec<BodyRef> {
+        let skip: Vec<rp::ColliderHandle> = ignore
+            .iter()
+            .flat_map(|&i| self.colliders[i].iter().copied())
+            .collect();
         let keep = |h: rp::ColliderHandle, c: &rp::Collider| c.is_enabled() && !skip.contains(&h);
         let filter = rp::QueryFilter::default().predicate(&keep);
-        let shrunk = Cuboid::new((b.half_extents - Vec3::splat(tolerance_m)).max(Vec3::splat(0.001)));
-        let mut hits: Vec<BodyRef> =
-            self.world.query_pipeline_with_filter(filter).intersect_shape(to_rp_pose(b), &shrunk).map(|(_, c)| BodyRef::from_user_data(c.user_data)).collect();
+        let shrunk =
+            Cuboid::new((b.half_extents - Vec3::splat(tolerance_m)).max(Vec3::splat(0.001)));
+        let mut hits: Vec<BodyRef> = self
+            .world
+            .query_pipeline_with_filter(filter)
+            .intersect_shape(to_rp_pose(b), &shrunk)
+            .map(|(_, c)| BodyRef::from_user_data(c.user_data))
+            .collect();
         hits.sort();
         hits.dedup();
         hits
@@ -250,7 +301,11 @@ impl PhysicsWorld {
     /// Takes entity `i` out of the simulation (held in the hand, or sliced away): its body stops
     /// moving and its colliders stop colliding and answering queries. `false` puts it back.
     pub fn set_detached(&mut self, i: usize, detached: bool) {
-        let kind = if detached { rp::RigidBodyType::KinematicPositionBased } else { rp::RigidBodyType::Dynamic };
+        let kind = if detached {
+            rp::RigidBodyType::KinematicPositionBased
+        } else {
+            rp::RigidBodyType::Dynamic
+        };
         if let Some(b) = self.world.bodies.get_mut(self.bodies[i]) {
             if b.body_type() != rp::RigidBodyType::Fixed {
                 b.set_body_type(kind, true);
@@ -268,7 +323,8 @@ impl PhysicsWorld {
     /// must be the next one after the entities already there.
     pub fn add_object(&mut self, e: &crate::scene::Entity) -> usize {
         let i = self.bodies.len();
-        let (body, cols, joints) = insert_entity(&mut self.world, i, e, false, self.config.friction);
+        let (body, cols, joints) =
+            insert_entity(&mut self.world, i, e, false, self.config.friction);
         self.bodies.push(body);
         self.colliders.push(cols);
         self.joint_bodies.push(joints);
@@ -280,7 +336,9 @@ impl PhysicsWorld {
 
     /// Poses the moving links of articulated entity `e` (index `i`) with its joints at `openness`.
     pub fn set_openness(&mut self, i: usize, e: &crate::scene::Entity, openness: f32) {
-        let Some(model) = e.model.as_ref().filter(|_| e.kind == EntityKind::Furniture) else { return };
+        let Some(model) = e.model.as_ref().filter(|_| e.kind == EntityKind::Furniture) else {
+            return;
+        };
         let pose = self.entity_pose(i);
         for (k, j) in model.joints.iter().enumerate() {
             let frame = joint_frame(&pose, model, j, e.size_m, openness);
@@ -304,8 +362,10 @@ impl PhysicsWorld {
         let keep = |h: rp::ColliderHandle, c: &rp::Collider| c.is_enabled() && !skip.contains(&h);
         let filter = rp::QueryFilter::default().predicate(&keep);
         let qp = self.world.query_pipeline_with_filter(filter);
-        let mut hits: Vec<BodyRef> =
-            qp.intersect_shape(self.agent_pose_at(p), &self.agent).map(|(_, c)| BodyRef::from_user_data(c.user_data)).collect();
+        let mut hits: Vec<BodyRef> = qp
+            .intersect_shape(self.agent_pose_at(p), &self.agent)
+            .map(|(_, c)| BodyRef::from_user_data(c.user_data))
+            .collect();
         hits.sort();
         hits.into_iter().find(|b| *b != BodyRef::Floor)
     }
@@ -325,7 +385,12 @@ impl PhysicsWorld {
             compute_impact_geometry_on_penetration: false,
         };
         let qp = self.world.query_pipeline_with_filter(filter);
-        if let Some((handle, _)) = qp.cast_shape(&start, Vec3::new(delta.x, 0.0, delta.y), &self.agent, options) {
+        if let Some((handle, _)) = qp.cast_shape(
+            &start,
+            Vec3::new(delta.x, 0.0, delta.y),
+            &self.agent,
+            options,
+        ) {
             let b = BodyRef::from_user_data(self.world.colliders[handle].user_data);
             if b != BodyRef::Floor {
                 return Some(b);
@@ -336,9 +401,18 @@ impl PhysicsWorld {
 }
 
 /// The pose of joint `j`'s frame (its moving link's body) for an entity at `pose`.
-fn joint_frame(pose: &Pose, model: &crate::articulation::ArticulatedModel, j: &crate::articulation::ModelJoint, size_m: Vec3, openness: f32) -> rp::Pose {
+fn joint_frame(
+    pose: &Pose,
+    model: &crate::articulation::ArticulatedModel,
+    j: &crate::articulation::ModelJoint,
+    size_m: Vec3,
+    openness: f32,
+) -> rp::Pose {
     let (offset, rotation) = j.frame(model.scale_for(size_m), openness);
-    rp::Pose::from_parts(pose.transform_point(offset), Quat::from_rotation_y(pose.yaw_deg.to_radians()) * rotation)
+    rp::Pose::from_parts(
+        pose.transform_point(offset),
+        Quat::from_rotation_y(pose.yaw_deg.to_radians()) * rotation,
+    )
 }
 
 /// Inserts entity `i`: a fixed body for furniture (with one collider per box of an articulated
@@ -349,9 +423,19 @@ fn insert_entity(
     e: &crate::scene::Entity,
     open: bool,
     friction: f32,
-) -> (rp::RigidBodyHandle, Vec<rp::ColliderHandle>, Vec<rp::RigidBodyHandle>) {
+) -> (
+    rp::RigidBodyHandle,
+    Vec<rp::ColliderHandle>,
+    Vec<rp::RigidBodyHandle>,
+) {
     let tag = BodyRef::Entity(i).to_user_data();
-    let cuboid = |half: Vec3| rp::ColliderBuilder::cuboid(half.x, half.y, half.z).friction(friction).restitution(0.0).density(300.0).user_data(tag);
+    let cuboid = |half: Vec3| {
+        rp::ColliderBuilder::cuboid(half.x, half.y, half.z)
+            .friction(friction)
+            .restitution(0.0)
+            .density(300.0)
+            .user_data(tag)
+    };
     // Pickupable articulated objects (a box with a lid, a laptop) move as one box; only their
     // drawing shows the lid.
     let model = e.model.as_ref().filter(|_| e.kind == EntityKind::Furniture);
@@ -359,7 +443,9 @@ fn insert_entity(
         let b = e.bounds();
         let builder = match e.kind {
             EntityKind::Furniture => rp::RigidBodyBuilder::fixed(),
-            EntityKind::Object => rp::RigidBodyBuilder::dynamic().enabled_rotations(false, true, false).can_sleep(true),
+            EntityKind::Object => rp::RigidBodyBuilder::dynamic()
+                .enabled_rotations(false, true, false)
+                .can_sleep(true),
         };
         let (body, col) = world.insert(builder.pose(to_rp_pose(&b)), cuboid(b.half_extents));
         return (body, vec![col], Vec::new());
@@ -367,12 +453,17 @@ fn insert_entity(
     // The body's frame is the entity's pose (bottom centre); box offsets are local to it.
     let scale = model.scale_for(e.size_m);
     let half_y = e.size_m.y * 0.5;
-    let base = rp::Pose::from_parts(e.pose.position + Vec3::new(0.0, half_y, 0.0), Quat::from_rotation_y(e.pose.yaw_deg.to_radians()));
+    let base = rp::Pose::from_parts(
+        e.pose.position + Vec3::new(0.0, half_y, 0.0),
+        Quat::from_rotation_y(e.pose.yaw_deg.to_radians()),
+    );
     let body = world.insert_body(rp::RigidBodyBuilder::fixed().pose(base));
     let mut cols = Vec::new();
     for b in &model.links[0].boxes {
         let local = rp::Pose::from_translation(b.centre * scale - Vec3::new(0.0, half_y, 0.0));
-        cols.push(world.insert_collider(cuboid(b.half_extents * scale).position(local), Some(body)));
+        cols.push(
+            world.insert_collider(cuboid(b.half_extents * scale).position(local), Some(body)),
+        );
     }
     let mut joints = Vec::new();
     for j in &model.joints {
@@ -380,7 +471,9 @@ fn insert_entity(
         let jb = world.insert_body(rp::RigidBodyBuilder::kinematic_position_based().pose(frame));
         for b in &model.links[j.child].boxes {
             let local = rp::Pose::from_translation(b.centre * scale);
-            cols.push(world.insert_collider(cuboid(b.half_extents * scale).position(local), Some(jb)));
+            cols.push(
+                world.insert_collider(cuboid(b.half_extents * scale).position(local), Some(jb)),
+            );
         }
         joints.push(jb);
     }

@@ -77,7 +77,14 @@ mod tests {
     use super::*;
 
     fn cam() -> Camera {
-        Camera { position: Vec3::new(0.0, 1.5, 0.0), yaw_deg: 0.0, horizon_deg: 0.0, fov_deg: 90.0, width: 300, height: 300 }
+        Camera {
+            position: Vec3::new(0.0, 1.5, 0.0),
+            yaw_deg: 0.0,
+            horizon_deg: 0.0,
+            fov_deg: 90.0,
+            width: 300,
+            height: 300,
+        }
     }
 
     #[test]
@@ -87,7 +94,10 @@ mod tests {
         let ndc = clip / clip.w;
         assert!(ndc.x > 0.0, "+x is on the right at yaw 0");
         assert!((clip.w - 2.0).abs() < 1e-5, "w is the view distance");
-        let down = Camera { horizon_deg: 30.0, ..c };
+        let down = Camera {
+            horizon_deg: 30.0,
+            ..c
+        };
         let (_, _, f) = down.basis();
         assert!(f.y < 0.0, "a positive horizon looks down");
     }

@@ -5,7 +5,7 @@ use std::collections::HashMap;
 
 use glam::{Mat3, Mat4, Quat, Vec3};
 
-use super::frame::{entity_instance, STRUCTURE_INSTANCE};
+use super::frame::{STRUCTURE_INSTANCE, entity_instance};
 use super::mesh::Mesh;
 use crate::catalogue::Shape;
 use crate::env::Metadata;
@@ -45,7 +45,10 @@ pub struct FrameScene {
 impl FrameScene {
     /// Triangles submitted for drawing.
     pub fn triangles(&self, meshes: &MeshLibrary) -> usize {
-        self.items.iter().map(|i| meshes.meshes[i.mesh as usize].triangles()).sum()
+        self.items
+            .iter()
+            .map(|i| meshes.meshes[i.mesh as usize].triangles())
+            .sum()
     }
 }
 
@@ -64,9 +67,24 @@ pub struct MeshLibrary {
 }
 
 const ALL_SHAPES: [Shape; 18] = [
-    Shape::Box, Shape::Sphere, Shape::Cylinder, Shape::Bottle, Shape::Mug, Shape::Bowl, Shape::Plate, Shape::Utensil,
-    Shape::Basin, Shape::Table, Shape::Chair, Shape::Sofa, Shape::Bed, Shape::Cabinet, Shape::Shelf, Shape::Lamp,
-    Shape::Laptop, Shape::Plant,
+    Shape::Box,
+    Shape::Sphere,
+    Shape::Cylinder,
+    Shape::Bottle,
+    Shape::Mug,
+    Shape::Bowl,
+    Shape::Plate,
+    Shape::Utensil,
+    Shape::Basin,
+    Shape::Table,
+    Shape::Chair,
+    Shape::Sofa,
+    Shape::Bed,
+    Shape::Cabinet,
+    Shape::Shelf,
+    Shape::Lamp,
+    Shape::Laptop,
+    Shape::Plant,
 ];
 
 impl MeshLibrary {
@@ -88,18 +106,31 @@ impl MeshLibrary {
         let spheres = meshes
             .iter()
             .map(|m: &Mesh| {
-                let (lo, hi) = m.vertices.iter().fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), v| {
-                    let p = Vec3::from(v.position);
-                    (lo.min(p), hi.max(p))
-                });
+                let (lo, hi) = m.vertices.iter().fold(
+                    (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+                    |(lo, hi), v| {
+                        let p = Vec3::from(v.position);
+                        (lo.min(p), hi.max(p))
+                    },
+                );
                 let centre = (lo + hi) * 0.5;
-                let radius = m.vertices.iter().map(|v| Vec3::from(v.position).distance(centre)).fold(0.0, f32::max);
+                let radius = m
+                    .vertices
+                    .iter()
+                    .map(|v| Vec3::from(v.position).distance(centre))
+                    .fold(0.0, f32::max);
                 (centre, radius)
             })
             .collect();
         static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
         let id = NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        MeshLibrary { id, meshes, spheres, shapes, rooms }
+        MeshLibrary {
+            id,
+            meshes,
+            spheres,
+            shapes,
+            rooms,
+        }
     }
 
     /// This library's identity: distinct for every library made in the process.
@@ -125,7 +156,14 @@ pub fn linear(c: (u8, u8, u8)) -> Vec3 {
 
 fn item(mesh: u32, model: Mat4, albedo: Vec3, instance: u32, glow: f32) -> DrawItem {
     let normal = Mat3::from_mat4(model).inverse().transpose();
-    DrawItem { mesh, model, normal, albedo, instance, glow }
+    DrawItem {
+        mesh,
+        model,
+        normal,
+        albedo,
+        instance,
+        glow,
+    }
 }
 
 /// Colour of a dirty object: darkened and browned.
@@ -134,13 +172,30 @@ fn dirtied(c: Vec3) -> Vec3 {
 }
 
 /// Builds the draw list for the world as `metadata` describes it.
-pub fn extract(scene: &Scene, entities: &[crate::scene::Entity], meshes: &MeshLibrary, metadata: &Metadata) -> FrameScene {
+pub fn extract(
+    scene: &Scene,
+    entities: &[crate::scene::Entity],
+    meshes: &MeshLibrary,
+    metadata: &Metadata,
+) -> FrameScene {
     let mut out = FrameScene::default();
     let unit_box = meshes.shape(Shape::Box);
     for (r, room) in scene.rooms.iter().enumerate() {
         let (floor, ceiling) = meshes.rooms[r];
-        out.items.push(item(floor, Mat4::IDENTITY, linear(room.floor_colour), STRUCTURE_INSTANCE, 0.0));
-        out.items.push(item(ceiling, Mat4::IDENTITY, linear(room.wall_colour) * 0.9, STRUCTURE_INSTANCE, 0.0));
+        out.items.push(item(
+            floor,
+            Mat4::IDENTITY,
+            linear(room.floor_colour),
+            STRUCTURE_INSTANCE,
+            0.0,
+        ));
+        out.items.push(item(
+            ceiling,
+            Mat4::IDENTITY,
+            linear(room.wall_colour) * 0.9,
+            STRUCTURE_INSTANCE,
+            0.0,
+        ));
     }
     for (w, wall) in scene.walls.iter().enumerate() {
         let b = &wall.bounds;
@@ -149,10 +204,19 @@ pub fn extract(scene: &Scene, entities: &[crate::scene::Entity], meshes: &MeshLi
             Quat::from_rotation_y(b.yaw_deg.to_radians()),
             b.center - Vec3::new(0.0, b.half_extents.y, 0.0),
         );
-        out.items.push(item(unit_box, model, linear(wall.colour), STRUCTURE_INSTANCE + 1 + w as u32, 0.0));
+        out.items.push(item(
+            unit_box,
+            model,
+            linear(wall.colour),
+            STRUCTURE_INSTANCE + 1 + w as u32,
+            0.0,
+        ));
     }
     for l in &scene.lights {
-        out.lights.push(PointLight { position: l.position, colour: linear(l.colour) * l.intensity });
+        out.lights.push(PointLight {
+            position: l.position,
+            colour: linear(l.colour) * l.intensity,
+        });
     }
     for (i, (e, o)) in entities.iter().zip(&metadata.objects).enumerate() {
         if o.state.is_sliced {
@@ -171,20 +235,36 @@ pub fn extract(scene: &Scene, entities: &[crate::scene::Entity], meshes: &MeshLi
         let id = entity_instance(i);
         if e.model.is_some() {
             // Articulated furniture is drawn as its boxes, doors and drawers where the joints put them.
-            let pose = crate::types::Pose { position: o.position, yaw_deg: o.rotation_deg };
+            let pose = crate::types::Pose {
+                position: o.position,
+                yaw_deg: o.rotation_deg,
+            };
             let openness = if o.state.is_open { 1.0 } else { 0.0 };
             for (link, b, rotation) in e.parts_at(&pose, openness) {
                 // The unit box's origin is its bottom centre: offset it down from the box centre.
-                let model = Mat4::from_translation(b.center) * Mat4::from_quat(rotation) * Mat4::from_translation(Vec3::new(0.0, -b.half_extents.y, 0.0)) * Mat4::from_scale(b.half_extents * 2.0);
+                let model = Mat4::from_translation(b.center)
+                    * Mat4::from_quat(rotation)
+                    * Mat4::from_translation(Vec3::new(0.0, -b.half_extents.y, 0.0))
+                    * Mat4::from_scale(b.half_extents * 2.0);
                 let shade = if link == 0 { 1.0 } else { 0.88 };
-                out.items.push(item(unit_box, model, albedo * shade, id, 0.0));
+                out.items
+                    .push(item(unit_box, model, albedo * shade, id, 0.0));
             }
         } else {
-            out.items.push(item(meshes.shape(t.shape), base * Mat4::from_scale(size), albedo, id, glow));
+            out.items.push(item(
+                meshes.shape(t.shape),
+                base * Mat4::from_scale(size),
+                albedo,
+                id,
+                glow,
+            ));
         }
         if o.state.is_on && matches!(t.shape, Shape::Lamp) {
             let top = o.position + Vec3::new(0.0, size.y * 0.85, 0.0);
-            out.lights.push(PointLight { position: top, colour: Vec3::new(1.0, 0.85, 0.6) * 1.6 });
+            out.lights.push(PointLight {
+                position: top,
+                colour: Vec3::new(1.0, 0.85, 0.6) * 1.6,
+            });
         }
     }
     out

@@ -36,7 +36,13 @@ impl Frame {
     /// A frame of the given size showing nothing.
     pub fn empty(width: u32, height: u32) -> Frame {
         let n = (width * height) as usize;
-        Frame { width, height, rgb: vec![0; n * 3], depth_m: vec![0.0; n], instance: vec![NO_INSTANCE; n] }
+        Frame {
+            width,
+            height,
+            rgb: vec![0; n * 3],
+            depth_m: vec![0.0; n],
+            instance: vec![NO_INSTANCE; n],
+        }
     }
 
     /// Pixel count per entity index (`counts[i]` for `scene.entities[i]`).

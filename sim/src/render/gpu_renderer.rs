@@ -90,7 +90,12 @@ impl GpuRenderer {
         }))
         .map_err(|e| err(format!("no GPU adapter: {e}")))?;
         let info = adapter.get_info();
-        if hardware_only && matches!(info.device_type, wgpu::DeviceType::Cpu | wgpu::DeviceType::Other) {
+        if hardware_only
+            && matches!(
+                info.device_type,
+                wgpu::DeviceType::Cpu | wgpu::DeviceType::Other
+            )
+        {
             return Err(err(format!("{} is a software adapter", info.name)));
         }
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
@@ -107,29 +112,47 @@ impl GpuRenderer {
         let layout_entry = wgpu::BindGroupLayoutEntry {
             binding: 0,
             visibility: wgpu::ShaderStages::VERTEX,
-            ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
             count: None,
         };
-        let bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: None, entries: &[layout_entry] });
+        let bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: None,
+            entries: &[layout_entry],
+        });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: None,
             bind_group_layouts: &[Some(&bgl)],
             immediate_size: 0,
         });
-        let vertex_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32, 3 => Float32];
+        let vertex_attrs =
+            wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32, 3 => Float32];
         let instance_attrs = wgpu::vertex_attr_array![
             4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4,
             8 => Float32x4, 9 => Float32x4, 10 => Float32x4, 11 => Float32x4, 12 => Uint32x4
         ];
         let buffers = [
-            Some(wgpu::VertexBufferLayout { array_stride: 32, step_mode: wgpu::VertexStepMode::Vertex, attributes: &vertex_attrs }),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: 32,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &vertex_attrs,
+            }),
             Some(wgpu::VertexBufferLayout {
                 array_stride: std::mem::size_of::<InstanceData>() as u64,
                 step_mode: wgpu::VertexStepMode::Instance,
                 attributes: &instance_attrs,
             }),
         ];
-        let target = |format| Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL });
+        let target = |format| {
+            Some(wgpu::ColorTargetState {
+                format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })
+        };
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("hearth pipeline"),
             layout: Some(&layout),
@@ -139,7 +162,10 @@ impl GpuRenderer {
                 compilation_options: Default::default(),
                 buffers: &buffers,
             },
-            primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+            primitive: wgpu::PrimitiveState {
+                cull_mode: None,
+                ..Default::default()
+            },
             depth_stencil: Some(wgpu::DepthStencilState {
                 format: Z_FORMAT,
                 depth_write_enabled: Some(true),
@@ -152,7 +178,11 @@ impl GpuRenderer {
                 module: &shader,
                 entry_point: Some("fs_main"),
                 compilation_options: Default::default(),
-                targets: &[target(COLOUR_FORMAT), target(DEPTH_FORMAT), target(INSTANCE_FORMAT)],
+                targets: &[
+                    target(COLOUR_FORMAT),
+                    target(DEPTH_FORMAT),
+                    target(INSTANCE_FORMAT),
+                ],
             }),
             multiview_mask: None,
             cache: None,
@@ -166,10 +196,22 @@ impl GpuRenderer {
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: None,
             layout: &bgl,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }],
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: globals.as_entire_binding(),
+            }],
         });
         let adapter = format!("{}, {:?}", info.name, info.backend);
-        Ok(GpuRenderer { device, queue, pipeline, globals, bind_group, adapter, meshes: HashMap::new(), targets: None })
+        Ok(GpuRenderer {
+            device,
+            queue,
+            pipeline,
+            globals,
+            bind_group,
+            adapter,
+            meshes: HashMap::new(),
+            targets: None,
+        })
     }
 
     /// Whether a hardware GPU adapter exists, probed once per process.
@@ -191,35 +233,67 @@ impl GpuRenderer {
             let mut indices: Vec<u32> = Vec::new();
             let mut ranges = Vec::new();
             for m in &meshes.meshes {
-                ranges.push((indices.len() as u32, m.indices.len() as u32, vertices.len() as i32));
+                ranges.push((
+                    indices.len() as u32,
+                    m.indices.len() as u32,
+                    vertices.len() as i32,
+                ));
                 vertices.extend(m.vertices.iter().map(|v| {
-                    [v.position[0], v.position[1], v.position[2], v.normal[0], v.normal[1], v.normal[2], v.shade, v.glow]
+                    [
+                        v.position[0],
+                        v.position[1],
+                        v.position[2],
+                        v.normal[0],
+                        v.normal[1],
+                        v.normal[2],
+                        v.shade,
+                        v.glow,
+                    ]
                 }));
                 indices.extend_from_slice(&m.indices);
             }
-            let vertices = self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("vertices"),
-                contents: bytemuck::cast_slice(&vertices),
-                usage: wgpu::BufferUsages::VERTEX,
-            });
-            let indices = self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("indices"),
-                contents: bytemuck::cast_slice(&indices),
-                usage: wgpu::BufferUsages::INDEX,
-            });
+            let vertices = self
+                .device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("vertices"),
+                    contents: bytemuck::cast_slice(&vertices),
+                    usage: wgpu::BufferUsages::VERTEX,
+                });
+            let indices = self
+                .device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("indices"),
+                    contents: bytemuck::cast_slice(&indices),
+                    usage: wgpu::BufferUsages::INDEX,
+                });
             // One library at a time is enough for an environment: drop the others.
             self.meshes.clear();
-            self.meshes.insert(key, UploadedMeshes { vertices, indices, ranges });
+            self.meshes.insert(
+                key,
+                UploadedMeshes {
+                    vertices,
+                    indices,
+                    ranges,
+                },
+            );
         }
         key
     }
 
     fn targets(&mut self, width: u32, height: u32) -> &Targets {
-        if self.targets.as_ref().is_none_or(|t| t.width != width || t.height != height) {
+        if self
+            .targets
+            .as_ref()
+            .is_none_or(|t| t.width != width || t.height != height)
+        {
             let tex = |format, usage| {
                 self.device.create_texture(&wgpu::TextureDescriptor {
                     label: None,
-                    size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+                    size: wgpu::Extent3d {
+                        width,
+                        height,
+                        depth_or_array_layers: 1,
+                    },
                     mip_level_count: 1,
                     sample_count: 1,
                     dimension: wgpu::TextureDimension::D2,
@@ -251,7 +325,12 @@ impl GpuRenderer {
     }
 
     /// Draws `scene` from each camera.
-    pub fn render(&mut self, scene: &FrameScene, meshes: &MeshLibrary, cameras: &[Camera]) -> Result<Vec<Frame>, SimError> {
+    pub fn render(
+        &mut self,
+        scene: &FrameScene,
+        meshes: &MeshLibrary,
+        cameras: &[Camera],
+    ) -> Result<Vec<Frame>, SimError> {
         let key = self.upload(meshes);
         let instances: Vec<InstanceData> = scene
             .items
@@ -260,17 +339,23 @@ impl GpuRenderer {
                 let n = item.normal;
                 InstanceData {
                     model: item.model.to_cols_array_2d(),
-                    normal: [n.x_axis.extend(0.0).to_array(), n.y_axis.extend(0.0).to_array(), n.z_axis.extend(0.0).to_array()],
+                    normal: [
+                        n.x_axis.extend(0.0).to_array(),
+                        n.y_axis.extend(0.0).to_array(),
+                        n.z_axis.extend(0.0).to_array(),
+                    ],
                     albedo_glow: item.albedo.extend(item.glow).to_array(),
                     instance: [item.instance, 0, 0, 0],
                 }
             })
             .collect();
-        let instance_buffer = self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("instances"),
-            contents: bytemuck::cast_slice(&instances),
-            usage: wgpu::BufferUsages::VERTEX,
-        });
+        let instance_buffer = self
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("instances"),
+                contents: bytemuck::cast_slice(&instances),
+                usage: wgpu::BufferUsages::VERTEX,
+            });
         let mut lights = Globals {
             view_proj: Mat4::IDENTITY.to_cols_array_2d(),
             view: Mat4::IDENTITY.to_cols_array_2d(),
@@ -287,11 +372,13 @@ impl GpuRenderer {
             let mut globals = lights;
             globals.view_proj = (cam.projection() * cam.view()).to_cols_array_2d();
             globals.view = cam.view().to_cols_array_2d();
-            self.queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+            self.queue
+                .write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
             self.targets(cam.width, cam.height);
             let t = self.targets.as_ref().expect("targets");
             let uploaded = &self.meshes[&key];
-            let views = [&t.colour, &t.depth, &t.instance].map(|tex| tex.create_view(&Default::default()));
+            let views =
+                [&t.colour, &t.depth, &t.instance].map(|tex| tex.create_view(&Default::default()));
             let z_view = t.z.create_view(&Default::default());
             let mut encoder = self.device.create_command_encoder(&Default::default());
             {
@@ -300,17 +387,37 @@ impl GpuRenderer {
                         view,
                         depth_slice: None,
                         resolve_target: None,
-                        ops: wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store: wgpu::StoreOp::Store },
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(clear),
+                            store: wgpu::StoreOp::Store,
+                        },
                     })
                 };
-                let black = wgpu::Color { r: 0.0, g: 0.0, b: 0.0, a: 1.0 };
-                let zero = wgpu::Color { r: 0.0, g: 0.0, b: 0.0, a: 0.0 };
+                let black = wgpu::Color {
+                    r: 0.0,
+                    g: 0.0,
+                    b: 0.0,
+                    a: 1.0,
+                };
+                let zero = wgpu::Color {
+                    r: 0.0,
+                    g: 0.0,
+                    b: 0.0,
+                    a: 0.0,
+                };
                 let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                     label: Some("frame"),
-                    color_attachments: &[attach(&views[0], black), attach(&views[1], zero), attach(&views[2], zero)],
+                    color_attachments: &[
+                        attach(&views[0], black),
+                        attach(&views[1], zero),
+                        attach(&views[2], zero),
+                    ],
                     depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                         view: &z_view,
-                        depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+                        depth_ops: Some(wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(1.0),
+                            store: wgpu::StoreOp::Store,
+                        }),
                         stencil_ops: None,
                     }),
                     timestamp_writes: None,
@@ -330,12 +437,25 @@ impl GpuRenderer {
             let plane = (t.padded_row * t.height) as u64;
             for (k, tex) in [&t.colour, &t.depth, &t.instance].into_iter().enumerate() {
                 encoder.copy_texture_to_buffer(
-                    wgpu::TexelCopyTextureInfo { texture: tex, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
+                    wgpu::TexelCopyTextureInfo {
+                        texture: tex,
+                        mip_level: 0,
+                        origin: wgpu::Origin3d::ZERO,
+                        aspect: wgpu::TextureAspect::All,
+                    },
                     wgpu::TexelCopyBufferInfo {
                         buffer: &t.readback,
-                        layout: wgpu::TexelCopyBufferLayout { offset: plane * k as u64, bytes_per_row: Some(t.padded_row), rows_per_image: None },
+                        layout: wgpu::TexelCopyBufferLayout {
+                            offset: plane * k as u64,
+                            bytes_per_row: Some(t.padded_row),
+                            rows_per_image: None,
+                        },
                     },
-                    wgpu::Extent3d { width: t.width, height: t.height, depth_or_array_layers: 1 },
+                    wgpu::Extent3d {
+                        width: t.width,
+                        height: t.height,
+                        depth_or_array_layers: 1,
+                    },
                 );
             }
             self.queue.submit([encoder.finish()]);
@@ -344,7 +464,9 @@ impl GpuRenderer {
             slice.map_async(wgpu::MapMode::Read, move |r| {
                 let _ = tx.send(r);
             });
-            self.device.poll(wgpu::PollType::wait_indefinitely()).map_err(err)?;
+            self.device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .map_err(err)?;
             rx.recv().map_err(err)?.map_err(err)?;
             let mut frame = Frame::empty(t.width, t.height);
             {
@@ -356,9 +478,11 @@ impl GpuRenderer {
                         let o = y * row + x * 4;
                         frame.rgb[i * 3..i * 3 + 3].copy_from_slice(&data[o..o + 3]);
                         let d = plane as usize + o;
-                        frame.depth_m[i] = f32::from_le_bytes([data[d], data[d + 1], data[d + 2], data[d + 3]]);
+                        frame.depth_m[i] =
+                            f32::from_le_bytes([data[d], data[d + 1], data[d + 2], data[d + 3]]);
                         let s = 2 * plane as usize + o;
-                        frame.instance[i] = u32::from_le_bytes([data[s], data[s + 1], data[s + 2], data[s + 3]]);
+                        frame.instance[i] =
+                            u32::from_le_bytes([data[s], data[s + 1], data[s + 2], data[s + 3]]);
                     }
                 }
             }

@@ -34,13 +34,22 @@ impl Mesh {
     }
 
     fn vertex(&mut self, p: Vec3, n: Vec3, shade: f32, glow: f32) -> u32 {
-        self.vertices.push(Vertex { position: p.to_array(), normal: n.normalize_or_zero().to_array(), shade, glow });
+        self.vertices.push(Vertex {
+            position: p.to_array(),
+            normal: n.normalize_or_zero().to_array(),
+            shade,
+            glow,
+        });
         (self.vertices.len() - 1) as u32
     }
 
     fn quad(&mut self, corners: [Vec3; 4], n: Vec3, shade: f32, glow: f32) {
-        let i: Vec<u32> = corners.iter().map(|&c| self.vertex(c, n, shade, glow)).collect();
-        self.indices.extend_from_slice(&[i[0], i[1], i[2], i[0], i[2], i[3]]);
+        let i: Vec<u32> = corners
+            .iter()
+            .map(|&c| self.vertex(c, n, shade, glow))
+            .collect();
+        self.indices
+            .extend_from_slice(&[i[0], i[1], i[2], i[0], i[2], i[3]]);
     }
 
     /// An axis-aligned box from `lo` to `hi`.
@@ -51,17 +60,87 @@ impl Mesh {
     fn add_box_glow(&mut self, lo: Vec3, hi: Vec3, shade: f32, glow: f32) {
         let (a, b) = (lo, hi);
         let v = |x: f32, y: f32, z: f32| Vec3::new(x, y, z);
-        self.quad([v(b.x, a.y, a.z), v(b.x, b.y, a.z), v(b.x, b.y, b.z), v(b.x, a.y, b.z)], Vec3::X, shade, glow);
-        self.quad([v(a.x, a.y, b.z), v(a.x, b.y, b.z), v(a.x, b.y, a.z), v(a.x, a.y, a.z)], Vec3::NEG_X, shade, glow);
-        self.quad([v(a.x, b.y, a.z), v(a.x, b.y, b.z), v(b.x, b.y, b.z), v(b.x, b.y, a.z)], Vec3::Y, shade, glow);
-        self.quad([v(a.x, a.y, b.z), v(a.x, a.y, a.z), v(b.x, a.y, a.z), v(b.x, a.y, b.z)], Vec3::NEG_Y, shade, glow);
-        self.quad([v(a.x, a.y, b.z), v(b.x, a.y, b.z), v(b.x, b.y, b.z), v(a.x, b.y, b.z)], Vec3::Z, shade, glow);
-        self.quad([v(b.x, a.y, a.z), v(a.x, a.y, a.z), v(a.x, b.y, a.z), v(b.x, b.y, a.z)], Vec3::NEG_Z, shade, glow);
+        self.quad(
+            [
+                v(b.x, a.y, a.z),
+                v(b.x, b.y, a.z),
+                v(b.x, b.y, b.z),
+                v(b.x, a.y, b.z),
+            ],
+            Vec3::X,
+            shade,
+            glow,
+        );
+        self.quad(
+            [
+                v(a.x, a.y, b.z),
+                v(a.x, b.y, b.z),
+                v(a.x, b.y, a.z),
+                v(a.x, a.y, a.z),
+            ],
+            Vec3::NEG_X,
+            shade,
+            glow,
+        );
+        self.quad(
+            [
+                v(a.x, b.y, a.z),
+                v(a.x, b.y, b.z),
+                v(b.x, b.y, b.z),
+                v(b.x, b.y, a.z),
+            ],
+            Vec3::Y,
+            shade,
+            glow,
+        );
+        self.quad(
+            [
+                v(a.x, a.y, b.z),
+                v(a.x, a.y, a.z),
+                v(b.x, a.y, a.z),
+                v(b.x, a.y, b.z),
+            ],
+            Vec3::NEG_Y,
+            shade,
+            glow,
+        );
+        self.quad(
+            [
+                v(a.x, a.y, b.z),
+                v(b.x, a.y, b.z),
+                v(b.x, b.y, b.z),
+                v(a.x, b.y, b.z),
+            ],
+            Vec3::Z,
+            shade,
+            glow,
+        );
+        self.quad(
+            [
+                v(b.x, a.y, a.z),
+                v(a.x, a.y, a.z),
+                v(a.x, b.y, a.z),
+                v(b.x, b.y, a.z),
+            ],
+            Vec3::NEG_Z,
+            shade,
+            glow,
+        );
     }
 
     /// A vertical cylinder (elliptic when `radius` differs in x and z) with optional caps.
     #[allow(clippy::too_many_arguments)]
-    pub fn add_cylinder(&mut self, centre: Vec2, radius: Vec2, y0: f32, y1: f32, segments: u32, caps: (bool, bool), shade: f32, glow: f32) {
+    pub fn add_cylinder(
+        &mut self,
+        centre: Vec2,
+        radius: Vec2,
+        y0: f32,
+        y1: f32,
+        segments: u32,
+        caps: (bool, bool),
+        shade: f32,
+        glow: f32,
+    ) {
         let ring = |k: u32| {
             let t = k as f32 / segments as f32 * std::f32::consts::TAU;
             (t.sin(), t.cos())
@@ -69,7 +148,9 @@ impl Mesh {
         for k in 0..segments {
             let (s0, c0) = ring(k);
             let (s1, c1) = ring(k + 1);
-            let p = |s: f32, c: f32, y: f32| Vec3::new(centre.x + s * radius.x, y, centre.y + c * radius.y);
+            let p = |s: f32, c: f32, y: f32| {
+                Vec3::new(centre.x + s * radius.x, y, centre.y + c * radius.y)
+            };
             let n0 = Vec3::new(s0 / radius.x, 0.0, c0 / radius.y);
             let n1 = Vec3::new(s1 / radius.x, 0.0, c1 / radius.y);
             let i = [
@@ -78,7 +159,8 @@ impl Mesh {
                 self.vertex(p(s1, c1, y1), n1, shade, glow),
                 self.vertex(p(s0, c0, y1), n0, shade, glow),
             ];
-            self.indices.extend_from_slice(&[i[0], i[1], i[2], i[0], i[2], i[3]]);
+            self.indices
+                .extend_from_slice(&[i[0], i[1], i[2], i[0], i[2], i[3]]);
         }
         for (on, y, n) in [(caps.0, y0, Vec3::NEG_Y), (caps.1, y1, Vec3::Y)] {
             if !on {
@@ -88,8 +170,18 @@ impl Mesh {
             for k in 0..segments {
                 let (s0, c0) = ring(k);
                 let (s1, c1) = ring(k + 1);
-                let a = self.vertex(Vec3::new(centre.x + s0 * radius.x, y, centre.y + c0 * radius.y), n, shade, glow);
-                let b = self.vertex(Vec3::new(centre.x + s1 * radius.x, y, centre.y + c1 * radius.y), n, shade, glow);
+                let a = self.vertex(
+                    Vec3::new(centre.x + s0 * radius.x, y, centre.y + c0 * radius.y),
+                    n,
+                    shade,
+                    glow,
+                );
+                let b = self.vertex(
+                    Vec3::new(centre.x + s1 * radius.x, y, centre.y + c1 * radius.y),
+                    n,
+                    shade,
+                    glow,
+                );
                 self.indices.extend_from_slice(&[c, a, b]);
             }
         }
@@ -111,7 +203,8 @@ impl Mesh {
             for s in 0..segments {
                 let a = base + r * row + s;
                 let b = a + row;
-                self.indices.extend_from_slice(&[a, b, b + 1, a, b + 1, a + 1]);
+                self.indices
+                    .extend_from_slice(&[a, b, b + 1, a, b + 1, a + 1]);
             }
         }
     }
@@ -131,7 +224,16 @@ impl Mesh {
         let mut m = Mesh {
             cull_back_faces: matches!(
                 shape,
-                Shape::Box | Shape::Utensil | Shape::Basin | Shape::Table | Shape::Chair | Shape::Sofa | Shape::Bed | Shape::Cabinet | Shape::Shelf | Shape::Laptop
+                Shape::Box
+                    | Shape::Utensil
+                    | Shape::Basin
+                    | Shape::Table
+                    | Shape::Chair
+                    | Shape::Sofa
+                    | Shape::Bed
+                    | Shape::Cabinet
+                    | Shape::Shelf
+                    | Shape::Laptop
             ),
             ..Mesh::default()
         };
@@ -140,23 +242,79 @@ impl Mesh {
         match shape {
             Shape::Box => m.add_box(v(-0.5, 0.0, -0.5), v(0.5, 1.0, 0.5), 1.0),
             Shape::Sphere => m.add_sphere(v(0.0, 0.5, 0.0), Vec3::splat(0.5), 6, 10, 1.0),
-            Shape::Cylinder => m.add_cylinder(Vec2::ZERO, half, 0.0, 1.0, 12, (true, true), 1.0, 0.0),
+            Shape::Cylinder => {
+                m.add_cylinder(Vec2::ZERO, half, 0.0, 1.0, 12, (true, true), 1.0, 0.0)
+            }
             Shape::Bottle => {
                 m.add_cylinder(Vec2::ZERO, half, 0.0, 0.62, 12, (true, true), 1.0, 0.0);
-                m.add_cylinder(Vec2::ZERO, Vec2::splat(0.32), 0.62, 0.75, 10, (false, true), 1.0, 0.0);
-                m.add_cylinder(Vec2::ZERO, Vec2::splat(0.16), 0.75, 1.0, 8, (false, true), 0.8, 0.0);
+                m.add_cylinder(
+                    Vec2::ZERO,
+                    Vec2::splat(0.32),
+                    0.62,
+                    0.75,
+                    10,
+                    (false, true),
+                    1.0,
+                    0.0,
+                );
+                m.add_cylinder(
+                    Vec2::ZERO,
+                    Vec2::splat(0.16),
+                    0.75,
+                    1.0,
+                    8,
+                    (false, true),
+                    0.8,
+                    0.0,
+                );
             }
             Shape::Mug => {
-                m.add_cylinder(Vec2::new(-0.12, 0.0), Vec2::new(0.38, 0.5), 0.0, 1.0, 12, (true, true), 1.0, 0.0);
+                m.add_cylinder(
+                    Vec2::new(-0.12, 0.0),
+                    Vec2::new(0.38, 0.5),
+                    0.0,
+                    1.0,
+                    12,
+                    (true, true),
+                    1.0,
+                    0.0,
+                );
                 m.add_box(v(0.26, 0.25, -0.08), v(0.5, 0.35, 0.08), 0.9);
                 m.add_box(v(0.26, 0.7, -0.08), v(0.5, 0.8, 0.08), 0.9);
                 m.add_box(v(0.4, 0.25, -0.08), v(0.5, 0.8, 0.08), 0.9);
             }
             Shape::Bowl => {
-                m.add_cylinder(Vec2::ZERO, Vec2::splat(0.3), 0.0, 0.25, 10, (true, false), 0.9, 0.0);
+                m.add_cylinder(
+                    Vec2::ZERO,
+                    Vec2::splat(0.3),
+                    0.0,
+                    0.25,
+                    10,
+                    (true, false),
+                    0.9,
+                    0.0,
+                );
                 m.add_cylinder(Vec2::ZERO, half, 0.25, 1.0, 12, (true, false), 1.0, 0.0);
-                m.add_cylinder(Vec2::ZERO, Vec2::splat(0.42), 0.3, 1.0, 12, (false, false), 0.75, 0.0);
-                m.add_cylinder(Vec2::ZERO, Vec2::splat(0.42), 0.28, 0.3, 12, (false, true), 0.7, 0.0);
+                m.add_cylinder(
+                    Vec2::ZERO,
+                    Vec2::splat(0.42),
+                    0.3,
+                    1.0,
+                    12,
+                    (false, false),
+                    0.75,
+                    0.0,
+                );
+                m.add_cylinder(
+                    Vec2::ZERO,
+                    Vec2::splat(0.42),
+                    0.28,
+                    0.3,
+                    12,
+                    (false, true),
+                    0.7,
+                    0.0,
+                );
             }
             Shape::Plate => m.add_cylinder(Vec2::ZERO, half, 0.0, 1.0, 16, (true, true), 1.0, 0.0),
             Shape::Utensil => {
@@ -167,7 +325,11 @@ impl Mesh {
             Shape::Table => {
                 m.add_box(v(-0.5, 0.92, -0.5), v(0.5, 1.0, 0.5), 1.0);
                 for (x, z) in [(-0.45, -0.45), (0.45, -0.45), (0.45, 0.45), (-0.45, 0.45)] {
-                    m.add_box(v(x - 0.04, 0.0, z - 0.04), v(x + 0.04, 0.92, z + 0.04), 0.75);
+                    m.add_box(
+                        v(x - 0.04, 0.0, z - 0.04),
+                        v(x + 0.04, 0.92, z + 0.04),
+                        0.75,
+                    );
                 }
             }
             Shape::Chair => {
@@ -194,8 +356,26 @@ impl Mesh {
             }
             Shape::Shelf => m.add_box(v(-0.5, 0.0, -0.5), v(0.5, 1.0, 0.5), 1.0),
             Shape::Lamp => {
-                m.add_cylinder(Vec2::ZERO, Vec2::splat(0.3), 0.0, 0.05, 10, (true, true), 0.7, 0.0);
-                m.add_cylinder(Vec2::ZERO, Vec2::splat(0.05), 0.05, 0.7, 6, (false, false), 0.6, 0.0);
+                m.add_cylinder(
+                    Vec2::ZERO,
+                    Vec2::splat(0.3),
+                    0.0,
+                    0.05,
+                    10,
+                    (true, true),
+                    0.7,
+                    0.0,
+                );
+                m.add_cylinder(
+                    Vec2::ZERO,
+                    Vec2::splat(0.05),
+                    0.05,
+                    0.7,
+                    6,
+                    (false, false),
+                    0.6,
+                    0.0,
+                );
                 m.add_cylinder(Vec2::ZERO, half, 0.65, 1.0, 12, (true, true), 1.0, 1.0);
             }
             Shape::Laptop => {
@@ -203,7 +383,16 @@ impl Mesh {
                 m.add_box_glow(v(-0.45, 0.05, 0.45), v(0.45, 0.95, 0.5), 0.5, 1.0);
             }
             Shape::Plant => {
-                m.add_cylinder(Vec2::ZERO, Vec2::splat(0.3), 0.0, 0.35, 10, (true, true), 0.55, 0.0);
+                m.add_cylinder(
+                    Vec2::ZERO,
+                    Vec2::splat(0.3),
+                    0.0,
+                    0.35,
+                    10,
+                    (true, true),
+                    0.55,
+                    0.0,
+                );
                 m.add_sphere(v(0.0, 0.67, 0.0), v(0.5, 0.33, 0.5), 5, 10, 1.0);
             }
         }
@@ -213,9 +402,15 @@ impl Mesh {
     /// A flat polygon at height `y` facing up (or down), triangulated by ear clipping. `outline`
     /// runs counter-clockwise in (x, z).
     pub fn polygon(outline: &[Vec2], y: f32, facing_up: bool) -> Mesh {
-        let mut m = Mesh { cull_back_faces: true, ..Mesh::default() };
+        let mut m = Mesh {
+            cull_back_faces: true,
+            ..Mesh::default()
+        };
         let n = if facing_up { Vec3::Y } else { Vec3::NEG_Y };
-        let ids: Vec<u32> = outline.iter().map(|p| m.vertex(Vec3::new(p.x, y, p.y), n, 1.0, 0.0)).collect();
+        let ids: Vec<u32> = outline
+            .iter()
+            .map(|p| m.vertex(Vec3::new(p.x, y, p.y), n, 1.0, 0.0))
+            .collect();
         for [a, b, c] in ear_clip(outline) {
             m.indices.extend_from_slice(&[ids[a], ids[b], ids[c]]);
         }
@@ -269,30 +464,61 @@ mod tests {
     #[test]
     fn every_shape_has_a_mesh_inside_the_unit_box() {
         for shape in [
-            Shape::Box, Shape::Sphere, Shape::Cylinder, Shape::Bottle, Shape::Mug, Shape::Bowl, Shape::Plate, Shape::Utensil,
-            Shape::Basin, Shape::Table, Shape::Chair, Shape::Sofa, Shape::Bed, Shape::Cabinet, Shape::Shelf, Shape::Lamp,
-            Shape::Laptop, Shape::Plant,
+            Shape::Box,
+            Shape::Sphere,
+            Shape::Cylinder,
+            Shape::Bottle,
+            Shape::Mug,
+            Shape::Bowl,
+            Shape::Plate,
+            Shape::Utensil,
+            Shape::Basin,
+            Shape::Table,
+            Shape::Chair,
+            Shape::Sofa,
+            Shape::Bed,
+            Shape::Cabinet,
+            Shape::Shelf,
+            Shape::Lamp,
+            Shape::Laptop,
+            Shape::Plant,
         ] {
             let m = Mesh::for_shape(shape);
             assert!(m.triangles() >= 12, "{shape:?}");
             assert!(m.indices.iter().all(|&i| (i as usize) < m.vertices.len()));
             for v in &m.vertices {
                 let [x, y, z] = v.position;
-                assert!(x.abs() <= 0.5001 && z.abs() <= 0.5001 && (-0.0001..=1.0001).contains(&y), "{shape:?} {v:?}");
+                assert!(
+                    x.abs() <= 0.5001 && z.abs() <= 0.5001 && (-0.0001..=1.0001).contains(&y),
+                    "{shape:?} {v:?}"
+                );
             }
         }
     }
 
     #[test]
     fn an_l_shaped_floor_triangulates_fully() {
-        let l = [(0.0, 0.0), (6.0, 0.0), (6.0, 3.0), (4.0, 3.0), (4.0, 5.0), (0.0, 5.0)].map(|(x, z)| Vec2::new(x, z));
+        let l = [
+            (0.0, 0.0),
+            (6.0, 0.0),
+            (6.0, 3.0),
+            (4.0, 3.0),
+            (4.0, 5.0),
+            (0.0, 5.0),
+        ]
+        .map(|(x, z)| Vec2::new(x, z));
         let m = Mesh::polygon(&l, 0.0, true);
         assert_eq!(m.triangles(), 4);
         let area: f32 = m
             .indices
             .chunks(3)
             .map(|t| {
-                let p = |i: u32| Vec2::new(m.vertices[i as usize].position[0], m.vertices[i as usize].position[2]);
+                let p = |i: u32| {
+                    Vec2::new(
+                        m.vertices[i as usize].position[0],
+                        m.vertices[i as usize].position[2],
+                    )
+                };
                 (p(t[1]) - p(t[0])).perp_dot(p(t[2]) - p(t[0])) * 0.5
             })
             .sum();

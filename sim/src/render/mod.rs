@@ -13,7 +13,7 @@ mod renderer;
 
 pub use camera::{Camera, FAR_M, NEAR_M};
 pub use cpu_renderer::CpuRenderer;
-pub use extract::{extract, linear, DrawItem, FrameScene, MeshLibrary, PointLight};
-pub use frame::{entity_instance, instance_entity, Frame, NO_INSTANCE, STRUCTURE_INSTANCE};
+pub use extract::{DrawItem, FrameScene, MeshLibrary, PointLight, extract, linear};
+pub use frame::{Frame, NO_INSTANCE, STRUCTURE_INSTANCE, entity_instance, instance_entity};
 pub use mesh::{Mesh, Vertex};
 pub use renderer::{RenderConfig, Renderer, RendererKind};

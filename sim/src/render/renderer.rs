@@ -56,11 +56,24 @@ pub struct RenderConfig {
     /// world; steps without a frame report visibility as unknown. For dataset generation without
     /// frames. Default: false.
     pub on_demand: bool,
+    /// Draw colour. Off, the CPU rasterizer draws only depth and instance ids (about half the
+    /// work) and frames' RGB stays black: for planners and datasets without frames. Default: true.
+    pub colour: bool,
 }
 
 impl Default for RenderConfig {
     fn default() -> Self {
-        RenderConfig { enabled: true, width: 300, height: 300, fov_deg: 90.0, renderer: RendererKind::Auto, threads: 0, min_visible_pixels: 10, on_demand: false }
+        RenderConfig {
+            enabled: true,
+            width: 300,
+            height: 300,
+            fov_deg: 90.0,
+            renderer: RendererKind::Auto,
+            threads: 0,
+            min_visible_pixels: 10,
+            on_demand: false,
+            colour: true,
+        }
     }
 }
 
@@ -68,7 +81,10 @@ impl RenderConfig {
     /// Checks the values, so that rendering never meets a nonsensical config.
     pub fn validate(&self) -> Result<(), String> {
         if !(1..=4096).contains(&self.width) || !(1..=4096).contains(&self.height) {
-            return Err(format!("render: frame size {}x{} outside 1..4096", self.width, self.height));
+            return Err(format!(
+                "render: frame size {}x{} outside 1..4096",
+                self.width, self.height
+            ));
         }
         if !(self.fov_deg > 1.0 && self.fov_deg < 179.0) {
             return Err(format!("render: fov_deg {} outside (1, 179)", self.fov_deg));
@@ -90,11 +106,17 @@ impl Renderer {
     pub fn new(config: &RenderConfig) -> Result<Renderer, SimError> {
         config.validate().map_err(SimError::Render)?;
         match config.renderer {
-            RendererKind::Cpu => Ok(Renderer::Cpu(CpuRenderer::new(config.threads))),
+            RendererKind::Cpu => Ok(Renderer::Cpu(
+                CpuRenderer::new(config.threads).with_colour(config.colour),
+            )),
             #[cfg(feature = "gpu")]
-            RendererKind::Gpu => Ok(Renderer::Gpu(Box::new(super::gpu_renderer::GpuRenderer::new(false)?))),
+            RendererKind::Gpu => Ok(Renderer::Gpu(Box::new(
+                super::gpu_renderer::GpuRenderer::new(false)?,
+            ))),
             #[cfg(not(feature = "gpu"))]
-            RendererKind::Gpu => Err(SimError::Render("this build has no GPU backend (build with the `gpu` feature)".into())),
+            RendererKind::Gpu => Err(SimError::Render(
+                "this build has no GPU backend (build with the `gpu` feature)".into(),
+            )),
             RendererKind::Auto => {
                 #[cfg(feature = "gpu")]
                 if super::gpu_renderer::GpuRenderer::hardware_available() {
@@ -102,7 +124,9 @@ impl Renderer {
                         return Ok(Renderer::Gpu(Box::new(gpu)));
                     }
                 }
-                Ok(Renderer::Cpu(CpuRenderer::new(config.threads)))
+                Ok(Renderer::Cpu(
+                    CpuRenderer::new(config.threads).with_colour(config.colour),
+                ))
             }
         }
     }
@@ -123,12 +147,20 @@ impl Renderer {
 
     /// Draws `scene` from each camera, reusing the buffers of `recycled` frames where their
     /// size matches.
-    pub fn render(&mut self, scene: &FrameScene, meshes: &MeshLibrary, cameras: &[Camera], mut recycled: Vec<Frame>) -> Result<Vec<Frame>, SimError> {
+    pub fn render(
+        &mut self,
+        scene: &FrameScene,
+        meshes: &MeshLibrary,
+        cameras: &[Camera],
+        mut recycled: Vec<Frame>,
+    ) -> Result<Vec<Frame>, SimError> {
         match self {
             Renderer::Cpu(c) => {
                 let mut frames = Vec::with_capacity(cameras.len());
                 for cam in cameras {
-                    let mut frame = recycled.pop().unwrap_or_else(|| Frame::empty(cam.width, cam.height));
+                    let mut frame = recycled
+                        .pop()
+                        .unwrap_or_else(|| Frame::empty(cam.width, cam.height));
                     c.render_into(scene, meshes, cam, &mut frame);
                     frames.push(frame);
                 }

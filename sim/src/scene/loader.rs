@@ -7,12 +7,12 @@ use std::sync::Arc;
 use glam::{Vec2, Vec3};
 
 use super::diagnostic::Diagnostic;
-use super::resolve::{resolve, Report};
+use super::resolve::{Report, resolve};
 use super::scene::{EntityKind, Scene};
 use super::scene_file::SceneFile;
 use crate::catalogue::{Catalogue, Placement};
 use crate::error::SimError;
-use crate::navigation::{check_stand, AgentConfig, Blocked, NavGraph};
+use crate::navigation::{AgentConfig, Blocked, NavGraph, check_stand};
 use crate::physics::{BodyRef, PhysicsConfig, PhysicsWorld};
 
 /// Largest scene file read, bytes.
@@ -58,16 +58,36 @@ pub fn default_assets_dir() -> PathBuf {
 /// Reads, parses and validates the scene at `path`.
 pub fn load_scene(path: &Path, options: &LoadOptions) -> Result<Scene, SimError> {
     let label = path.display().to_string();
-    let io = |e: std::io::Error| SimError::Scene(vec![Diagnostic { file: label.clone(), line_col: None, item: None, message: e.to_string() }]);
+    let io = |e: std::io::Error| {
+        SimError::Scene(vec![Diagnostic {
+            file: label.clone(),
+            line_col: None,
+            item: None,
+            message: e.to_string(),
+        }])
+    };
     let meta = std::fs::metadata(path).map_err(io)?;
     if meta.len() > MAX_SCENE_BYTES {
-        let message = format!("file is {} bytes; scenes are limited to {MAX_SCENE_BYTES}", meta.len());
-        return Err(SimError::Scene(vec![Diagnostic { file: label, line_col: None, item: None, message }]));
+        let message = format!(
+            "file is {} bytes; scenes are limited to {MAX_SCENE_BYTES}",
+            meta.len()
+        );
+        return Err(SimError::Scene(vec![Diagnostic {
+            file: label,
+            line_col: None,
+            item: None,
+            message,
+        }]));
     }
     let bytes = std::fs::read(path).map_err(io)?;
     let Ok(text) = String::from_utf8(bytes) else {
         let message = "not a text file (invalid UTF-8)".to_string();
-        return Err(SimError::Scene(vec![Diagnostic { file: label, line_col: None, item: None, message }]));
+        return Err(SimError::Scene(vec![Diagnostic {
+            file: label,
+            line_col: None,
+            item: None,
+            message,
+        }]));
     };
     load_scene_str(&text, path, options)
 }
@@ -75,8 +95,15 @@ pub fn load_scene(path: &Path, options: &LoadOptions) -> Result<Scene, SimError>
 /// Parses and validates scene text; `path` names it in diagnostics and gives the default name.
 pub fn load_scene_str(text: &str, path: &Path, options: &LoadOptions) -> Result<Scene, SimError> {
     let mut report = Report::new(&path.display().to_string());
-    let scene = parse_scene_file(text, &mut report)
-        .and_then(|file| resolve(file, path, &options.catalogue, &options.assets_dir, &mut report));
+    let scene = parse_scene_file(text, &mut report).and_then(|file| {
+        resolve(
+            file,
+            path,
+            &options.catalogue,
+            &options.assets_dir,
+            &mut report,
+        )
+    });
     match scene {
         Some(mut scene) if report.list.is_empty() => {
             // Untrusted input must never take the process down: should the physics engine
@@ -92,12 +119,23 @@ pub fn load_scene_str(text: &str, path: &Path, options: &LoadOptions) -> Result<
                     scene
                 }
                 Err(panic) => {
-                    let what = panic.downcast_ref::<String>().cloned().or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default();
-                    report.at(None, format!("the physics engine failed on this scene: {what}"));
+                    let what = panic
+                        .downcast_ref::<String>()
+                        .cloned()
+                        .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                        .unwrap_or_default();
+                    report.at(
+                        None,
+                        format!("the physics engine failed on this scene: {what}"),
+                    );
                     return Err(SimError::Scene(report.list));
                 }
             };
-            if report.list.is_empty() { Ok(scene) } else { Err(SimError::Scene(report.list)) }
+            if report.list.is_empty() {
+                Ok(scene)
+            } else {
+                Err(SimError::Scene(report.list))
+            }
         }
         _ => Err(SimError::Scene(report.list)),
     }
@@ -145,14 +183,22 @@ fn physical_checks(scene: &mut Scene, options: &LoadOptions, report: &mut Report
         for hit in physics.penetrations(i, OVERLAP_TOLERANCE_M) {
             match hit {
                 BodyRef::Wall(_) if placement_i != Placement::Wall => {
-                    report.item(&scene.entities[i].label, format!("is inside {}", name_of(scene, hit)));
+                    report.item(
+                        &scene.entities[i].label,
+                        format!("is inside {}", name_of(scene, hit)),
+                    );
                 }
                 BodyRef::Entity(j) if j > i => {
                     let pj = scene.object_type(j).placement;
-                    let fixture_on_furniture = (placement_i == Placement::Fixture && scene.entities[j].kind == EntityKind::Furniture)
-                        || (pj == Placement::Fixture && scene.entities[i].kind == EntityKind::Furniture);
+                    let fixture_on_furniture = (placement_i == Placement::Fixture
+                        && scene.entities[j].kind == EntityKind::Furniture)
+                        || (pj == Placement::Fixture
+                            && scene.entities[i].kind == EntityKind::Furniture);
                     if !fixture_on_furniture {
-                        report.item(&scene.entities[i].label, format!("is inside {}", name_of(scene, hit)));
+                        report.item(
+                            &scene.entities[i].label,
+                            format!("is inside {}", name_of(scene, hit)),
+                        );
                     }
                 }
                 _ => {}
@@ -174,11 +220,29 @@ fn physical_checks(scene: &mut Scene, options: &LoadOptions, report: &mut Report
         let moved = after.position - before[i].position;
         let label = &scene.entities[i].label;
         if !outcome.at_rest && physics.is_moving(i) {
-            report.item(label, format!("does not come to rest: still moving after {} physics steps", outcome.steps));
+            report.item(
+                label,
+                format!(
+                    "does not come to rest: still moving after {} physics steps",
+                    outcome.steps
+                ),
+            );
         } else if moved.y < -SETTLE_DRIFT_M {
-            report.item(label, format!("does not rest on a surface: it fell {:.2} m when the scene settled", -moved.y));
+            report.item(
+                label,
+                format!(
+                    "does not rest on a surface: it fell {:.2} m when the scene settled",
+                    -moved.y
+                ),
+            );
         } else if moved.length() > SETTLE_DRIFT_M {
-            report.item(label, format!("does not rest where placed: it moved {:.2} m when the scene settled", moved.length()));
+            report.item(
+                label,
+                format!(
+                    "does not rest where placed: it moved {:.2} m when the scene settled",
+                    moved.length()
+                ),
+            );
         }
     }
     for (i, e) in scene.entities.iter_mut().enumerate() {
@@ -188,10 +252,17 @@ fn physical_checks(scene: &mut Scene, options: &LoadOptions, report: &mut Report
     // A free start, and every receptacle within reach of some reachable position.
     let start = scene.agent_start.position;
     match check_stand(&physics, scene, start, None) {
-        Err(Blocked::By(b)) => report.item("agent", format!("start is not free floor: the agent's body overlaps {}", name_of(scene, b))),
+        Err(Blocked::By(b)) => report.item(
+            "agent",
+            format!(
+                "start is not free floor: the agent's body overlaps {}",
+                name_of(scene, b)
+            ),
+        ),
         Err(Blocked::NoFloor) => report.item("agent", "start is not on the floor"),
         Ok(()) => {
-            let grid = NavGraph::build(&physics, scene, start, options.agent.step_m, None).positions();
+            let grid =
+                NavGraph::build(&physics, scene, start, options.agent.step_m, None).positions();
             let cam = options.agent.camera_height_m;
             let reach = options.agent.visibility_distance_m;
             for (i, e) in scene.entities.iter().enumerate() {

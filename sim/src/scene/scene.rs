@@ -8,7 +8,7 @@ use serde::Serialize;
 use super::scene_file::RoomType;
 use crate::articulation::ArticulatedModel;
 use crate::catalogue::{Catalogue, ObjectType, TypeIndex};
-use crate::geometry::{point_in_polygon, OrientedBox};
+use crate::geometry::{OrientedBox, point_in_polygon};
 use crate::state::ObjectState;
 use crate::types::{AgentPose, ObjectId, Pose};
 
@@ -71,7 +71,11 @@ impl Entity {
     /// The entity's box at pose `pose`.
     pub fn bounds_at(&self, pose: &Pose) -> OrientedBox {
         let half = self.size_m * 0.5;
-        OrientedBox { center: pose.position + Vec3::new(0.0, half.y, 0.0), half_extents: half, yaw_deg: pose.yaw_deg }
+        OrientedBox {
+            center: pose.position + Vec3::new(0.0, half.y, 0.0),
+            half_extents: half,
+            yaw_deg: pose.yaw_deg,
+        }
     }
 
     /// The entity's box at its initial pose.
@@ -84,12 +88,18 @@ impl Entity {
     /// in the world (lids turn about a horizontal axis). A plain entity is its one box.
     pub fn parts_at(&self, pose: &Pose, openness: f32) -> Vec<(usize, OrientedBox, glam::Quat)> {
         let turn = glam::Quat::from_rotation_y(pose.yaw_deg.to_radians());
-        let Some(model) = &self.model else { return vec![(0, self.bounds_at(pose), turn)] };
+        let Some(model) = &self.model else {
+            return vec![(0, self.bounds_at(pose), turn)];
+        };
         model
             .place(model.scale_for(self.size_m), openness)
             .into_iter()
             .map(|p| {
-                let b = OrientedBox { center: pose.transform_point(p.centre), half_extents: p.half_extents, yaw_deg: pose.yaw_deg + p.yaw_deg() };
+                let b = OrientedBox {
+                    center: pose.transform_point(p.centre),
+                    half_extents: p.half_extents,
+                    yaw_deg: pose.yaw_deg + p.yaw_deg(),
+                };
                 (p.link, b, turn * p.rotation)
             })
             .collect()
@@ -103,7 +113,11 @@ impl Entity {
             return vec![self.bounds_at(pose)];
         }
         let top = pose.position.y + self.size_m.y - 0.01;
-        self.parts_at(pose, 0.0).into_iter().filter(|(link, b, _)| *link == 0 && b.top() < top && b.half_extents.y < 0.05).map(|(_, b, _)| b).collect()
+        self.parts_at(pose, 0.0)
+            .into_iter()
+            .filter(|(link, b, _)| *link == 0 && b.top() < top && b.half_extents.y < 0.05)
+            .map(|(_, b, _)| b)
+            .collect()
     }
 }
 

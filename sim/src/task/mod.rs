@@ -5,7 +5,7 @@ mod sampler;
 mod task_params;
 mod task_type;
 
-pub use goal_conditions::{evaluate, GoalReport};
-pub use sampler::{candidates, sample_task, TaskCandidate};
+pub use goal_conditions::{GoalReport, evaluate};
+pub use sampler::{TaskCandidate, candidates, sample_task};
 pub use task_params::TaskParams;
 pub use task_type::TaskType;

@@ -30,15 +30,24 @@ pub fn candidates(scene: &Scene, task_type: TaskType) -> Vec<TaskCandidate> {
         return Vec::new();
     }
     let cat = &scene.catalogue;
-    let types: Vec<&ObjectType> = (0..scene.entities.len()).map(|i| scene.object_type(i)).collect();
+    let types: Vec<&ObjectType> = (0..scene.entities.len())
+        .map(|i| scene.object_type(i))
+        .collect();
     let count = |name: &str| types.iter().filter(|t| t.name == name).count();
     let present: BTreeSet<&str> = types.iter().map(|t| t.name.as_str()).collect();
-    let pickupables: Vec<&str> = present.iter().copied().filter(|n| cat.by_name(n).is_some_and(|t| t.pickupable)).collect();
+    let pickupables: Vec<&str> = present
+        .iter()
+        .copied()
+        .filter(|n| cat.by_name(n).is_some_and(|t| t.pickupable))
+        .collect();
     // Fixed receptacles: movable ones (bowls, pans) are only ever the movable receptacle.
     let parents: Vec<&str> = present
         .iter()
         .copied()
-        .filter(|n| cat.by_name(n).is_some_and(|t| t.is_receptacle() && !t.movable_receptacle && !t.pickupable))
+        .filter(|n| {
+            cat.by_name(n)
+                .is_some_and(|t| t.is_receptacle() && !t.movable_receptacle && !t.pickupable)
+        })
         .collect();
     let has_knife = KNIVES.iter().any(|k| present.contains(k));
     let accepts = |r: &str, o: &str| cat.by_name(r).is_some_and(|t| t.accepts(o));
@@ -61,7 +70,10 @@ pub fn candidates(scene: &Scene, task_type: TaskType) -> Vec<TaskCandidate> {
         // The unsliced variant, and the sliced one when there is a knife to cut with.
         let sliced_type = format!("{o}Sliced");
         let variants: Vec<(bool, &str)> = std::iter::once((false, o))
-            .chain((t.sliceable && has_knife && ty(&sliced_type).is_some()).then_some((true, sliced_type.as_str())))
+            .chain(
+                (t.sliceable && has_knife && ty(&sliced_type).is_some())
+                    .then_some((true, sliced_type.as_str())),
+            )
             .collect();
         for (sliced, goal) in variants {
             let g = ty(goal).expect("checked above");
@@ -84,23 +96,42 @@ pub fn candidates(scene: &Scene, task_type: TaskType) -> Vec<TaskCandidate> {
                         push(o, "", "", lamp, sliced);
                     }
                 }
-                TaskType::PickCleanThenPlaceInRecep if g.cleanable && present.contains("SinkBasin") && present.contains("Faucet") => {
-                    for &r in parents.iter().filter(|r| accepts(r, goal) && **r != "SinkBasin") {
+                TaskType::PickCleanThenPlaceInRecep
+                    if g.cleanable
+                        && present.contains("SinkBasin")
+                        && present.contains("Faucet") =>
+                {
+                    for &r in parents
+                        .iter()
+                        .filter(|r| accepts(r, goal) && **r != "SinkBasin")
+                    {
                         push(o, r, "", "", sliced);
                     }
                 }
-                TaskType::PickHeatThenPlaceInRecep if g.heatable && present.contains("Microwave") => {
-                    for &r in parents.iter().filter(|r| accepts(r, goal) && **r != "Microwave") {
+                TaskType::PickHeatThenPlaceInRecep
+                    if g.heatable && present.contains("Microwave") =>
+                {
+                    for &r in parents
+                        .iter()
+                        .filter(|r| accepts(r, goal) && **r != "Microwave")
+                    {
                         push(o, r, "", "", sliced);
                     }
                 }
                 TaskType::PickCoolThenPlaceInRecep if g.coolable && present.contains("Fridge") => {
-                    for &r in parents.iter().filter(|r| accepts(r, goal) && **r != "Fridge") {
+                    for &r in parents
+                        .iter()
+                        .filter(|r| accepts(r, goal) && **r != "Fridge")
+                    {
                         push(o, r, "", "", sliced);
                     }
                 }
                 TaskType::PickAndPlaceWithMovableRecep => {
-                    let movables = present.iter().copied().filter(|m| ty(m).is_some_and(|t| t.movable_receptacle && t.pickupable) && accepts(m, goal) && *m != o);
+                    let movables = present.iter().copied().filter(|m| {
+                        ty(m).is_some_and(|t| t.movable_receptacle && t.pickupable)
+                            && accepts(m, goal)
+                            && *m != o
+                    });
                     for m in movables {
                         for &r in parents.iter().filter(|r| accepts(r, m)) {
                             push(o, r, m, "", sliced);
@@ -118,12 +149,18 @@ pub fn candidates(scene: &Scene, task_type: TaskType) -> Vec<TaskCandidate> {
 /// the rest, so that scenes with many receptacles do not favour their objects.
 pub fn sample_task(scene: &Scene, task_type: TaskType, rng: &mut Rng) -> Option<TaskParams> {
     let all = candidates(scene, task_type);
-    let objects: BTreeSet<(&str, bool)> = all.iter().map(|c| (c.params.object_target.as_str(), c.params.object_sliced)).collect();
+    let objects: BTreeSet<(&str, bool)> = all
+        .iter()
+        .map(|c| (c.params.object_target.as_str(), c.params.object_sliced))
+        .collect();
     let objects: Vec<_> = objects.into_iter().collect();
     if objects.is_empty() {
         return None;
     }
     let pick = objects[rng.below(objects.len())];
-    let with: Vec<&TaskCandidate> = all.iter().filter(|c| (c.params.object_target.as_str(), c.params.object_sliced) == pick).collect();
+    let with: Vec<&TaskCandidate> = all
+        .iter()
+        .filter(|c| (c.params.object_target.as_str(), c.params.object_sliced) == pick)
+        .collect();
     Some(with[rng.below(with.len())].params.clone())
 }

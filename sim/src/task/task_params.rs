@@ -23,15 +23,40 @@ pub struct TaskParams {
 impl TaskParams {
     /// The type the goal conditions are about: `object_target`, or its sliced type.
     pub fn goal_object(&self) -> String {
-        if self.object_sliced { format!("{}Sliced", self.object_target) } else { self.object_target.clone() }
+        if self.object_sliced {
+            format!("{}Sliced", self.object_target)
+        } else {
+            self.object_target.clone()
+        }
     }
 
     /// ALFRED's task folder name, e.g. `pick_heat_then_place_in_recep-Apple-None-CounterTop-kitchen_1`.
     pub fn folder_name(&self, scene: &str) -> String {
-        let or_none = |s: &str| if s.is_empty() { "None".to_string() } else { s.to_string() };
-        let object = if self.object_sliced { format!("{}Sliced", self.object_target) } else { self.object_target.clone() };
-        let last = if self.task_type == TaskType::LookAtObjInLight { or_none(&self.toggle_target) } else { or_none(&self.parent_target) };
-        format!("{}-{}-{}-{}-{}", self.task_type.name(), object, or_none(&self.mrecep_target), last, scene)
+        let or_none = |s: &str| {
+            if s.is_empty() {
+                "None".to_string()
+            } else {
+                s.to_string()
+            }
+        };
+        let object = if self.object_sliced {
+            format!("{}Sliced", self.object_target)
+        } else {
+            self.object_target.clone()
+        };
+        let last = if self.task_type == TaskType::LookAtObjInLight {
+            or_none(&self.toggle_target)
+        } else {
+            or_none(&self.parent_target)
+        };
+        format!(
+            "{}-{}-{}-{}-{}",
+            self.task_type.name(),
+            object,
+            or_none(&self.mrecep_target),
+            last,
+            scene
+        )
     }
 
     /// Goal conditions this task counts.

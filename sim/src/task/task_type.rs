@@ -51,7 +51,9 @@ impl TaskType {
     pub fn rooms(self) -> &'static [RoomType] {
         use RoomType::*;
         match self {
-            TaskType::PickAndPlaceSimple | TaskType::PickTwoObjAndPlace => &[Kitchen, LivingRoom, Bedroom, Bathroom],
+            TaskType::PickAndPlaceSimple | TaskType::PickTwoObjAndPlace => {
+                &[Kitchen, LivingRoom, Bedroom, Bathroom]
+            }
             TaskType::LookAtObjInLight => &[LivingRoom, Bedroom],
             TaskType::PickCleanThenPlaceInRecep => &[Kitchen, Bathroom],
             TaskType::PickHeatThenPlaceInRecep | TaskType::PickCoolThenPlaceInRecep => &[Kitchen],
@@ -89,7 +91,10 @@ mod tests {
     fn names_round_trip_and_match_serde() {
         for t in TaskType::ALL {
             assert_eq!(TaskType::from_name(t.name()), Some(t));
-            assert_eq!(serde_json::to_string(&t).unwrap(), format!("\"{}\"", t.name()));
+            assert_eq!(
+                serde_json::to_string(&t).unwrap(),
+                format!("\"{}\"", t.name())
+            );
         }
     }
 }
