@@ -16,7 +16,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// The main job: load the bundled scenes, walk the agent to every receptacle, print results.
+    /// The main job: check the bundled scenes, generate an unseen split, evaluate the expert, write a GIF.
     Run(commands::run::RunArgs),
     /// Work with scene files.
     #[command(subcommand)]

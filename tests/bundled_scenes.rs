@@ -19,16 +19,39 @@ fn every_bundled_scene_loads() {
 }
 
 #[test]
-fn the_main_job_visits_every_receptacle_without_a_failed_action() {
-    let out = common::hearth().arg("run").output().unwrap();
+fn the_main_job_generates_an_unseen_split_scores_the_expert_and_writes_a_gif() {
+    let dir = std::env::temp_dir().join(format!("hearth-main-job-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = common::hearth()
+        .args(["run", "--episodes", "14", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         out.status.success(),
         "{stdout}\n{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    assert!(
-        stdout.contains("kitchen_1") && stdout.contains("living_room_1"),
-        "{stdout}"
+    for row in [
+        "pick_and_place_simple",
+        "look_at_obj_in_light",
+        "GotoLocation",
+        "all ",
+    ] {
+        assert!(stdout.contains(row), "table lacks {row}:\n{stdout}");
+    }
+    let results: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("results.json")).unwrap()).unwrap();
+    assert_eq!(
+        (results["sr"].as_f64(), results["episodes"].as_u64()),
+        (Some(100.0), Some(14))
     );
+    let gif = std::fs::read(dir.join("episode.gif")).unwrap();
+    assert!(
+        gif.starts_with(b"GIF89a") && gif.len() > 10_000,
+        "{} bytes",
+        gif.len()
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -7,9 +7,12 @@ use crate::geometry::OrientedBox;
 /// How far an object's bottom may sit from a receptacle's top and still rest on it, metres.
 pub const REST_TOLERANCE_M: f32 = 0.03;
 
+/// Surfaces whose tops differ by less than this, metres, count as level.
+const LEVEL_M: f32 = 0.01;
+
 /// For every object box, the owner of the surface it rests on: of the `surfaces` (owner, box)
 /// whose top lies within [`REST_TOLERANCE_M`] of the object's bottom and whose footprint holds
-/// the object's centre, the highest; never the object itself.
+/// the object's centre, the highest, and of level ones the smallest; never the object itself.
 pub fn resting_on(
     objects: &[OrientedBox],
     surfaces: &[(usize, OrientedBox)],
@@ -20,14 +23,25 @@ pub fn resting_on(
         .map(|(i, b)| {
             let centre = Vec2::new(b.center.x, b.center.z);
             let bottom = b.bottom();
-            surfaces
+            let under: Vec<&(usize, OrientedBox)> = surfaces
                 .iter()
                 .filter(|(owner, s)| {
                     *owner != i
                         && (s.top() - bottom).abs() <= REST_TOLERANCE_M
                         && s.footprint_contains(centre)
                 })
-                .max_by(|a, b| a.1.top().total_cmp(&b.1.top()).then(b.0.cmp(&a.0)))
+                .collect();
+            // The highest surface; among surfaces level with it (a sink basin set into a
+            // counter), the smallest, which is the more specific receptacle.
+            let top = under
+                .iter()
+                .map(|(_, s)| s.top())
+                .fold(f32::NEG_INFINITY, f32::max);
+            let area = |s: &OrientedBox| s.half_extents.x * s.half_extents.z;
+            under
+                .into_iter()
+                .filter(|(_, s)| s.top() >= top - LEVEL_M)
+                .min_by(|a, b| area(&a.1).total_cmp(&area(&b.1)).then(a.0.cmp(&b.0)))
                 .map(|(owner, _)| *owner)
         })
         .collect()

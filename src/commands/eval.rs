@@ -64,6 +64,9 @@ pub struct EvalArgs {
     /// Environment configuration (agent, physics, render), RON or JSON.
     #[arg(long)]
     pub config: Option<PathBuf>,
+    /// Exit with status 1 when the success rate (percent) is below this (for CI gates).
+    #[arg(long)]
+    pub min_sr: Option<f64>,
 }
 
 struct EpisodeResult {
@@ -212,6 +215,12 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
     if let Some(out) = &args.out {
         write_atomic(out, serde_json::to_string_pretty(&metrics)?.as_bytes())?;
         println!("wrote {}", out.display());
+    }
+    if let Some(min) = args.min_sr {
+        if metrics.sr < min {
+            eprintln!("SR {:.2} is below the required {min:.2}", metrics.sr);
+            return Ok(ExitCode::FAILURE);
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -1,158 +1,110 @@
-//! `hearth run`: the main job on the bundled scenes. At this stage: load and validate every
-//! scene, then walk the agent from its start to face every receptacle in turn, along shortest
-//! paths on the reachable grid, and report what happened.
+//! `hearth run`: the main job on the bundled scenes. Checks the scenes, generates a small
+//! unseen split with the expert, evaluates the expert on it closed-loop, prints the table and
+//! writes the results and one episode as a GIF.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
-use std::time::Instant;
 
+use anyhow::Context;
 use clap::Args;
-use glam::{Vec2, Vec3};
-use serde::Serialize;
-use sim::{Action, Env, EnvConfig, LoadOptions, load_scene};
+use sim::dataset::{TrajData, replay_frames};
+use sim::metrics::SplitMetrics;
+use sim::output::{encode_gif, rgb_image, write_atomic};
+use sim::{Env, LoadOptions, load_scene};
+
+use super::dataset_dir::{load_scenes, markers, splits_manifest};
 
 #[derive(Args)]
 pub struct RunArgs {
-    /// Scene files or folders. Default: the bundled `scenes/` folder.
-    pub paths: Vec<PathBuf>,
-    /// Also write the results as JSON to this file.
+    /// Where the dataset, results.json and episode.gif go.
+    #[arg(long, default_value = "hearth-run")]
+    pub out: PathBuf,
+    /// The split to generate and evaluate.
+    #[arg(long, default_value = "valid_unseen")]
+    pub split: String,
+    /// Episodes to generate (the seven task types in turn).
+    #[arg(long, default_value_t = 70)]
+    pub episodes: u64,
+    /// Worker threads. Default: one per core.
     #[arg(long)]
-    pub out: Option<PathBuf>,
-}
-
-/// One scene's tour.
-#[derive(Serialize)]
-struct TourResult {
-    scene: String,
-    objects: usize,
-    reachable_positions: usize,
-    receptacles: usize,
-    receptacles_visited: usize,
-    actions: usize,
-    failed_actions: usize,
-    walked_m: f32,
-    steps_per_s: f64,
+    pub jobs: Option<usize>,
 }
 
 pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
-    let paths = if args.paths.is_empty() {
-        vec![super::bundled_scenes_dir()]
-    } else {
-        args.paths
-    };
-    let files = super::scene_files(&paths)?;
-    if files.is_empty() {
-        anyhow::bail!("no scene files found in {paths:?}");
+    // 1. The bundled scenes load and pass every check.
+    let files = super::scene_files(&[super::bundled_scenes_dir()])?;
+    for f in &files {
+        load_scene(f, &LoadOptions::default())?;
     }
-    let options = LoadOptions::default();
-    let mut results = Vec::new();
-    for file in &files {
-        let scene = Arc::new(load_scene(file, &options)?);
-        results.push(tour(scene)?);
-    }
-    print_table(&results);
-    if let Some(out) = &args.out {
-        let text = serde_json::to_string_pretty(&results)?;
-        let tmp = out.with_extension("json.tmp");
-        std::fs::write(&tmp, text).map_err(|e| anyhow::anyhow!("{}: {e}", tmp.display()))?;
-        std::fs::rename(&tmp, out).map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
-        println!("wrote {}", out.display());
-    }
-    let all_visited = results
-        .iter()
-        .all(|r| r.receptacles_visited == r.receptacles && r.failed_actions == 0);
-    Ok(if all_visited {
+    println!(
+        "checked {} bundled scenes and the splits manifest",
+        files.len()
+    );
+    // 2. Expert demonstrations of an unseen split.
+    let data = args.out.join("data");
+    super::generate::run(super::generate::GenArgs {
+        split: args.split.clone(),
+        episodes: args.episodes,
+        out: data.clone(),
+        jobs: args.jobs,
+        shard: "0/1".parse().map_err(anyhow::Error::msg)?,
+        frames: false,
+        seed: 0,
+        annotations: 3,
+        scenes: None,
+        renderer: sim::render::RendererKind::Cpu,
+        config: None,
+    })?;
+    // 3. The expert, closed-loop, under ALFRED's limits.
+    let results = args.out.join("results.json");
+    super::eval::run(super::eval::EvalArgs {
+        agent: super::eval::AgentKind::Expert,
+        data: data.clone(),
+        split: args.split.clone(),
+        out: Some(results.clone()),
+        save_frames: None,
+        limit: None,
+        no_subgoals: false,
+        jobs: args.jobs,
+        seed: 0,
+        scenes: None,
+        renderer: sim::render::RendererKind::Cpu,
+        config: None,
+        min_sr: None,
+    })?;
+    // 4. One episode to look at.
+    let gif = args.out.join("episode.gif");
+    let first = markers(&data, &args.split)?
+        .into_values()
+        .find(|m| m.failure.is_none())
+        .context("no episode was generated")?;
+    let traj = TrajData::load(&data.join(&first.path).join("traj_data.json"))?;
+    let splits = splits_manifest(None)?;
+    let (_, scene) =
+        load_scenes(&splits, std::slice::from_ref(&traj.scene.hearth_scene))?.remove(0);
+    let mut config = sim::EnvConfig::default();
+    config.render.renderer = sim::render::RendererKind::Cpu;
+    config.render.on_demand = true;
+    let mut env = Env::new(config, Arc::clone(&scene), 0)?;
+    let frames = replay_frames(&mut env, scene, &traj)?;
+    let images: Vec<_> = frames.iter().map(rgb_image).collect();
+    write_atomic(&gif, &encode_gif(&images, 30)?)?;
+    let goal = traj
+        .turk_annotations
+        .anns
+        .first()
+        .map(|a| a.task_desc.as_str())
+        .unwrap_or("");
+    println!(
+        "wrote {} ({} frames): \"{goal}\"",
+        gif.display(),
+        images.len()
+    );
+    let metrics: SplitMetrics = serde_json::from_str(&std::fs::read_to_string(&results)?)?;
+    Ok(if metrics.sr == 100.0 {
         ExitCode::SUCCESS
     } else {
         ExitCode::FAILURE
     })
-}
-
-fn tour(scene: Arc<sim::Scene>) -> anyhow::Result<TourResult> {
-    let config = EnvConfig::default();
-    let reach = config.agent.visibility_distance_m;
-    let camera_y = config.agent.camera_height_m;
-    let mut env = Env::new(config, scene.clone(), 0)?;
-    let targets: Vec<usize> = (0..scene.entities.len())
-        .filter(|&i| scene.object_type(i).is_receptacle() && !scene.object_type(i).pickupable)
-        .collect();
-    let graph = env.nav_graph().clone();
-    let mut result = TourResult {
-        scene: scene.name.clone(),
-        objects: scene.entities.len(),
-        reachable_positions: graph.len(),
-        receptacles: targets.len(),
-        receptacles_visited: 0,
-        actions: 0,
-        failed_actions: 0,
-        walked_m: 0.0,
-        steps_per_s: 0.0,
-    };
-    let started = Instant::now();
-    for &t in &targets {
-        let bounds = scene.entities[t].bounds();
-        let facing = |cell: usize, heading: usize| {
-            let p = graph.position(cell);
-            let camera = Vec3::new(p.x, camera_y, p.y);
-            let nearest = bounds.closest_point(camera);
-            if nearest.distance(camera) > reach {
-                return false;
-            }
-            let to = Vec2::new(nearest.x - p.x, nearest.z - p.y);
-            let r = (heading as f32 * 90.0).to_radians();
-            to.length() < 1e-3
-                || Vec2::new(r.sin(), r.cos()).dot(to.normalize())
-                    >= std::f32::consts::FRAC_1_SQRT_2
-        };
-        let Some(plan) = graph.plan(env.agent(), facing) else {
-            continue;
-        };
-        for action in &plan {
-            let before = env.agent().position;
-            let r = env.step(action);
-            result.actions += 1;
-            if !r.success {
-                result.failed_actions += 1;
-                eprintln!(
-                    "{}: step {} {action} at {:?} failed: {}",
-                    scene.name,
-                    result.actions,
-                    before,
-                    r.error.unwrap_or_default()
-                );
-            }
-            if *action == Action::MoveAhead {
-                result.walked_m += (env.agent().position - before).length();
-            }
-        }
-        result.receptacles_visited += 1;
-    }
-    let secs = started.elapsed().as_secs_f64();
-    result.steps_per_s = if secs > 0.0 {
-        result.actions as f64 / secs
-    } else {
-        0.0
-    };
-    Ok(result)
-}
-
-fn print_table(results: &[TourResult]) {
-    println!(
-        "{:<18} {:>7} {:>9} {:>12} {:>7} {:>6} {:>8} {:>10}",
-        "scene", "objects", "reachable", "receptacles", "actions", "failed", "walked_m", "steps/s"
-    );
-    for r in results {
-        println!(
-            "{:<18} {:>7} {:>9} {:>12} {:>7} {:>6} {:>8.2} {:>10.0}",
-            r.scene,
-            r.objects,
-            r.reachable_positions,
-            format!("{}/{}", r.receptacles_visited, r.receptacles),
-            r.actions,
-            r.failed_actions,
-            r.walked_m,
-            r.steps_per_s
-        );
-    }
 }

@@ -89,11 +89,11 @@ pub fn record_episode(
             last_error = format!("{}: nowhere to start", scene.name);
             continue;
         };
-        let Some(task) = sample_task(scene, task_type, &mut rng) else {
+        let start_metadata = env.metadata();
+        let Some(task) = sample_task(scene, &start_metadata, task_type, &mut rng) else {
             last_error = format!("{}: no {task_type} task", scene.name);
             continue;
         };
-        let start_metadata = env.metadata();
         let demo = match solve(env, &task, req.expert) {
             Ok(d) => d,
             Err(e) => {

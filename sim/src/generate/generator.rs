@@ -163,7 +163,15 @@ impl Gen<'_> {
         let t = self.cat.by_name(kind);
         let yaw = crate::types::wrap_deg(yaw);
         if t.is_some_and(|t| t.toggleable) && matches!(kind, "DeskLamp" | "FloorLamp") {
-            it.on = self.chance(0.5);
+            // The first lamp starts off, as ALFRED's look-at task needs one to switch on;
+            // others are on half the time.
+            let lamps_before = self
+                .l
+                .furniture
+                .iter()
+                .filter(|f| matches!(f.kind.as_str(), "DeskLamp" | "FloorLamp"))
+                .count();
+            it.on = lamps_before > 0 && self.chance(0.5);
         }
         self.l.furniture.push(it);
         self.l.furniture_tops.push((rect, y + h));
@@ -342,10 +350,11 @@ impl Gen<'_> {
                 if self.wall_piece("SideTable", None).is_none() {
                     return false;
                 }
-                if self.chance(0.5) {
-                    self.on_furniture("DeskLamp", &["SideTable"]);
+                let desk_lamp = self.chance(0.5) && self.on_furniture("DeskLamp", &["SideTable"]);
+                // Every living room has a lamp to switch on (ALFRED's look-at task).
+                if self.wall_piece("FloorLamp", None).is_none() && !desk_lamp {
+                    return false;
                 }
-                self.wall_piece("FloorLamp", None);
                 self.wall_piece("GarbageCan", None);
                 self.wall_piece("HousePlant", None);
                 for kind in ["ArmChair", "Dresser", "DiningTable"] {
@@ -360,14 +369,17 @@ impl Gen<'_> {
                 {
                     return false;
                 }
-                if self.chance(self.freq("DeskLamp")) {
-                    self.on_furniture("DeskLamp", &["SideTable"]);
-                }
+                // Every bedroom has a lamp to switch on (ALFRED's look-at task).
+                let mut lamp = self.chance(self.freq("DeskLamp"))
+                    && self.on_furniture("DeskLamp", &["SideTable"]);
                 if self.chance(self.freq("Desk"))
                     && self.wall_piece("Desk", None).is_some()
-                    && self.chance(0.7)
+                    && (self.chance(0.7) || !lamp)
                 {
-                    self.on_furniture("DeskLamp", &["Desk"]);
+                    lamp |= self.on_furniture("DeskLamp", &["Desk"]);
+                }
+                if !lamp && !self.on_furniture("DeskLamp", &["SideTable"]) {
+                    return false;
                 }
                 if self.wall_piece("Dresser", None).is_none() {
                     return false;
@@ -412,12 +424,13 @@ impl Gen<'_> {
                     if hx > hz { 0.2 } else { 0.15 },
                     if hx > hz { 0.15 } else { 0.2 },
                 );
+                // The basin is kept clear: it is small, and the clean task needs room in it.
                 self.l.surfaces.push(Surface {
                     rect: basin,
                     yaw,
                     top_m: 0.85,
                     owner: "SinkBasin".into(),
-                    taken: Vec::new(),
+                    taken: vec![basin],
                 });
                 self.l.surfaces.push(Surface {
                     rect,
@@ -503,13 +516,27 @@ impl Gen<'_> {
             .filter(|t| t.pickupable && t.sliced_from.is_none())
             .filter_map(|t| t.room_frequency.get(room).map(|f| (t.name.clone(), *f)))
             .collect();
-        for (name, f) in optional {
-            if self.chance(f) {
+        for (name, f) in &optional {
+            if self.chance(*f) {
                 kinds.push(name.clone());
             }
-            if f >= 0.9 && self.chance(0.4) {
-                kinds.push(name);
+            if *f >= 0.9 && self.chance(0.4) {
+                kinds.push(name.clone());
             }
+        }
+        // At least one type twice, for ALFRED's two-object task.
+        let twice = kinds
+            .iter()
+            .enumerate()
+            .any(|(i, k)| kinds[..i].contains(k));
+        let common: Vec<&String> = optional
+            .iter()
+            .filter(|(n, f)| *f >= 0.5 && kinds.contains(n))
+            .map(|(n, _)| n)
+            .collect();
+        if !twice && !common.is_empty() {
+            let extra = common[self.rng.below(common.len())].clone();
+            kinds.push(extra);
         }
         for (n, kind) in kinds.into_iter().enumerate() {
             let Some(t) = self.cat.by_name(&kind) else {

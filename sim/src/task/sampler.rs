@@ -7,8 +7,9 @@
 
 use std::collections::BTreeSet;
 
-use super::{TaskParams, TaskType};
+use super::{TaskParams, TaskType, evaluate};
 use crate::catalogue::ObjectType;
+use crate::env::Metadata;
 use crate::rng::Rng;
 use crate::scene::Scene;
 
@@ -92,7 +93,12 @@ pub fn candidates(scene: &Scene, task_type: TaskType) -> Vec<TaskCandidate> {
                     }
                 }
                 TaskType::LookAtObjInLight => {
-                    for lamp in LAMPS.iter().filter(|l| present.contains(*l)) {
+                    // As in ALFRED, the lamp must be switched on: one of its type starts off.
+                    let off = |l: &str| {
+                        (0..scene.entities.len())
+                            .any(|i| types[i].name == l && !scene.entities[i].initial_state.is_on)
+                    };
+                    for lamp in LAMPS.iter().filter(|l| off(l)) {
                         push(o, "", "", lamp, sliced);
                     }
                 }
@@ -146,9 +152,18 @@ pub fn candidates(scene: &Scene, task_type: TaskType) -> Vec<TaskCandidate> {
 }
 
 /// Draws a task of `task_type` from `scene`'s candidates with `rng`: first an object type, then
-/// the rest, so that scenes with many receptacles do not favour their objects.
-pub fn sample_task(scene: &Scene, task_type: TaskType, rng: &mut Rng) -> Option<TaskParams> {
-    let all = candidates(scene, task_type);
+/// the rest, so that scenes with many receptacles do not favour their objects. Tasks whose goal
+/// the world `start` describes already meets are left out.
+pub fn sample_task(
+    scene: &Scene,
+    start: &Metadata,
+    task_type: TaskType,
+    rng: &mut Rng,
+) -> Option<TaskParams> {
+    let all: Vec<TaskCandidate> = candidates(scene, task_type)
+        .into_iter()
+        .filter(|c| !evaluate(&c.params, start).success)
+        .collect();
     let objects: BTreeSet<(&str, bool)> = all
         .iter()
         .map(|c| (c.params.object_target.as_str(), c.params.object_sliced))

@@ -1,0 +1,393 @@
+//! The benchmark end to end: tasks are solvable, the expert's demonstrations replay, datasets
+//! are deterministic, shard and resume, and evaluation scores the expert and a random agent.
+
+mod common;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use rayon::prelude::*;
+use sim::agent::{ExpertAgent, RandomAgent};
+use sim::dataset::{TrajData, read_npy_u8, replay_frames};
+use sim::evaluation::{EvalLimits, run_episode};
+use sim::expert::{ExpertConfig, solve};
+use sim::rng::Rng;
+use sim::splits::{SPLIT_NAMES, Splits};
+use sim::task::{TaskType, sample_task};
+use sim::{Env, EnvConfig, LoadOptions, Scene};
+
+fn config() -> EnvConfig {
+    let mut c = EnvConfig::default();
+    c.render.renderer = sim::render::RendererKind::Cpu;
+    c.render.threads = 1;
+    c.render.on_demand = true;
+    c
+}
+
+/// Solves one task of `t` in `scene`, trying a few draws; the demonstration if one is solved.
+fn solve_some(
+    env: &mut Env,
+    scene: &Arc<Scene>,
+    t: TaskType,
+    tries: u64,
+) -> Option<sim::expert::Demonstration> {
+    (0..tries).find_map(|k| {
+        let mut rng = Rng::new(k * 131 + t as u64);
+        env.reset(scene.clone(), k);
+        let task = sample_task(scene, &env.metadata(), t, &mut rng)?;
+        solve(env, &task, &ExpertConfig::default()).ok()
+    })
+}
+
+#[test]
+fn every_task_type_a_room_allows_is_solvable_in_every_scene_of_the_splits() {
+    let splits = Splits::load(&common::repo().join("scenes/splits.ron")).unwrap();
+    let mut refs: Vec<_> = SPLIT_NAMES
+        .iter()
+        .flat_map(|s| splits.scenes(s).to_vec())
+        .collect();
+    refs.sort();
+    refs.dedup();
+    let missing: Vec<String> = refs
+        .par_iter()
+        .flat_map_iter(|r| {
+            let scene = Arc::new(splits.load_scene(r, &LoadOptions::default()).unwrap());
+            let mut env = Env::new(config(), scene.clone(), 0).unwrap();
+            TaskType::ALL
+                .into_iter()
+                .filter(|t| t.rooms().contains(&scene.room_type))
+                .filter(|&t| solve_some(&mut env, &scene, t, 12).is_none())
+                .map(|t| format!("{} {t}", r.name()))
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    assert!(missing.is_empty(), "no solvable task for: {missing:?}");
+}
+
+#[test]
+fn expert_demonstrations_succeed_when_replayed_closed_loop_through_masks() {
+    let scene = Arc::new(
+        sim::load_scene(
+            &common::repo().join("scenes/kitchen_1.ron"),
+            &LoadOptions::default(),
+        )
+        .unwrap(),
+    );
+    let mut env = Env::new(config(), scene.clone(), 0).unwrap();
+    for t in TaskType::ALL
+        .into_iter()
+        .filter(|t| t.rooms().contains(&scene.room_type))
+    {
+        let demo = solve_some(&mut env, &scene, t, 12)
+            .unwrap_or_else(|| panic!("no {t} task solved in kitchen_1"));
+        // Every interaction names its target by a mask, as a learned agent must.
+        for a in demo.actions.iter().filter(|a| a.action.target().is_some()) {
+            assert!(
+                matches!(a.action.target(), Some(sim::action::Target::Mask(_))),
+                "{t}: {:?}",
+                a.action.name()
+            );
+        }
+        assert!(
+            demo.subgoals
+                .iter()
+                .any(|s| s.kind == sim::expert::SubgoalKind::GotoLocation),
+            "{t}"
+        );
+    }
+}
+
+/// Runs `hearth` and returns stderr; panics on failure.
+fn hearth(args: &[&str]) -> String {
+    let out = common::hearth().args(args).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(
+        out.status.success(),
+        "hearth {args:?} failed:\n{}\n{stderr}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    stderr
+}
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("hearth-bench-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// Every file under `dir` but the manifest, with its bytes.
+fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if !p.ends_with("manifest.json") {
+                out.insert(
+                    p.strip_prefix(dir).unwrap().display().to_string(),
+                    std::fs::read(&p).unwrap(),
+                );
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn datasets_are_deterministic_and_shards_and_resumed_runs_make_the_same_files() {
+    let (a, b, c) = (temp("a"), temp("b"), temp("c"));
+    let make = |dir: &Path, extra: &[&str]| {
+        let mut args = vec![
+            "gen",
+            "--split",
+            "valid_unseen",
+            "--episodes",
+            "14",
+            "--out",
+            dir.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        hearth(&args)
+    };
+    make(&a, &[]);
+    make(&b, &["--shard", "0/2", "--jobs", "1"]);
+    make(&b, &["--shard", "1/2"]);
+    let whole = files(&a);
+    assert_eq!(
+        whole
+            .keys()
+            .filter(|k| k.ends_with("traj_data.json"))
+            .count(),
+        14
+    );
+    assert_eq!(
+        files(&b),
+        whole,
+        "two shards in one folder make the unsharded dataset"
+    );
+    // Interrupted: some episodes finished, one half-written, the rest missing.
+    make(&c, &[]);
+    let markers: Vec<PathBuf> = std::fs::read_dir(c.join("valid_unseen/index"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    for m in markers.iter().take(5) {
+        std::fs::remove_file(m).unwrap();
+    }
+    let some_traj = c.join(
+        whole
+            .keys()
+            .find(|k| k.ends_with("traj_data.json"))
+            .unwrap(),
+    );
+    std::fs::write(&some_traj, b"{\"task_id\": \"trunc").unwrap();
+    let note = make(&c, &[]);
+    assert!(
+        note.contains("5 of this shard's 14 episodes to make"),
+        "{note}"
+    );
+    let resumed = files(&c);
+    // The truncated file belongs to a finished episode only if its marker survived; either way
+    // a rerun without that marker rewrites it. Compare everything else byte for byte.
+    for (k, v) in &whole {
+        if c.join(k) != some_traj {
+            assert_eq!(resumed.get(k), Some(v), "{k} differs after resuming");
+        }
+    }
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["summary"]["valid_unseen"]["episodes"], 14);
+    assert!(
+        manifest["summary"]["valid_unseen"]["language"]["vocabulary"]
+            .as_u64()
+            .unwrap()
+            > 100,
+        "{manifest}"
+    );
+    for d in [a, b, c] {
+        std::fs::remove_dir_all(d).unwrap();
+    }
+}
+
+#[test]
+fn frames_are_written_as_png_and_npy_and_match_a_replay() {
+    let dir = temp("frames");
+    hearth(&[
+        "gen",
+        "--split",
+        "valid_unseen",
+        "--episodes",
+        "2",
+        "--frames",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    let episode = dir.join(manifest["splits"]["valid_unseen"][1].as_str().unwrap());
+    let traj = TrajData::load(&episode.join("traj_data.json")).unwrap();
+    // traj_data.json round-trips through the schema unchanged.
+    let text = std::fs::read_to_string(episode.join("traj_data.json")).unwrap();
+    assert_eq!(serde_json::to_string_pretty(&traj).unwrap(), text);
+    let n = traj.plan.low_actions.len() + 1;
+    assert_eq!(traj.images.len(), n);
+    assert!(
+        episode
+            .join("raw_images")
+            .join(&traj.images[n - 1].image_name)
+            .exists()
+    );
+    let (shape, data) = read_npy_u8(
+        &std::fs::read(episode.join("frames.npy")).unwrap(),
+        "frames.npy",
+    )
+    .unwrap();
+    assert_eq!(shape, vec![n, 300, 300, 3]);
+    let splits = Splits::load(&common::repo().join("scenes/splits.ron")).unwrap();
+    let scene = Arc::new(
+        splits
+            .load_scene(&traj.scene.hearth_scene, &LoadOptions::default())
+            .unwrap(),
+    );
+    let mut env = Env::new(config(), scene.clone(), 0).unwrap();
+    let frames = replay_frames(&mut env, scene, &traj).unwrap();
+    let replayed: Vec<u8> = frames.iter().flat_map(|f| f.rgb.iter().copied()).collect();
+    assert!(
+        replayed == data,
+        "a replay draws the frames the dataset holds"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn evaluation_scores_the_expert_at_100_and_a_random_agent_near_zero() {
+    let dir = temp("eval");
+    hearth(&[
+        "gen",
+        "--split",
+        "valid_unseen",
+        "--episodes",
+        "21",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let results = dir.join("expert.json");
+    hearth(&[
+        "eval",
+        "--agent",
+        "expert",
+        "--data",
+        dir.to_str().unwrap(),
+        "--split",
+        "valid_unseen",
+        "--out",
+        results.to_str().unwrap(),
+        "--min-sr",
+        "100",
+    ]);
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&results).unwrap()).unwrap();
+    for key in ["sr", "gc", "plwsr", "plwgc"] {
+        assert_eq!(r[key].as_f64(), Some(100.0), "{key}: {r}");
+    }
+    assert_eq!(r["by_task_type"].as_object().unwrap().len(), 7);
+    assert!(
+        r["by_subgoal"]["GotoLocation"]["sr"].as_f64() == Some(100.0),
+        "{}",
+        r["by_subgoal"]
+    );
+    // The random agent, in-process: it almost never finishes a task.
+    let splits = Splits::load(&common::repo().join("scenes/splits.ron")).unwrap();
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    let mut outcomes = Vec::new();
+    for p in manifest["splits"]["valid_unseen"].as_array().unwrap() {
+        let traj = TrajData::load(&dir.join(p.as_str().unwrap()).join("traj_data.json")).unwrap();
+        let demo = traj.demonstration().unwrap();
+        let scene = Arc::new(
+            splits
+                .load_scene(&traj.scene.hearth_scene, &LoadOptions::default())
+                .unwrap(),
+        );
+        let mut env = Env::new(config(), scene.clone(), 0).unwrap();
+        let mut random = RandomAgent::new(7);
+        outcomes.push(
+            run_episode(
+                &mut env,
+                scene.clone(),
+                &traj,
+                &demo,
+                &mut random,
+                &EvalLimits::default(),
+                None,
+            )
+            .unwrap(),
+        );
+        let expert = run_episode(
+            &mut env,
+            scene,
+            &traj,
+            &demo,
+            &mut ExpertAgent::default(),
+            &EvalLimits::default(),
+            None,
+        )
+        .unwrap();
+        assert!(
+            expert.success && expert.steps == demo.actions.len(),
+            "{}",
+            traj.task_id
+        );
+    }
+    let m = sim::metrics::MetricSet::of(&outcomes);
+    assert!(m.sr < 5.0 && m.plwsr < 5.0, "random agent: {m:?}");
+    assert!(
+        outcomes
+            .iter()
+            .all(|o| o.stop != sim::metrics::StopReason::Stop),
+        "the random agent never stops on its own"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn instructions_vary_between_annotators_and_describe_the_walk() {
+    let scene = Arc::new(
+        sim::load_scene(
+            &common::repo().join("scenes/kitchen_2.ron"),
+            &LoadOptions::default(),
+        )
+        .unwrap(),
+    );
+    let mut env = Env::new(config(), scene.clone(), 0).unwrap();
+    let demo =
+        solve_some(&mut env, &scene, TaskType::PickHeatThenPlaceInRecep, 12).expect("a heat task");
+    let anns = sim::language::annotate(&demo, 3, 3);
+    assert_eq!(anns.len(), 3);
+    assert!(
+        anns.iter()
+            .all(|a| a.high_descs.len() == demo.subgoals.len())
+    );
+    assert!(
+        anns[0] != anns[1] || anns[1] != anns[2],
+        "three annotators wrote the same"
+    );
+    let heat = demo
+        .subgoals
+        .iter()
+        .position(|s| s.kind == sim::expert::SubgoalKind::HeatObject)
+        .unwrap();
+    assert!(
+        anns.iter()
+            .any(|a| a.high_descs[heat].to_lowercase().contains("microwave")),
+        "{anns:?}"
+    );
+    let stats = sim::language::LanguageStats::of(&anns);
+    assert!(
+        stats.vocabulary > 20 && stats.distinct_instructions_pct > 30.0,
+        "{stats:?}"
+    );
+}
