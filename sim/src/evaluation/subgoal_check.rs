@@ -8,7 +8,8 @@ use crate::expert::{Subgoal, SubgoalKind};
 ///
 /// - GotoLocation: the instance the expert went to is visible and within reach.
 /// - PickupObject: an object of the type is in the hand.
-/// - PutObject: the hand is empty and the object that was held rests in a receptacle of the type.
+/// - PutObject: the hand is empty and the object that was held rests in a receptacle of the type
+///   (directly or on something in it).
 /// - Clean/Heat/CoolObject: an object of the type is in the hand and was cleaned/heated/cooled.
 /// - SliceObject: a slice of the type exists.
 /// - ToggleObject: the lamp the expert switched on is on.
@@ -29,7 +30,7 @@ pub fn subgoal_done(s: &Subgoal, m: &Metadata) -> bool {
                 && m.objects.iter().any(|o| {
                     s.held_id.as_ref().is_none_or(|h| &o.id == h)
                         && o.object_type == arg(0)
-                        && o.parent_receptacles.first().is_some_and(|p| {
+                        && o.parent_receptacles.iter().any(|p| {
                             m.objects
                                 .iter()
                                 .any(|r| &r.id == p && r.object_type == arg(1))

@@ -449,7 +449,19 @@ impl Run<'_> {
         }
         let action = Action::interaction(verb, Target::Mask(mask)).expect("a known verb");
         let id = self.env.entities()[i].id.clone();
-        self.step(k, action, Some(id))
+        let held = self.env.held();
+        self.step(k, action, Some(id))?;
+        // What is put down must stay there: a learner is judged on it (the subgoal check).
+        if let (PUT, Some(h)) = (verb, held) {
+            if !self.parents_of(h).contains(&i) {
+                return Err(format!(
+                    "{} did not come to rest in or on {}",
+                    self.env.entities()[h].id,
+                    self.env.entities()[i].id
+                ));
+            }
+        }
+        Ok(())
     }
 
     fn step(

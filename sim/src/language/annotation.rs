@@ -93,6 +93,7 @@ fn articles(s: &str) -> String {
         out.push(match *w {
             "a" if next_vowel => "an",
             "A" if next_vowel => "An",
+            "a" if words.get(i + 1) == Some(&"keys") => "some",
             other => other,
         });
     }
