@@ -29,6 +29,8 @@ enum Command {
     Gen(commands::generate::GenArgs),
     /// Run an agent closed-loop on a dataset split and score it (SR, GC, PLWSR, PLWGC).
     Eval(commands::eval::EvalArgs),
+    /// Re-execute an episode from its traj_data.json and verify its final state and goal.
+    Replay(commands::replay::ReplayArgs),
 }
 
 fn main() -> ExitCode {
@@ -47,6 +49,7 @@ fn main() -> ExitCode {
         Command::Bench(args) => commands::bench::run(args),
         Command::Gen(args) => commands::generate::run(args),
         Command::Eval(args) => commands::eval::run(args),
+        Command::Replay(args) => commands::replay::run(args),
     };
     match result {
         Ok(code) => code,

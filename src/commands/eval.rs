@@ -37,7 +37,8 @@ pub struct EvalArgs {
     /// The split to evaluate.
     #[arg(long)]
     pub split: String,
-    /// Write the results (JSON) here.
+    /// Write the results (JSON) here. Finished episodes are kept in `<out>.parts/` until the
+    /// results are written, so a killed run resumes where it stopped.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Write each episode's frames as DIR/<task_id>/NNNN.png and DIR/<task_id>.gif.
@@ -69,6 +70,9 @@ pub struct EvalArgs {
     pub min_sr: Option<f64>,
 }
 
+/// One episode's result; with `--out`, also kept in `<out>.parts/<task_id>.json` so that an
+/// interrupted evaluation resumes without redoing finished episodes.
+#[derive(serde::Serialize, serde::Deserialize)]
 struct EpisodeResult {
     outcome: EpisodeOutcome,
     subgoals: Vec<(String, bool)>,
@@ -138,6 +142,23 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
         trajs.len(),
         args.split
     );
+    // Results of episodes an interrupted run finished, written one file each, atomically.
+    let parts = args.out.as_ref().map(|o| o.with_extension("parts"));
+    let part_of = |traj: &TrajData| {
+        parts
+            .as_ref()
+            .map(|d| d.join(format!("{}-{}.json", agent_name, traj.task_id)))
+    };
+    if let Some(d) = &parts {
+        std::fs::create_dir_all(d).with_context(|| d.display().to_string())?;
+    }
+    let done = trajs
+        .iter()
+        .filter(|t| part_of(t).is_some_and(|p| p.exists()))
+        .count();
+    if done > 0 {
+        eprintln!("resuming: {done} episodes already evaluated");
+    }
     let bar = progress(trajs.len() as u64, "episodes");
     let started = Instant::now();
     let results: anyhow::Result<Vec<EpisodeResult>> = pool.install(|| {
@@ -146,6 +167,14 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
             .map_init(
                 || None::<Env>,
                 |env, traj| {
+                    if let Some(p) = part_of(traj).filter(|p| p.exists()) {
+                        if let Ok(r) = serde_json::from_str::<EpisodeResult>(
+                            &std::fs::read_to_string(&p).unwrap_or_default(),
+                        ) {
+                            bar.inc(1);
+                            return Ok(r);
+                        }
+                    }
                     let scene = scenes[&traj.scene.hearth_scene].clone();
                     let env = match env {
                         Some(e) => e,
@@ -187,8 +216,12 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
                             subgoals.push((demo.subgoals[k].kind.name().to_string(), ok));
                         }
                     }
+                    let result = EpisodeResult { outcome, subgoals };
+                    if let Some(p) = part_of(traj) {
+                        write_atomic(&p, serde_json::to_string(&result)?.as_bytes())?;
+                    }
                     bar.inc(1);
-                    Ok(EpisodeResult { outcome, subgoals })
+                    Ok(result)
                 },
             )
             .collect()
@@ -215,6 +248,9 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
     if let Some(out) = &args.out {
         write_atomic(out, serde_json::to_string_pretty(&metrics)?.as_bytes())?;
         println!("wrote {}", out.display());
+        if let Some(d) = &parts {
+            std::fs::remove_dir_all(d).with_context(|| d.display().to_string())?;
+        }
     }
     if let Some(min) = args.min_sr {
         if metrics.sr < min {

@@ -125,6 +125,7 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
     let scenes = pool.install(|| load_scenes(&splits, &refs))?;
     std::fs::create_dir_all(args.out.join(&args.split).join("index"))
         .with_context(|| args.out.display().to_string())?;
+    remove_stale_temporaries(&args.out.join(&args.split).join("index"))?;
     let done = markers(&args.out, &args.split)?;
     let todo: Vec<u64> = (0..args.episodes)
         .filter(|i| i % args.shard.count == args.shard.index && !done.contains_key(i))
@@ -216,6 +217,9 @@ fn write_episode(out: &Path, split: &str, rec: Recording) -> anyhow::Result<Mark
         .join(&traj.task_id);
     let dir = out.join(&rel);
     std::fs::create_dir_all(&dir).with_context(|| dir.display().to_string())?;
+    // A killed run may have left temporary files here; the episode is rewritten whole.
+    remove_stale_temporaries(&dir)?;
+    remove_stale_temporaries(&dir.join("raw_images"))?;
     if !rec.frames.is_empty() {
         let images = dir.join("raw_images");
         std::fs::create_dir_all(&images).with_context(|| images.display().to_string())?;
@@ -302,6 +306,24 @@ pub fn write_manifest(out: &Path, seed: u64) -> anyhow::Result<()> {
                 .as_f64()
                 .unwrap_or(0.0)
         );
+    }
+    Ok(())
+}
+
+/// Removes the temporary files (`.NAME.tmpPID`) that an atomic write killed midway leaves.
+fn remove_stale_temporaries(dir: &Path) -> anyhow::Result<()> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Ok(());
+    };
+    for e in entries {
+        let p = e?.path();
+        let name = p
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        if name.starts_with('.') && name.contains(".tmp") {
+            std::fs::remove_file(&p).with_context(|| p.display().to_string())?;
+        }
     }
     Ok(())
 }

@@ -5,6 +5,7 @@ pub mod dataset_dir;
 pub mod eval;
 pub mod generate;
 pub mod play;
+pub mod replay;
 pub mod run;
 pub mod scene;
 

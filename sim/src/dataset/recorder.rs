@@ -150,6 +150,7 @@ pub fn record_episode(
             frame_height: config.render.height,
             goal_conditions: task.conditions(),
             subgoal_contexts: demo.subgoals.iter().map(|s| s.context.clone()).collect(),
+            final_state_digest: Some(super::state_digest(&env.metadata())),
         };
         let annotations = annotate(&demo, seed, req.annotations);
         let traj = TrajData::from_demonstration(&demo, info, scene_info, annotations);

@@ -184,6 +184,10 @@ pub struct HearthInfo {
     pub goal_conditions: u32,
     /// What the subgoals' instructions refer to, one per subgoal.
     pub subgoal_contexts: Vec<crate::expert::SubgoalContext>,
+    /// Digest of the world when the expert finished ([`state_digest`](super::state_digest)),
+    /// which `hearth replay` checks.
+    #[serde(default)]
+    pub final_state_digest: Option<String>,
 }
 
 impl TrajData {
