@@ -9,7 +9,7 @@ fuzz_target!(|data: &[u8]| {
             // A model that loads can be posed at any openness and scale.
             for openness in [0.0, 0.5, 1.0] {
                 let _ = model.place(glam::Vec3::ONE, openness);
-                let _ = model.frame(glam::Vec3::new(0.5, 2.0, 1.0), openness);
+                let _ = model.place(glam::Vec3::new(0.5, 2.0, 1.0), openness);
             }
         }
     }
