@@ -123,3 +123,22 @@ fn scene_generate_writes_a_file_that_scene_check_passes() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("unknown room type"));
 }
+
+#[test]
+fn about_a_third_of_kitchens_and_living_rooms_are_l_shaped_and_pass_scene_check() {
+    let options = LoadOptions::default();
+    for room in [RoomType::Kitchen, RoomType::LivingRoom, RoomType::Bedroom] {
+        let mut l_shaped = 0;
+        for seed in 0..60 {
+            let (text, scene) = generate(room, seed, &options).unwrap();
+            let file = sim::scene::parse_scene_file_str(&text, "gen.ron").unwrap();
+            if file.rooms[0].outline.len() == 6 {
+                l_shaped += 1;
+                assert!(text.contains("L-shaped"), "{room:?} {seed}");
+                // Walls follow the inner corner too: more than the four of a rectangle.
+                assert!(scene.walls.len() >= 6, "{room:?} {seed}: {} walls", scene.walls.len());
+            }
+        }
+        assert!((8..=35).contains(&l_shaped), "{room:?}: {l_shaped} of 60 L-shaped");
+    }
+}

@@ -673,9 +673,29 @@ fn attempt(
         RoomType::Bedroom => (3.75, 3.5),
         RoomType::Bathroom => (2.75, 2.5),
     };
-    let width = min_w + 0.25 * rng.below(9) as f32;
-    let depth = min_d + 0.25 * rng.below(7) as f32;
+    let mut width = min_w + 0.25 * rng.below(9) as f32;
+    let mut depth = min_d + 0.25 * rng.below(7) as f32;
     let door_wall = rng.below(4);
+    // Some rooms are L-shaped: a rectangle with one corner cut away (drawn from its own stream,
+    // so that rectangular rooms stay what they were).
+    let mut shape = Rng::new(seed ^ 0x4C5F_5348_4150_4521);
+    let l_percent = match room {
+        RoomType::Kitchen | RoomType::LivingRoom => 35,
+        RoomType::Bedroom => 25,
+        RoomType::Bathroom => 0,
+    };
+    let notch = (shape.below(100) < l_percent).then(|| {
+        width += 1.0;
+        depth += 1.0;
+        let corner = shape.below(4);
+        let nw = 1.0 + 0.25 * shape.below(3) as f32;
+        let nd = 1.0 + 0.25 * shape.below(3) as f32;
+        Notch {
+            corner,
+            width_m: nw,
+            depth_m: nd,
+        }
+    });
     let mut g = Gen {
         cat,
         rng,
@@ -692,9 +712,30 @@ fn attempt(
         },
     };
     let len = g.l.wall_length(door_wall);
-    let t = ((0.8 + (len - 1.6) * g.rng.below(1000) as f32 / 1000.0) * 4.0).round() / 4.0;
+    // The door keeps to the part of its wall the notch leaves.
+    let (lo, hi) = match notch
+        .as_ref()
+        .and_then(|n| n.span_on(door_wall, width, depth))
+    {
+        Some((a, b)) if a <= 0.0 => (b, len),
+        Some((a, _)) => (0.0, a),
+        None => (0.0, len),
+    };
+    if hi - lo < 1.6 {
+        return None;
+    }
+    let t = ((lo + 0.8 + (hi - lo - 1.6) * g.rng.below(1000) as f32 / 1000.0) * 4.0).round() / 4.0;
     let (_, _, _, door_rect) = g.l.against(door_wall, t, 1.1, 1.0);
     g.l.occupied.push(door_rect);
+    if let Some(n) = &notch {
+        // Nothing stands, hangs or starts in the cut-away corner.
+        g.l.occupied.push(n.rect(width, depth));
+        for wall in 0..4 {
+            if let Some((a, b)) = n.span_on(wall, width, depth) {
+                g.l.hangings.push((wall, a, b, 0.0, 10.0));
+            }
+        }
+    }
     g.l.hangings.push((door_wall, t - 0.55, t + 0.55, 0.0, 2.2));
     let at = match door_wall {
         0 => (t, 0.0),
@@ -719,14 +760,18 @@ fn attempt(
         name: Some(name.to_string()),
         room_type: room,
         description: format!(
-            "Generated {} {:.2} x {:.2} m (seed {seed}).",
+            "Generated {}{} {:.2} x {:.2} m (seed {seed}).",
+            if notch.is_some() { "L-shaped " } else { "" },
             room_slug(room).replace('_', " "),
             width,
             depth
         ),
         rooms: vec![RoomDesc {
             name: Some(room_slug(room).to_string()),
-            outline: vec![(0.0, 0.0), (width, 0.0), (width, depth), (0.0, depth)],
+            outline: match &notch {
+                Some(n) => n.outline(width, depth),
+                None => vec![(0.0, 0.0), (width, 0.0), (width, depth), (0.0, depth)],
+            },
             wall_height_m: 2.6,
             floor_colour: [
                 (182, 160, 130),
@@ -750,6 +795,79 @@ fn attempt(
             colour: (255, 244, 229),
         }],
     })
+}
+
+/// The corner cut from an L-shaped room: which corner (0 at the origin, then counter-clockwise:
+/// (w, 0), (w, d), (0, d)) and how much of each side it takes.
+struct Notch {
+    corner: usize,
+    width_m: f32,
+    depth_m: f32,
+}
+
+impl Notch {
+    /// The cut-away rectangle.
+    fn rect(&self, w: f32, d: f32) -> Rect {
+        let (nw, nd) = (self.width_m, self.depth_m);
+        let (x, z) = match self.corner {
+            0 => (nw / 2.0, nd / 2.0),
+            1 => (w - nw / 2.0, nd / 2.0),
+            2 => (w - nw / 2.0, d - nd / 2.0),
+            _ => (nw / 2.0, d - nd / 2.0),
+        };
+        Rect::around(x, z, nw / 2.0, nd / 2.0)
+    }
+
+    /// The floor outline, counter-clockwise, with the corner cut away.
+    fn outline(&self, w: f32, d: f32) -> Vec<(f32, f32)> {
+        let (nw, nd) = (self.width_m, self.depth_m);
+        match self.corner {
+            0 => vec![(nw, 0.0), (w, 0.0), (w, d), (0.0, d), (0.0, nd), (nw, nd)],
+            1 => vec![
+                (0.0, 0.0),
+                (w - nw, 0.0),
+                (w - nw, nd),
+                (w, nd),
+                (w, d),
+                (0.0, d),
+            ],
+            2 => vec![
+                (0.0, 0.0),
+                (w, 0.0),
+                (w, d - nd),
+                (w - nw, d - nd),
+                (w - nw, d),
+                (0.0, d),
+            ],
+            _ => vec![
+                (0.0, 0.0),
+                (w, 0.0),
+                (w, d),
+                (nw, d),
+                (nw, d - nd),
+                (0.0, d - nd),
+            ],
+        }
+    }
+
+    /// The stretch (from, to) of the bounding rectangle's wall `wall` (0: z = 0, 1: x = w,
+    /// 2: z = d, 3: x = 0, measured along x or z) that the notch removes, if any.
+    fn span_on(&self, wall: usize, w: f32, d: f32) -> Option<(f32, f32)> {
+        let r = self.rect(w, d);
+        let touches = match wall {
+            0 => r.z0 <= 0.0,
+            1 => r.x1 >= w,
+            2 => r.z1 >= d,
+            _ => r.x0 <= 0.0,
+        };
+        touches.then(|| {
+            if wall % 2 == 0 {
+                (r.x0, r.x1)
+            } else {
+                (r.z0, r.z1)
+            }
+        })
+    }
 }
 
 /// RON text of a scene file, as `hearth scene generate` writes it.
