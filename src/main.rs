@@ -31,6 +31,9 @@ enum Command {
     Eval(commands::eval::EvalArgs),
     /// Re-execute an episode from its traj_data.json and verify its final state and goal.
     Replay(commands::replay::ReplayArgs),
+    /// Train and evaluate MCR-Agent's language modules (PCC, OEM) on ALFRED's instructions.
+    #[command(subcommand)]
+    Lang(commands::lang::LangCommand),
 }
 
 fn main() -> ExitCode {
@@ -50,6 +53,7 @@ fn main() -> ExitCode {
         Command::Gen(args) => commands::generate::run(args),
         Command::Eval(args) => commands::eval::run(args),
         Command::Replay(args) => commands::replay::run(args),
+        Command::Lang(cmd) => commands::lang::run(cmd),
     };
     match result {
         Ok(code) => code,

@@ -136,9 +136,16 @@ fn about_a_third_of_kitchens_and_living_rooms_are_l_shaped_and_pass_scene_check(
                 l_shaped += 1;
                 assert!(text.contains("L-shaped"), "{room:?} {seed}");
                 // Walls follow the inner corner too: more than the four of a rectangle.
-                assert!(scene.walls.len() >= 6, "{room:?} {seed}: {} walls", scene.walls.len());
+                assert!(
+                    scene.walls.len() >= 6,
+                    "{room:?} {seed}: {} walls",
+                    scene.walls.len()
+                );
             }
         }
-        assert!((8..=35).contains(&l_shaped), "{room:?}: {l_shaped} of 60 L-shaped");
+        assert!(
+            (8..=35).contains(&l_shaped),
+            "{room:?}: {l_shaped} of 60 L-shaped"
+        );
     }
 }

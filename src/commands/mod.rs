@@ -4,6 +4,7 @@ pub mod bench;
 pub mod dataset_dir;
 pub mod eval;
 pub mod generate;
+pub mod lang;
 pub mod play;
 pub mod replay;
 pub mod run;

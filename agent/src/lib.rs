@@ -1,0 +1,18 @@
+//! MCR-Agent's modules on burn. This first part holds the language side: ALFRED data readers,
+//! the tokenizer, the shared language encoder (embeddings → bidirectional LSTM → self-attention
+//! pooling), the policy composition controller (PCC) and the object encoding module (OEM).
+
+pub mod alfred_data;
+pub mod classifier;
+pub mod encoder;
+pub mod error;
+pub mod examples;
+pub mod tokenizer;
+pub mod training;
+
+pub use classifier::{Classifier, ClassifierConfig};
+pub use encoder::{LanguageEncoder, LanguageEncoderConfig};
+pub use error::AgentError;
+pub use examples::{Example, Module as LangModule, SUBGOAL_CLASSES, oem_examples, pcc_examples};
+pub use tokenizer::Tokenizer;
+pub use training::{EvalReport, LanguageModel, TrainConfig, TrainReport, evaluate, train};
