@@ -150,6 +150,19 @@ impl LanguageModel {
         })
     }
 
+    /// The model shipped with Hearth in `assets/models/<pcc|oem>/`, trained on ALFRED's train split.
+    pub fn bundled(module: LangModule) -> Result<LanguageModel, AgentError> {
+        let name = match module {
+            LangModule::Pcc => "pcc",
+            LangModule::Oem => "oem",
+        };
+        LanguageModel::load(
+            &Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../assets/models")
+                .join(name),
+        )
+    }
+
     /// The predicted class of each text (subgoal types for the PCC, object classes for the OEM).
     pub fn predict(&self, texts: &[String]) -> Vec<String> {
         let ids: Vec<Vec<usize>> = texts.iter().map(|t| encode(&self.tokenizer, t)).collect();
@@ -570,5 +583,26 @@ mod tests {
         let e = LanguageModel::load(&dir).err().unwrap().to_string();
         assert!(e.contains("vocab.json"), "{e}");
         std::fs::remove_dir_all(dir).unwrap();
+    }
+}
+
+#[cfg(test)]
+mod bundled_tests {
+    use super::*;
+
+    #[test]
+    fn the_shipped_pcc_reads_human_instructions() {
+        let pcc = LanguageModel::bundled(LangModule::Pcc).unwrap();
+        let out = pcc.predict(&[
+            "Turn around and walk to the garbage bin by the TV.".into(),
+            "Pick up the blue credit card on the TV stand.".into(),
+            "Put the apple in the microwave and heat it up, then take it out.".into(),
+        ]);
+        assert_eq!(out, ["GotoLocation", "PickupObject", "HeatObject"]);
+        let oem = LanguageModel::bundled(LangModule::Oem).unwrap();
+        assert_eq!(
+            oem.predict(&["Walk to the fridge. Open the fridge and take out the tomato.".into()]),
+            ["Fridge"]
+        );
     }
 }

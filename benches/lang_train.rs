@@ -1,0 +1,49 @@
+//! Training throughput of the language encoder (PCC head): one epoch over 640 synthetic
+//! instructions of 12 tokens, batches of 64, forward + backward + Adam, on burn's flex backend.
+//! Instructions per second = 640 / the time criterion reports.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+
+use agent::{Example, LangModule, TrainConfig, train};
+
+fn synthetic() -> Vec<Example> {
+    let words = [
+        "walk", "to", "the", "fridge", "pick", "up", "apple", "put", "it", "in", "sink", "turn",
+        "left", "right", "heat", "mug",
+    ];
+    (0..640)
+        .map(|i| {
+            let text: Vec<&str> = (0..12)
+                .map(|k| words[(i * 7 + k * 3) % words.len()])
+                .collect();
+            Example {
+                text: text.join(" "),
+                label: agent::SUBGOAL_CLASSES[i % 8].to_string(),
+                group: i,
+            }
+        })
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let examples = synthetic();
+    let config = TrainConfig {
+        epochs: 1,
+        min_count: 1,
+        ..TrainConfig::new(LangModule::Pcc)
+    };
+    let dir = std::env::temp_dir().join(format!("hearth-lang-bench-{}", std::process::id()));
+    let mut g = c.benchmark_group("lang_train");
+    g.sample_size(10);
+    g.bench_function("pcc_epoch_640x12_hidden128", |b| {
+        b.iter(|| {
+            let _ = std::fs::remove_dir_all(&dir);
+            train(&examples, &[], &config, &dir, &mut |_, _| {}).unwrap()
+        })
+    });
+    g.finish();
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
