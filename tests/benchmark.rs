@@ -3,7 +3,6 @@
 
 mod common;
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -110,35 +109,13 @@ fn hearth(args: &[&str]) -> String {
     stderr
 }
 
-fn temp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hearth-bench-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-/// Every file under `dir` but the manifest, with its bytes.
-fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else if !p.ends_with("manifest.json") {
-                out.insert(
-                    p.strip_prefix(dir).unwrap().display().to_string(),
-                    std::fs::read(&p).unwrap(),
-                );
-            }
-        }
-    }
-    out
-}
-
 #[test]
 fn datasets_are_deterministic_and_shards_and_resumed_runs_make_the_same_files() {
-    let (a, b, c) = (temp("a"), temp("b"), temp("c"));
+    let (a, b, c) = (
+        common::temp_dir("bench-a"),
+        common::temp_dir("bench-b"),
+        common::temp_dir("bench-c"),
+    );
     let make = |dir: &Path, extra: &[&str]| {
         let mut args = vec![
             "gen",
@@ -155,7 +132,7 @@ fn datasets_are_deterministic_and_shards_and_resumed_runs_make_the_same_files() 
     make(&a, &[]);
     make(&b, &["--shard", "0/2", "--jobs", "1"]);
     make(&b, &["--shard", "1/2"]);
-    let whole = files(&a);
+    let whole = common::files(&a);
     assert_eq!(
         whole
             .keys()
@@ -164,7 +141,7 @@ fn datasets_are_deterministic_and_shards_and_resumed_runs_make_the_same_files() 
         14
     );
     assert_eq!(
-        files(&b),
+        common::files(&b),
         whole,
         "two shards in one folder make the unsharded dataset"
     );
@@ -189,7 +166,7 @@ fn datasets_are_deterministic_and_shards_and_resumed_runs_make_the_same_files() 
         note.contains("5 of this shard's 14 episodes to make"),
         "{note}"
     );
-    let resumed = files(&c);
+    let resumed = common::files(&c);
     // The truncated file belongs to a finished episode only if its marker survived; either way
     // a rerun without that marker rewrites it. Compare everything else byte for byte.
     for (k, v) in &whole {
@@ -214,7 +191,7 @@ fn datasets_are_deterministic_and_shards_and_resumed_runs_make_the_same_files() 
 
 #[test]
 fn frames_are_written_as_png_and_npy_and_match_a_replay() {
-    let dir = temp("frames");
+    let dir = common::temp_dir("bench-frames");
     hearth(&[
         "gen",
         "--split",
@@ -264,7 +241,7 @@ fn frames_are_written_as_png_and_npy_and_match_a_replay() {
 
 #[test]
 fn evaluation_scores_the_expert_at_100_and_a_random_agent_near_zero() {
-    let dir = temp("eval");
+    let dir = common::temp_dir("bench-eval");
     hearth(&[
         "gen",
         "--split",

@@ -3,13 +3,7 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
-
-fn temp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hearth-lang-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
+use std::path::Path;
 
 /// A release-tree trajectory: go to an object, pick it up, go to a receptacle, put it there.
 fn trajectory(dir: &Path, split: &str, k: usize, object: &str, receptacle: &str) {
@@ -67,7 +61,7 @@ fn trajectory(dir: &Path, split: &str, k: usize, object: &str, receptacle: &str)
 
 #[test]
 fn a_small_pcc_trains_on_a_release_tree_and_scores_it_from_the_command_line() {
-    let data = temp("data");
+    let data = common::temp_dir("lang-data");
     let objects = [
         ("apple", "counter"),
         ("mug", "table"),
@@ -82,7 +76,7 @@ fn a_small_pcc_trains_on_a_release_tree_and_scores_it_from_the_command_line() {
         }
         trajectory(&data, "valid_seen", 100 + k, o, r);
     }
-    let model = temp("model");
+    let model = common::temp_dir("lang-model");
     let args = [
         "lang",
         "train",
@@ -165,7 +159,7 @@ fn a_small_pcc_trains_on_a_release_tree_and_scores_it_from_the_command_line() {
 
 #[test]
 fn bad_alfred_files_are_refused_naming_the_file_and_line() {
-    let data = temp("bad");
+    let data = common::temp_dir("lang-bad");
     std::fs::create_dir_all(&data).unwrap();
     std::fs::write(data.join("train.jsonl.gz"), b"this is not gzip").unwrap();
     let out = common::hearth()

@@ -41,7 +41,7 @@ fn ten_thousand_reset_and_step_cycles_across_scenes_keep_resident_memory_flat() 
             target: sim::action::Target::ObjectId("Mug_1".into()),
         },
     ];
-    let mut cycle = |i: usize, env: &mut Env| {
+    let cycle = |i: usize, env: &mut Env| {
         env.reset(scenes[i % scenes.len()].clone(), i as u64);
         for a in &actions {
             env.step(a);

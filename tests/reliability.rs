@@ -3,15 +3,8 @@
 
 mod common;
 
-use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::{Duration, Instant};
-
-fn temp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("hearth-rel-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
 
 fn hearth_ok(args: &[&str]) -> String {
     let out = common::hearth().args(args).output().unwrap();
@@ -59,29 +52,12 @@ fn count(dir: &Path) -> usize {
         .unwrap_or(0)
 }
 
-/// Every file under `dir` but the manifest, with its bytes.
-fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else if !p.ends_with("manifest.json") {
-                out.insert(
-                    p.strip_prefix(dir).unwrap().display().to_string(),
-                    std::fs::read(&p).unwrap(),
-                );
-            }
-        }
-    }
-    out
-}
-
 #[test]
 fn gen_killed_midway_resumes_to_the_dataset_an_uninterrupted_run_makes() {
-    let (whole, killed) = (temp("gen-whole"), temp("gen-killed"));
+    let (whole, killed) = (
+        common::temp_dir("rel-gen-whole"),
+        common::temp_dir("rel-gen-killed"),
+    );
     let args = |dir: &Path| {
         [
             "gen",
@@ -126,8 +102,8 @@ fn gen_killed_midway_resumes_to_the_dataset_an_uninterrupted_run_makes() {
     }
     hearth_ok(&k.iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(
-        files(&killed),
-        files(&whole),
+        common::files(&killed),
+        common::files(&whole),
         "the resumed dataset differs from the uninterrupted one"
     );
     for d in [whole, killed] {
@@ -137,7 +113,7 @@ fn gen_killed_midway_resumes_to_the_dataset_an_uninterrupted_run_makes() {
 
 #[test]
 fn eval_killed_midway_resumes_without_redoing_or_losing_episodes() {
-    let data = temp("eval-data");
+    let data = common::temp_dir("rel-eval-data");
     hearth_ok(&[
         "gen",
         "--split",
@@ -197,7 +173,7 @@ fn eval_killed_midway_resumes_without_redoing_or_losing_episodes() {
 
 #[test]
 fn replay_reproduces_the_recorded_final_state_across_processes_and_thread_counts() {
-    let data = temp("replay");
+    let data = common::temp_dir("rel-replay");
     hearth_ok(&[
         "gen",
         "--split",
@@ -238,7 +214,7 @@ fn replay_reproduces_the_recorded_final_state_across_processes_and_thread_counts
 
 #[test]
 fn replay_fails_loudly_on_a_tampered_episode() {
-    let data = temp("tamper");
+    let data = common::temp_dir("rel-tamper");
     hearth_ok(&[
         "gen",
         "--split",

@@ -97,18 +97,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
     if let Some(n) = args.limit {
         paths.truncate(n);
     }
-    let jobs = args
-        .jobs
-        .unwrap_or_else(|| {
-            std::thread::available_parallelism()
-                .map(|n| n.get())
-                .unwrap_or(1)
-        })
-        .max(1);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .stack_size(super::WORKER_STACK_BYTES)
-        .build()?;
+    let (jobs, pool) = super::worker_pool(args.jobs)?;
     let trajs: Vec<TrajData> = pool.install(|| {
         paths
             .par_iter()

@@ -110,18 +110,7 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
     // Without frames nobody looks at colour: masks need only instance ids.
     config.render.colour = args.frames;
     config.random_start = false;
-    let jobs = args
-        .jobs
-        .unwrap_or_else(|| {
-            std::thread::available_parallelism()
-                .map(|n| n.get())
-                .unwrap_or(1)
-        })
-        .max(1);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .stack_size(super::WORKER_STACK_BYTES)
-        .build()?;
+    let (jobs, pool) = super::worker_pool(args.jobs)?;
     let scenes = pool.install(|| load_scenes(&splits, &refs))?;
     std::fs::create_dir_all(args.out.join(&args.split).join("index"))
         .with_context(|| args.out.display().to_string())?;
@@ -168,9 +157,7 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
                             Marker {
                                 index,
                                 path: String::new(),
-                                task_type: sim::task::TaskType::ALL[(index % 7) as usize]
-                                    .name()
-                                    .into(),
+                                task_type: sim::dataset::task_type_of(index).name().into(),
                                 scene: String::new(),
                                 attempts: 40,
                                 expert_actions: 0,

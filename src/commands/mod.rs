@@ -80,3 +80,20 @@ pub fn env_config(path: Option<&Path>) -> anyhow::Result<sim::EnvConfig> {
 /// Stack of worker threads: loading a scene (parsing, validating, building its physics world)
 /// needs more than the 2 MiB a spawned thread gets by default; the main thread has 8 MiB.
 pub const WORKER_STACK_BYTES: usize = 16 << 20;
+
+/// The worker pool of `gen` and `eval`: `jobs` threads (default one per core), with stacks of
+/// [`WORKER_STACK_BYTES`]. Returns the thread count and the pool.
+pub fn worker_pool(jobs: Option<usize>) -> anyhow::Result<(usize, rayon::ThreadPool)> {
+    let jobs = jobs
+        .unwrap_or_else(|| {
+            std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1)
+        })
+        .max(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .stack_size(WORKER_STACK_BYTES)
+        .build()?;
+    Ok((jobs, pool))
+}

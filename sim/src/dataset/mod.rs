@@ -6,6 +6,8 @@ mod replay;
 mod traj_data;
 
 pub use npy::{read_npy_u8, write_npy_u8};
-pub use recorder::{EpisodeRequest, Recording, episode_seed, record_episode, replay_frames};
+pub use recorder::{
+    EpisodeRequest, Recording, episode_seed, record_episode, replay_frames, task_type_of,
+};
 pub use replay::{Digest, ReplayReport, replay, state_digest};
 pub use traj_data::{HighPddl, ImageRef, LowActionJson, TrajData};

@@ -46,6 +46,11 @@ pub struct Recording {
     pub attempts: usize,
 }
 
+/// The task type of episode `index` of a split: the seven in turn, so splits are balanced.
+pub fn task_type_of(index: u64) -> TaskType {
+    TaskType::ALL[(index % TaskType::ALL.len() as u64) as usize]
+}
+
 /// The seed of attempt `attempt` of episode `index` of `split`.
 pub fn episode_seed(seed: u64, split: &str, index: u64, attempt: u64) -> u64 {
     let mut h = seed ^ 0xA076_1D64_78BD_642F;
@@ -67,7 +72,7 @@ pub fn record_episode(
     config: &EnvConfig,
     req: &EpisodeRequest<'_>,
 ) -> Result<Recording, SimError> {
-    let task_type = TaskType::ALL[(req.index % TaskType::ALL.len() as u64) as usize];
+    let task_type = task_type_of(req.index);
     let fitting: Vec<&(SceneRef, Arc<Scene>)> = req
         .scenes
         .iter()
@@ -215,8 +220,7 @@ pub fn replay_frames(
     traj: &TrajData,
 ) -> Result<Vec<Frame>, SimError> {
     let demo = traj.demonstration().map_err(SimError::Expert)?;
-    env.reset(scene, traj.scene.random_seed);
-    env.place_agent(traj.start()).map_err(SimError::Expert)?;
+    traj.start_in(env, scene)?;
     let mut frames = Vec::with_capacity(demo.actions.len() + 1);
     for (k, a) in demo.actions.iter().enumerate() {
         frames.push(

@@ -93,12 +93,7 @@ pub fn replay(
         path: traj.task_id.clone(),
         message,
     })?;
-    env.reset(scene, traj.scene.random_seed);
-    env.place_agent(traj.start())
-        .map_err(|message| SimError::Dataset {
-            path: traj.task_id.clone(),
-            message: format!("start pose: {message}"),
-        })?;
+    traj.start_in(env, scene)?;
     let mut digest = frames.then(Digest::default);
     let mut first_failure = None;
     for (k, a) in demo.actions.iter().enumerate() {

@@ -285,6 +285,22 @@ impl TrajData {
         }
     }
 
+    /// Resets `env` to this episode's initial state: its scene and seed, then the agent at
+    /// `init_action` (without taking a step). Generation, evaluation and replay all start here.
+    pub fn start_in(
+        &self,
+        env: &mut crate::env::Env,
+        scene: std::sync::Arc<crate::scene::Scene>,
+    ) -> Result<(), SimError> {
+        env.reset(scene, self.scene.random_seed);
+        env.place_agent(self.start())
+            .map(|_| ())
+            .map_err(|message| SimError::Dataset {
+                path: self.task_id.clone(),
+                message: format!("start pose: {message}"),
+            })
+    }
+
     /// The subgoals, without the final NoOp.
     pub fn subgoals(&self) -> Result<Vec<Subgoal>, String> {
         self.plan

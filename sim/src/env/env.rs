@@ -268,6 +268,21 @@ impl Env {
         s
     }
 
+    /// The receptacles entity `i` rests in or on, nearest first (by index; the metadata's
+    /// `parent_receptacles` names the same by id).
+    pub fn parent_receptacles_of(&self, i: usize) -> Vec<usize> {
+        parent_chain(&self.parents(), i)
+    }
+
+    /// The entities resting directly in or on receptacle `r` (the metadata's
+    /// `receptacle_object_ids`, by index).
+    pub fn receptacle_contents_of(&self, r: usize) -> Vec<usize> {
+        let parents = self.parents();
+        (0..parents.len())
+            .filter(|&j| parents[j] == Some(r))
+            .collect()
+    }
+
     /// Whether entity `i` was taken out of the world (sliced into pieces).
     pub fn is_removed(&self, i: usize) -> bool {
         self.removed[i]

@@ -35,15 +35,16 @@ impl Default for EvalLimits {
     }
 }
 
-/// Resets `env` to the episode's start.
-fn start(env: &mut Env, scene: Arc<Scene>, traj: &TrajData) -> Result<(), SimError> {
-    env.reset(scene, traj.scene.random_seed);
-    env.place_agent(traj.start())
-        .map_err(|e| SimError::Dataset {
-            path: traj.task_id.clone(),
-            message: format!("start pose: {e}"),
-        })?;
-    Ok(())
+/// Tells `agent` the episode (its first annotation), taking over at demonstration action
+/// `start_action`; privileged agents also get the demonstration.
+fn reset_agent(agent: &mut dyn Agent, traj: &TrajData, demo: &Demonstration, start_action: usize) {
+    let ann = traj.turk_annotations.anns.first();
+    agent.reset(&EpisodeInfo {
+        goal: ann.map(|a| a.task_desc.as_str()).unwrap_or(""),
+        instructions: ann.map(|a| a.high_descs.as_slice()).unwrap_or(&[]),
+        demonstration: agent.privileged().then_some(demo),
+        start_action,
+    });
 }
 
 /// What happened while an agent was in control.
@@ -83,23 +84,24 @@ fn control(
         } else {
             None
         };
+        let (w, h) = (env.config().render.width, env.config().render.height);
+        // Borrowed, not copied: the frame is only copied when the caller keeps frames.
         let frame = if want_frame {
-            env.current_frame().cloned()
+            env.current_frame()
         } else {
             None
         };
-        if let (Some(f), Some(store)) = (&frame, frames.as_deref_mut()) {
+        if let (Some(f), Some(store)) = (frame, frames.as_deref_mut()) {
             store.push(f.clone());
         }
-        let (w, h) = (env.config().render.width, env.config().render.height);
         let obs = Observation {
             step: steps,
             last_success,
-            rgb: frame.as_ref().map(|f| f.rgb.as_slice()).unwrap_or(&[]),
+            rgb: frame.map(|f| f.rgb.as_slice()).unwrap_or(&[]),
             width: w,
             height: h,
             surround: &surround,
-            privileged: match (agent.privileged(), &frame, &metadata) {
+            privileged: match (agent.privileged(), frame, &metadata) {
                 (true, Some(frame), Some(metadata)) => Some(Privileged { frame, metadata }),
                 _ => None,
             },
@@ -149,16 +151,8 @@ pub fn run_episode(
     limits: &EvalLimits,
     mut frames: Option<&mut Vec<Frame>>,
 ) -> Result<EpisodeOutcome, SimError> {
-    start(env, scene, traj)?;
-    let ann = traj.turk_annotations.anns.first();
-    let goal = ann.map(|a| a.task_desc.as_str()).unwrap_or("");
-    let instructions: &[String] = ann.map(|a| a.high_descs.as_slice()).unwrap_or(&[]);
-    agent.reset(&EpisodeInfo {
-        goal,
-        instructions,
-        demonstration: agent.privileged().then_some(demo),
-        start_action: 0,
-    });
+    traj.start_in(env, scene)?;
+    reset_agent(agent, traj, demo, 0);
     let c = control(env, agent, limits, frames.as_deref_mut(), &|_| false);
     let end = env.metadata_with_visibility();
     if let Some(store) = frames {
@@ -190,7 +184,7 @@ pub fn run_subgoal(
     agent: &mut dyn Agent,
     limits: &EvalLimits,
 ) -> Result<bool, SimError> {
-    start(env, scene, traj)?;
+    traj.start_in(env, scene)?;
     let first = demo.first_action_of(k);
     for (i, a) in demo.actions[..first].iter().enumerate() {
         let r = env.step(&a.action);
@@ -205,15 +199,7 @@ pub fn run_subgoal(
             });
         }
     }
-    let ann = traj.turk_annotations.anns.first();
-    let goal = ann.map(|a| a.task_desc.as_str()).unwrap_or("");
-    let instructions: &[String] = ann.map(|a| a.high_descs.as_slice()).unwrap_or(&[]);
-    agent.reset(&EpisodeInfo {
-        goal,
-        instructions,
-        demonstration: agent.privileged().then_some(demo),
-        start_action: first,
-    });
+    reset_agent(agent, traj, demo, first);
     let subgoal = &demo.subgoals[k];
     let c = control(env, agent, limits, None, &|env: &mut Env| {
         subgoal_done(subgoal, &env.metadata_with_visibility())

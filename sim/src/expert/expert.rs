@@ -588,12 +588,7 @@ impl Run<'_> {
 
     /// Receptacles `i` rests in, nearest first, as indices.
     fn parents_of(&self, i: usize) -> Vec<usize> {
-        let m = self.env.metadata();
-        m.objects[i]
-            .parent_receptacles
-            .iter()
-            .filter_map(|p| self.env.entity_index(p.as_str()))
-            .collect()
+        self.env.parent_receptacles_of(i)
     }
 
     fn closed_container(&self, i: usize) -> Option<usize> {
@@ -603,12 +598,7 @@ impl Run<'_> {
     }
 
     fn contents_of(&self, r: usize) -> Vec<usize> {
-        let m = self.env.metadata();
-        m.objects[r]
-            .receptacle_object_ids
-            .iter()
-            .filter_map(|c| self.env.entity_index(c.as_str()))
-            .collect()
+        self.env.receptacle_contents_of(r)
     }
 
     /// ALFRED names a GotoLocation by where it leads: the receptacle itself, or the one the
