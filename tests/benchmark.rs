@@ -10,10 +10,9 @@ use rayon::prelude::*;
 use sim::agent::{ExpertAgent, RandomAgent};
 use sim::dataset::{TrajData, read_npy_u8, replay_frames};
 use sim::evaluation::{EvalLimits, run_episode};
-use sim::expert::{ExpertConfig, solve};
-use sim::rng::Rng;
+use sim::expert::{solve_some, unsolvable_task_types};
 use sim::splits::{SPLIT_NAMES, Splits};
-use sim::task::{TaskType, sample_task};
+use sim::task::TaskType;
 use sim::{Env, EnvConfig, LoadOptions, Scene};
 
 fn config() -> EnvConfig {
@@ -22,21 +21,6 @@ fn config() -> EnvConfig {
     c.render.threads = 1;
     c.render.on_demand = true;
     c
-}
-
-/// Solves one task of `t` in `scene`, trying a few draws; the demonstration if one is solved.
-fn solve_some(
-    env: &mut Env,
-    scene: &Arc<Scene>,
-    t: TaskType,
-    tries: u64,
-) -> Option<sim::expert::Demonstration> {
-    (0..tries).find_map(|k| {
-        let mut rng = Rng::new(k * 131 + t as u64);
-        env.reset(scene.clone(), k);
-        let task = sample_task(scene, &env.metadata(), t, &mut rng)?;
-        solve(env, &task, &ExpertConfig::default()).ok()
-    })
 }
 
 #[test]
@@ -53,10 +37,8 @@ fn every_task_type_a_room_allows_is_solvable_in_every_scene_of_the_splits() {
         .flat_map_iter(|r| {
             let scene = Arc::new(splits.load_scene(r, &LoadOptions::default()).unwrap());
             let mut env = Env::new(config(), scene.clone(), 0).unwrap();
-            TaskType::ALL
+            unsolvable_task_types(&mut env, &scene)
                 .into_iter()
-                .filter(|t| t.rooms().contains(&scene.room_type))
-                .filter(|&t| solve_some(&mut env, &scene, t, 12).is_none())
                 .map(|t| format!("{} {t}", r.name()))
                 .collect::<Vec<_>>()
         })

@@ -58,6 +58,10 @@ pub struct CheckArgs {
     /// Print one JSON object per file instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Also check that every task type the scene's room type allows can be sampled and solved
+    /// by the expert (up to 12 draws each); slower, a few seconds per scene.
+    #[arg(long)]
+    pub tasks: bool,
 }
 
 pub fn run(cmd: SceneCommand) -> anyhow::Result<ExitCode> {
@@ -79,7 +83,35 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
         match load_scene(file, &options) {
             Ok(scene) => {
                 let objects = scene.entities.len();
-                if args.json {
+                let rooms = scene.rooms.len();
+                let unsolvable = if args.tasks {
+                    unsolvable_tasks(scene)?
+                } else {
+                    Vec::new()
+                };
+                if !unsolvable.is_empty() {
+                    failed += 1;
+                    let problems: Vec<String> = unsolvable
+                        .iter()
+                        .map(|t| {
+                            format!(
+                                "no solvable {t} task in {} draws",
+                                sim::expert::SOLVABILITY_TRIES
+                            )
+                        })
+                        .collect();
+                    if args.json {
+                        println!(
+                            "{}",
+                            serde_json::json!({"file": file.display().to_string(), "ok": false, "problems": problems})
+                        );
+                    } else {
+                        println!("FAIL  {}", file.display());
+                        for p in &problems {
+                            println!("  {p}");
+                        }
+                    }
+                } else if args.json {
                     println!(
                         "{}",
                         serde_json::json!({"file": file.display().to_string(), "ok": true, "objects": objects})
@@ -88,7 +120,7 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
                     println!(
                         "ok    {}  ({} rooms, {} objects)",
                         file.display(),
-                        scene.rooms.len(),
+                        rooms,
                         objects
                     );
                 }
@@ -163,6 +195,17 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
     } else {
         ExitCode::FAILURE
     })
+}
+
+/// The task types `scene`'s room type allows that the sampler and expert could not solve in it.
+fn unsolvable_tasks(scene: sim::Scene) -> anyhow::Result<Vec<sim::task::TaskType>> {
+    let mut config = sim::EnvConfig::default();
+    config.render.renderer = sim::render::RendererKind::Cpu;
+    config.render.threads = 1;
+    config.render.on_demand = true;
+    let scene = std::sync::Arc::new(scene);
+    let mut env = sim::Env::new(config, scene.clone(), 0)?;
+    Ok(sim::expert::unsolvable_task_types(&mut env, &scene))
 }
 
 /// Parses `x,z,rotation_deg,horizon_deg`.
