@@ -13,7 +13,7 @@ use sim::evaluation::{EvalLimits, run_episode};
 use sim::expert::{solve_some, unsolvable_task_types};
 use sim::splits::{SPLIT_NAMES, Splits};
 use sim::task::TaskType;
-use sim::{Env, EnvConfig, LoadOptions, Scene};
+use sim::{Env, EnvConfig, LoadOptions};
 
 fn config() -> EnvConfig {
     let mut c = EnvConfig::default();
