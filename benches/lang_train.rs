@@ -1,6 +1,9 @@
 //! Training throughput of the language encoder (PCC head): one epoch over 640 synthetic
-//! instructions of 12 tokens, batches of 64, forward + backward + Adam, on burn's flex backend.
-//! Instructions per second = 640 / the time criterion reports.
+//! instructions of 12 tokens, batches of 64, forward + backward + Adam, on burn's flex backend
+//! (or the one `HEARTH_BURN_BACKEND` names).
+//! Instructions per second = 640 / the time criterion reports. The agent crate's bench:
+//! `cargo bench -p agent --bench lang_train`; another backend with
+//! `HEARTH_BURN_BACKEND=ndarray cargo bench -p agent --features ndarray --bench lang_train`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 

@@ -18,6 +18,9 @@ pub enum AgentError {
     /// A model folder is missing a file, or a checkpoint does not match its configuration.
     #[error("model {path}: {message}")]
     Model { path: String, message: String },
+    /// The chosen burn backend is unknown or not built in.
+    #[error("backend {0}")]
+    Backend(String),
 }
 
 impl AgentError {

@@ -3,6 +3,7 @@
 //! pooling), the policy composition controller (PCC) and the object encoding module (OEM).
 
 pub mod alfred_data;
+pub mod backend;
 pub mod classifier;
 pub mod encoder;
 pub mod error;
@@ -10,9 +11,10 @@ pub mod examples;
 pub mod tokenizer;
 pub mod training;
 
+pub use backend::Backend;
 pub use classifier::{Classifier, ClassifierConfig};
 pub use encoder::{LanguageEncoder, LanguageEncoderConfig};
 pub use error::AgentError;
 pub use examples::{Example, Module as LangModule, SUBGOAL_CLASSES, oem_examples, pcc_examples};
 pub use tokenizer::Tokenizer;
-pub use training::{EvalReport, LanguageModel, TrainConfig, TrainReport, evaluate, train};
+pub use training::{EvalReport, LanguageModel, TrainConfig, TrainReport, compact, evaluate, train};

@@ -6,12 +6,13 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use burn::module::Module;
+use burn::module::{Module, ModuleMapper, Param};
 use burn::nn::loss::CrossEntropyLossConfig;
 use burn::optim::{AdamConfig, GradientsParams};
-use burn::tensor::{Device, Int, Tensor, TensorData};
+use burn::tensor::{DType, Device, Int, Tensor, TensorData};
 use serde::{Deserialize, Serialize};
 
+use crate::backend::Backend;
 use crate::classifier::{Classifier, ClassifierConfig};
 use crate::encoder::LanguageEncoderConfig;
 use crate::error::AgentError;
@@ -88,6 +89,45 @@ pub struct LanguageModel {
     device: Device,
 }
 
+/// Casts every float parameter of a module to one dtype.
+struct CastFloats(DType);
+
+impl ModuleMapper for CastFloats {
+    fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
+        let dtype = self.0;
+        param.map(|t| t.cast(dtype))
+    }
+}
+
+/// Copies the model folder `dir` to `out` with its weights stored in half precision (f16), half
+/// the size; [`LanguageModel::load`] reads either. Returns the weight file's bytes before and after.
+pub fn compact(dir: &Path, out: &Path) -> Result<(u64, u64), AgentError> {
+    let model = LanguageModel::load(dir)?;
+    std::fs::create_dir_all(out).map_err(|e| AgentError::io(out, e))?;
+    let (_, _, _, model_in, _) = files(dir);
+    let (_, _, _, model_out, _) = files(out);
+    for name in ["config.json", "vocab.json", "classes.json", "progress.json", "learning_curve.png"] {
+        let from = dir.join(name);
+        if from.is_file() && dir != out {
+            let bytes = std::fs::read(&from).map_err(|e| AgentError::io(&from, e))?;
+            write_atomic(&out.join(name), &bytes)?;
+        }
+    }
+    let tmp = model_out.with_extension("bpk.tmp");
+    model
+        .model
+        .map(&mut CastFloats(DType::F16))
+        .save_file(&tmp)
+        .map_err(|e| AgentError::Model {
+            path: out.display().to_string(),
+            message: format!("saving: {e:?}"),
+        })?;
+    let size = |p: &Path| std::fs::metadata(p).map(|m| m.len()).map_err(|e| AgentError::io(p, e));
+    let before = size(&model_in)?;
+    std::fs::rename(&tmp, &model_out).map_err(|e| AgentError::io(&model_out, e))?;
+    Ok((before, size(&model_out)?))
+}
+
 /// The files of a model folder.
 fn files(dir: &Path) -> (PathBuf, PathBuf, PathBuf, PathBuf, PathBuf) {
     (
@@ -132,15 +172,18 @@ impl LanguageModel {
         let config: TrainConfig = read_json(&config_path, dir)?;
         let words: Vec<String> = read_json(&vocab_path, dir)?;
         let classes: Vec<String> = read_json(&classes_path, dir)?;
-        let device = Device::flex();
+        let device = Backend::from_env()?.device()?;
         let tokenizer = Tokenizer::from_words(words);
+        // Weights saved as f32 or f16 (see [`compact`]) both load, cast to the module's f32.
+        let model_error = |e: burn::store::RecordError| AgentError::Model {
+            path: dir.display().to_string(),
+            message: format!("{}: {e:?}", model_path.display()),
+        };
+        let record = burn::store::ModuleRecord::load(&model_path).map_err(model_error)?;
         let model = classifier_config(&config, tokenizer.len(), classes.len())
             .init(&device)
-            .try_load_file(&model_path)
-            .map_err(|e| AgentError::Model {
-                path: dir.display().to_string(),
-                message: format!("{}: {e:?}", model_path.display()),
-            })?;
+            .try_load_record(record.cast_to_module_dtype())
+            .map_err(model_error)?;
         Ok(LanguageModel {
             config,
             tokenizer,
@@ -257,7 +300,7 @@ pub fn train(
         .iter()
         .map(|e| class_of(&e.label).unwrap_or(0))
         .collect();
-    let device = Device::flex().autodiff();
+    let device = Backend::from_env()?.device()?.autodiff();
     device.seed(config.seed);
     let mut model = classifier_config(config, tokenizer.len(), classes.len()).init(&device);
     let mut optim = AdamConfig::new().init();
@@ -582,6 +625,41 @@ mod tests {
         std::fs::remove_file(dir.join("vocab.json")).unwrap();
         let e = LanguageModel::load(&dir).err().unwrap().to_string();
         assert!(e.contains("vocab.json"), "{e}");
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+}
+
+#[cfg(test)]
+mod compact_tests {
+    use super::*;
+
+    #[test]
+    fn a_half_precision_copy_is_half_the_size_and_predicts_the_same() {
+        let dir = std::env::temp_dir().join(format!("hearth-compact-{}", std::process::id()));
+        let out = dir.join("f16");
+        let _ = std::fs::remove_dir_all(&dir);
+        let toy: Vec<Example> = (0..64)
+            .map(|i| Example {
+                text: ["walk to the fridge", "pick up the apple", "heat the mug", "put it down"][i % 4]
+                    .to_string(),
+                label: ["GotoLocation", "PickupObject", "HeatObject", "PutObject"][i % 4].to_string(),
+                group: i,
+            })
+            .collect();
+        let config = TrainConfig {
+            epochs: 4,
+            min_count: 1,
+            hidden: 16,
+            embed_dim: 8,
+            ..TrainConfig::new(LangModule::Pcc)
+        };
+        train(&toy, &[], &config, &dir, &mut |_, _| {}).unwrap();
+        let (before, after) = compact(&dir, &out).unwrap();
+        assert!(after * 10 < before * 6, "{before} -> {after} bytes");
+        let texts: Vec<String> = toy.iter().take(4).map(|e| e.text.clone()).collect();
+        let full = LanguageModel::load(&dir).unwrap().predict(&texts);
+        let half = LanguageModel::load(&out).unwrap().predict(&texts);
+        assert_eq!(full, half);
         std::fs::remove_dir_all(dir).unwrap();
     }
 }

@@ -17,6 +17,19 @@ pub enum LangCommand {
     Train(TrainArgs),
     /// Score a trained module on a split: accuracy, exact match and a per-class summary.
     Eval(EvalArgs),
+    /// Copy a model folder with its weights in half precision (f16): half the size, and
+    /// `lang eval` and the agent load it as they load the f32 original.
+    Compact(CompactArgs),
+}
+
+#[derive(Args)]
+pub struct CompactArgs {
+    /// The model folder `hearth lang train` wrote.
+    #[arg(long)]
+    pub model: PathBuf,
+    /// Where to write the f16 copy (may be the same folder, to compact in place).
+    #[arg(long)]
+    pub out: PathBuf,
 }
 
 #[derive(Args)]
@@ -74,6 +87,14 @@ pub fn run(cmd: LangCommand) -> anyhow::Result<ExitCode> {
     match cmd {
         LangCommand::Train(a) => run_train(a),
         LangCommand::Eval(a) => run_eval(a),
+        LangCommand::Compact(a) => {
+            let (before, after) = agent::compact(&a.model, &a.out)?;
+            println!(
+                "wrote {} (model.bpk: {before} bytes f32 -> {after} bytes f16)",
+                a.out.display()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
     }
 }
 
