@@ -11,6 +11,7 @@ fn every_command_has_help() {
         &["run", "--help"],
         &["scene", "--help"],
         &["scene", "check", "--help"],
+        &["lang", "compact", "--help"],
         &["play", "--help"],
     ] {
         let out = hearth().args(args).output().unwrap();
@@ -56,6 +57,56 @@ fn scene_check_exits_zero_only_when_all_pass() {
         "{stdout}"
     );
     assert!(stdout.contains("1 of 2 scene files passed"), "{stdout}");
+}
+
+#[test]
+fn scene_check_tasks_fails_a_bathroom_without_a_pair_for_the_two_object_task() {
+    let original = common::repo().join("scenes/bathroom_5.ron");
+    let ok = hearth()
+        .args(["scene", "check", "--tasks"])
+        .arg(&original)
+        .output()
+        .unwrap();
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stdout)
+    );
+
+    // Without its second candle and second soap bar every pickupable type appears once.
+    let text = std::fs::read_to_string(&original).unwrap();
+    let second_candle = r#"        (type: "Candle", position: (1.9, 0.85, 0.12)),
+"#;
+    let second_soap = r#"        (type: "SoapBar", position: (0.45, 0.55, 1.4)),
+"#;
+    assert!(text.contains(second_candle) && text.contains(second_soap));
+    let single = text.replace(second_candle, "").replace(second_soap, "");
+    let dir = common::temp_dir("check-tasks");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("bathroom_single.ron");
+    std::fs::write(&file, single).unwrap();
+    let plain = hearth()
+        .args(["scene", "check"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert!(
+        plain.status.success(),
+        "{}",
+        String::from_utf8_lossy(&plain.stdout)
+    );
+    let out = hearth()
+        .args(["scene", "check", "--tasks"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    assert!(
+        stdout.contains("no solvable pick_two_obj_and_place task in 12 draws"),
+        "{stdout}"
+    );
+    assert!(!stdout.contains("pick_clean_then_place"), "{stdout}");
 }
 
 #[test]

@@ -106,7 +106,13 @@ pub fn compact(dir: &Path, out: &Path) -> Result<(u64, u64), AgentError> {
     std::fs::create_dir_all(out).map_err(|e| AgentError::io(out, e))?;
     let (_, _, _, model_in, _) = files(dir);
     let (_, _, _, model_out, _) = files(out);
-    for name in ["config.json", "vocab.json", "classes.json", "progress.json", "learning_curve.png"] {
+    for name in [
+        "config.json",
+        "vocab.json",
+        "classes.json",
+        "progress.json",
+        "learning_curve.png",
+    ] {
         let from = dir.join(name);
         if from.is_file() && dir != out {
             let bytes = std::fs::read(&from).map_err(|e| AgentError::io(&from, e))?;
@@ -122,7 +128,11 @@ pub fn compact(dir: &Path, out: &Path) -> Result<(u64, u64), AgentError> {
             path: out.display().to_string(),
             message: format!("saving: {e:?}"),
         })?;
-    let size = |p: &Path| std::fs::metadata(p).map(|m| m.len()).map_err(|e| AgentError::io(p, e));
+    let size = |p: &Path| {
+        std::fs::metadata(p)
+            .map(|m| m.len())
+            .map_err(|e| AgentError::io(p, e))
+    };
     let before = size(&model_in)?;
     std::fs::rename(&tmp, &model_out).map_err(|e| AgentError::io(&model_out, e))?;
     Ok((before, size(&model_out)?))
@@ -640,9 +650,15 @@ mod compact_tests {
         let _ = std::fs::remove_dir_all(&dir);
         let toy: Vec<Example> = (0..64)
             .map(|i| Example {
-                text: ["walk to the fridge", "pick up the apple", "heat the mug", "put it down"][i % 4]
+                text: [
+                    "walk to the fridge",
+                    "pick up the apple",
+                    "heat the mug",
+                    "put it down",
+                ][i % 4]
                     .to_string(),
-                label: ["GotoLocation", "PickupObject", "HeatObject", "PutObject"][i % 4].to_string(),
+                label: ["GotoLocation", "PickupObject", "HeatObject", "PutObject"][i % 4]
+                    .to_string(),
                 group: i,
             })
             .collect();

@@ -100,17 +100,7 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
                             )
                         })
                         .collect();
-                    if args.json {
-                        println!(
-                            "{}",
-                            serde_json::json!({"file": file.display().to_string(), "ok": false, "problems": problems})
-                        );
-                    } else {
-                        println!("FAIL  {}", file.display());
-                        for p in &problems {
-                            println!("  {p}");
-                        }
-                    }
+                    print_failure(file, &problems, args.json);
                 } else if args.json {
                     println!(
                         "{}",
@@ -127,18 +117,8 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
             }
             Err(SimError::Scene(diagnostics)) => {
                 failed += 1;
-                if args.json {
-                    let problems: Vec<String> = diagnostics.iter().map(|d| d.to_string()).collect();
-                    println!(
-                        "{}",
-                        serde_json::json!({"file": file.display().to_string(), "ok": false, "problems": problems})
-                    );
-                } else {
-                    println!("FAIL  {}", file.display());
-                    for d in &diagnostics {
-                        println!("  {d}");
-                    }
-                }
+                let problems: Vec<String> = diagnostics.iter().map(|d| d.to_string()).collect();
+                print_failure(file, &problems, args.json);
             }
             Err(e) => return Err(e.into()),
         }
@@ -195,6 +175,21 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
     } else {
         ExitCode::FAILURE
     })
+}
+
+/// Reports a file that failed `scene check`: a JSON object, or `FAIL` and one problem per line.
+fn print_failure(file: &std::path::Path, problems: &[String], json: bool) {
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({"file": file.display().to_string(), "ok": false, "problems": problems})
+        );
+    } else {
+        println!("FAIL  {}", file.display());
+        for p in problems {
+            println!("  {p}");
+        }
+    }
 }
 
 /// The task types `scene`'s room type allows that the sampler and expert could not solve in it.
