@@ -1,12 +1,15 @@
 //! The language encoder MCR-Agent's modules share: word embeddings → bidirectional LSTM →
-//! self-attention pooling. The LSTM is a fused cell: one input projection for every step at
-//! once, then one hidden matrix product per step and direction.
+//! self-attention pooling. On flex the recurrence is one fused operation over every step and
+//! both directions ([`crate::lstm`]); elsewhere a fused cell of burn operations: one input
+//! projection for every step at once, then one hidden matrix product per step and direction.
 
 use burn::config::Config;
 use burn::module::Module;
 use burn::nn::{Embedding, EmbeddingConfig, Linear, LinearConfig};
 use burn::tensor::activation::{sigmoid, softmax, tanh};
 use burn::tensor::{Device, Int, Tensor};
+
+use crate::lstm::{fused_lstm, supports_fused};
 
 /// Sizes of the encoder. The paper uses 100-d embeddings and 512 hidden units per direction.
 #[derive(Config, Debug)]
@@ -106,7 +109,52 @@ impl LanguageEncoder {
     /// - output: `[batch, 2 * hidden]`
     pub fn forward(&self, tokens: Tensor<2, Int>) -> Tensor<2> {
         let [batch, time] = tokens.dims();
+        let fused = supports_fused(&tokens.device());
         let x = self.embed.forward(tokens);
+        let states = if fused {
+            self.states_fused(x)
+        } else {
+            self.states_per_step(x)
+        };
+        let weights = softmax(self.attention.forward(states.clone()), 1); // [batch, time, 1]
+        debug_assert_eq!(weights.dims(), [batch, time, 1]);
+        (states * weights)
+            .sum_dim(1)
+            .reshape([batch, 2 * self.hidden])
+    }
+
+    /// The BiLSTM's states through [`fused_lstm`]: one input projection for both directions,
+    /// then the whole recurrence (the backward direction reading time backwards) as one operation.
+    ///
+    /// # Shapes
+    ///
+    /// - x: `[batch, time, embed]`
+    /// - output: `[batch, time, 2 * hidden]`
+    fn states_fused(&self, x: Tensor<3>) -> Tensor<3> {
+        let [batch, time, embed] = x.dims();
+        let (fwd, bwd) = (&self.forward_dir, &self.backward_dir);
+        // One input projection for both directions and every step.
+        let w_in = Tensor::cat(vec![fwd.input.weight.val(), bwd.input.weight.val()], 1);
+        let mut gates_in = x.reshape([batch * time, embed]).matmul(w_in); // [batch * time, 8h]
+        if let (Some(bf), Some(bb)) = (&fwd.input.bias, &bwd.input.bias) {
+            gates_in = gates_in + Tensor::cat(vec![bf.val(), bb.val()], 0).unsqueeze::<2>();
+        }
+        let gates_in = gates_in.reshape([batch, time, 8 * self.hidden]);
+        let w_rec = Tensor::stack::<3>(
+            vec![fwd.recurrent.weight.val(), bwd.recurrent.weight.val()],
+            0,
+        ); // [2, h, 4h]
+        fused_lstm(gates_in, w_rec)
+    }
+
+    /// The BiLSTM's states with burn's own operations, one step at a time (backends without
+    /// the fused kernel).
+    ///
+    /// # Shapes
+    ///
+    /// - x: `[batch, time, embed]`
+    /// - output: `[batch, time, 2 * hidden]`
+    fn states_per_step(&self, x: Tensor<3>) -> Tensor<3> {
         let fwd = self.forward_dir.run(
             &self.forward_dir.input.forward(x.clone()),
             self.hidden,
@@ -120,11 +168,77 @@ impl LanguageEncoder {
             .zip(bwd)
             .map(|(f, b)| Tensor::cat(vec![f, b], 1))
             .collect();
-        let states: Tensor<3> = Tensor::stack(states, 1); // [batch, time, 2h]
-        let weights = softmax(self.attention.forward(states.clone()), 1); // [batch, time, 1]
-        debug_assert_eq!(weights.dims(), [batch, time, 1]);
-        (states * weights)
-            .sum_dim(1)
-            .reshape([batch, 2 * self.hidden])
+        Tensor::stack(states, 1) // [batch, time, 2h]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use burn::tensor::{Distribution, TensorData};
+
+    /// The fused recurrence and burn's per-step operations agree on the states and on every
+    /// weight's gradient.
+    #[test]
+    fn the_fused_lstm_matches_the_per_step_cell_forward_and_backward() {
+        let device = Device::flex().autodiff();
+        let encoder = LanguageEncoderConfig::new(20)
+            .with_embed_dim(6)
+            .with_hidden(5)
+            .init(&device);
+        let tokens = Tensor::<2, Int>::from_data(
+            TensorData::from([
+                [3i64, 7, 1, 19, 4, 4, 2],
+                [0, 5, 9, 11, 13, 2, 8],
+                [6, 6, 6, 1, 2, 3, 4],
+            ]),
+            &device,
+        );
+        let probe = Tensor::<3>::random([3, 7, 10], Distribution::Normal(0.0, 1.0), &device);
+        let run = |fused: bool| {
+            let x = encoder.embed.forward(tokens.clone());
+            let states = if fused {
+                encoder.states_fused(x.clone())
+            } else {
+                encoder.states_per_step(x.clone())
+            };
+            let grads = (states.clone() * probe.clone()).sum().backward();
+            let grad =
+                |p: &burn::module::Param<Tensor<2>>| p.val().grad(&grads).unwrap().into_data();
+            (
+                states.into_data(),
+                [
+                    grad(&encoder.forward_dir.recurrent.weight),
+                    grad(&encoder.backward_dir.recurrent.weight),
+                    grad(&encoder.forward_dir.input.weight),
+                    grad(&encoder.backward_dir.input.weight),
+                    encoder.embed.weight.val().grad(&grads).unwrap().into_data(),
+                ],
+            )
+        };
+        let (fused_states, fused_grads) = run(true);
+        let (step_states, step_grads) = run(false);
+        let close = |a: &TensorData, b: &TensorData, what: &str| {
+            let (a, b) = (
+                a.try_to_vec::<f32>().unwrap(),
+                b.try_to_vec::<f32>().unwrap(),
+            );
+            assert_eq!(a.len(), b.len(), "{what}");
+            let worst = a
+                .iter()
+                .zip(&b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0f32, f32::max);
+            let scale = b.iter().map(|y| y.abs()).fold(0.0f32, f32::max);
+            assert!(scale > 1e-3, "{what}: all zero");
+            assert!(
+                worst <= 1e-5 * scale.max(1.0),
+                "{what}: differs by {worst} (scale {scale})"
+            );
+        };
+        close(&fused_states, &step_states, "states");
+        for (k, (f, s)) in fused_grads.iter().zip(&step_grads).enumerate() {
+            close(f, s, &format!("gradient {k}"));
+        }
     }
 }

@@ -8,6 +8,7 @@ pub mod classifier;
 pub mod encoder;
 pub mod error;
 pub mod examples;
+pub mod lstm;
 pub mod tokenizer;
 pub mod training;
 
