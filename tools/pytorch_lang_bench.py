@@ -4,11 +4,15 @@ Embeddings (100) -> bidirectional LSTM (128 per direction) -> attention pooling 
 one epoch over 640 synthetic instructions of 12 tokens in batches of 64, Adam (lr 0.002).
 
     pip install torch numpy
-    python3 tools/pytorch_lang_bench.py
+    python3 tools/pytorch_lang_bench.py [--checkpoint]
 
-Prints instructions per second (median of 10 epochs).
+Prints instructions per second (median of 10 epochs). With --checkpoint each epoch also saves the
+model and optimizer state, as the burn side (`hearth`'s `train`) does after every epoch.
 """
+import os
 import statistics
+import sys
+import tempfile
 import time
 
 import torch
@@ -37,6 +41,7 @@ def main():
     model = Classifier(vocab)
     optim = torch.optim.Adam(model.parameters(), lr=0.002)
     loss_fn = nn.CrossEntropyLoss()
+    checkpoint = os.path.join(tempfile.mkdtemp(), "checkpoint.pt") if "--checkpoint" in sys.argv else None
     times = []
     for _ in range(10):
         start = time.perf_counter()
@@ -45,9 +50,12 @@ def main():
             loss = loss_fn(model(tokens[i:i + batch]), labels[i:i + batch])
             loss.backward()
             optim.step()
+        if checkpoint:
+            torch.save({"model": model.state_dict(), "optim": optim.state_dict()}, checkpoint)
         times.append(time.perf_counter() - start)
     t = statistics.median(times)
-    print(f"torch {torch.__version__}, {torch.get_num_threads()} threads: {n / t:.0f} instructions/s ({t * 1000:.1f} ms per epoch)")
+    what = " with a checkpoint per epoch" if checkpoint else ""
+    print(f"torch {torch.__version__}, {torch.get_num_threads()} threads{what}: {n / t:.0f} instructions/s ({t * 1000:.1f} ms per epoch)")
 
 
 if __name__ == "__main__":

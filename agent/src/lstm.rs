@@ -283,6 +283,13 @@ fn backward_direction(
     let (batch, h) = (dims.batch, dims.hidden);
     let step_gates = batch * 4 * h;
     let step_state = batch * h;
+    // wᵀ, row-major [4h, h], once: every step's product then reads it contiguously.
+    let mut w_t = vec![0.0f32; 4 * h * h];
+    for (j, row) in w.chunks(4 * h).enumerate() {
+        for (k, &v) in row.iter().enumerate() {
+            w_t[k * h + j] = v;
+        }
+    }
     let mut dh_next = vec![0.0f32; step_state];
     let mut dc_next = vec![0.0f32; step_state];
     for t in (0..dims.time).rev() {
@@ -324,8 +331,8 @@ fn backward_direction(
                 &mut dh_next,
                 dg,
                 (4 * h as isize, 1),
-                w,
-                (1, 4 * h as isize),
+                &w_t,
+                (h as isize, 1),
                 batch,
                 h,
                 4 * h,
