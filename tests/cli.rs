@@ -61,17 +61,21 @@ fn scene_check_exits_zero_only_when_all_pass() {
 
 #[test]
 fn scene_check_tasks_fails_a_bathroom_without_a_pair_for_the_two_object_task() {
+    let check = |tasks: bool, file: &std::path::Path| {
+        let mut command = hearth();
+        command.args(["scene", "check"]);
+        if tasks {
+            command.arg("--tasks");
+        }
+        let out = command.arg(file).output().unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+        )
+    };
     let original = common::repo().join("scenes/bathroom_5.ron");
-    let ok = hearth()
-        .args(["scene", "check", "--tasks"])
-        .arg(&original)
-        .output()
-        .unwrap();
-    assert!(
-        ok.status.success(),
-        "{}",
-        String::from_utf8_lossy(&ok.stdout)
-    );
+    let (code, stdout) = check(true, &original);
+    assert_eq!(code, Some(0), "{stdout}");
 
     // Without its second candle and second soap bar every pickupable type appears once.
     let text = std::fs::read_to_string(&original).unwrap();
@@ -85,23 +89,10 @@ fn scene_check_tasks_fails_a_bathroom_without_a_pair_for_the_two_object_task() {
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("bathroom_single.ron");
     std::fs::write(&file, single).unwrap();
-    let plain = hearth()
-        .args(["scene", "check"])
-        .arg(&file)
-        .output()
-        .unwrap();
-    assert!(
-        plain.status.success(),
-        "{}",
-        String::from_utf8_lossy(&plain.stdout)
-    );
-    let out = hearth()
-        .args(["scene", "check", "--tasks"])
-        .arg(&file)
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    let (code, stdout) = check(false, &file);
+    assert_eq!(code, Some(0), "{stdout}");
+    let (code, stdout) = check(true, &file);
+    assert_eq!(code, Some(1), "{stdout}");
     assert!(
         stdout.contains("no solvable pick_two_obj_and_place task in 12 draws"),
         "{stdout}"

@@ -67,31 +67,30 @@ impl Dims {
 
     /// Reorders `[batch, time, directions * width]` into `[directions, step, batch, width]`.
     fn step_major(&self, values: &[f32], width: usize) -> Vec<f32> {
-        let (d_n, t_n, b_n) = (self.directions, self.time, self.batch);
-        let mut out = vec![0.0f32; values.len()];
-        for d in 0..d_n {
-            for s in 0..t_n {
-                let t = self.time_of(d, s);
-                for b in 0..b_n {
-                    let from = (b * t_n + t) * d_n * width + d * width;
-                    let to = ((d * t_n + s) * b_n + b) * width;
-                    out[to..to + width].copy_from_slice(&values[from..from + width]);
-                }
-            }
-        }
-        out
+        self.reorder(values, width, true)
     }
 
     /// The inverse of [`Dims::step_major`].
     fn time_major(&self, values: &[f32], width: usize) -> Vec<f32> {
+        self.reorder(values, width, false)
+    }
+
+    /// Moves rows of `width` values between the time-major layout
+    /// `[batch, time, directions * width]` and the step-major `[directions, step, batch, width]`.
+    fn reorder(&self, values: &[f32], width: usize, to_steps: bool) -> Vec<f32> {
         let (d_n, t_n, b_n) = (self.directions, self.time, self.batch);
         let mut out = vec![0.0f32; values.len()];
         for d in 0..d_n {
             for s in 0..t_n {
                 let t = self.time_of(d, s);
                 for b in 0..b_n {
-                    let to = (b * t_n + t) * d_n * width + d * width;
-                    let from = ((d * t_n + s) * b_n + b) * width;
+                    let time_major = (b * t_n + t) * d_n * width + d * width;
+                    let step_major = ((d * t_n + s) * b_n + b) * width;
+                    let (from, to) = if to_steps {
+                        (time_major, step_major)
+                    } else {
+                        (step_major, time_major)
+                    };
                     out[to..to + width].copy_from_slice(&values[from..from + width]);
                 }
             }
