@@ -112,11 +112,8 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
         .install(|| load_scenes(&splits, &refs))?
         .into_iter()
         .collect();
-    let mut config = super::env_config(args.config.as_deref())?;
-    config.render.renderer = args.renderer;
-    config.render.threads = 1;
-    config.render.on_demand = true;
-    config.random_start = false;
+    let config =
+        super::episode_worker_config(super::env_config(args.config.as_deref())?, args.renderer);
     let limits = EvalLimits::default();
     if let Some(dir) = &args.save_frames {
         std::fs::create_dir_all(dir).with_context(|| dir.display().to_string())?;

@@ -102,14 +102,10 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
             splits.splits.keys().collect::<Vec<_>>()
         );
     }
-    let mut config = super::env_config(args.config.as_deref())?;
-    config.render.renderer = args.renderer;
-    // Episodes run in parallel; each renders on one thread, and only when a frame is needed.
-    config.render.threads = 1;
-    config.render.on_demand = true;
+    let mut config =
+        super::episode_worker_config(super::env_config(args.config.as_deref())?, args.renderer);
     // Without frames nobody looks at colour: masks need only instance ids.
     config.render.colour = args.frames;
-    config.random_start = false;
     let (jobs, pool) = super::worker_pool(args.jobs)?;
     let scenes = pool.install(|| load_scenes(&splits, &refs))?;
     std::fs::create_dir_all(args.out.join(&args.split).join("index"))

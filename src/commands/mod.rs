@@ -97,3 +97,16 @@ pub fn worker_pool(jobs: Option<usize>) -> anyhow::Result<(usize, rayon::ThreadP
         .build()?;
     Ok((jobs, pool))
 }
+
+/// `config` set up for one of many episodes running in parallel (generation, evaluation): each renders with `renderer` on its own thread, and only when a frame is needed;
+/// episodes start where their data says, not at a random pose.
+pub fn episode_worker_config(
+    mut config: sim::EnvConfig,
+    renderer: sim::render::RendererKind,
+) -> sim::EnvConfig {
+    config.render.renderer = renderer;
+    config.render.threads = 1;
+    config.render.on_demand = true;
+    config.random_start = false;
+    config
+}

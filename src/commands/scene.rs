@@ -194,6 +194,7 @@ fn print_failure(file: &std::path::Path, problems: &[String], json: bool) {
 
 /// The task types `scene`'s room type allows that the sampler and expert could not solve in it.
 fn unsolvable_tasks(scene: sim::Scene) -> anyhow::Result<Vec<sim::task::TaskType>> {
+    // As the benchmark's solvability test: random starts, one render thread, frames on demand.
     let mut config = sim::EnvConfig::default();
     config.render.renderer = sim::render::RendererKind::Cpu;
     config.render.threads = 1;
