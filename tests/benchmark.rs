@@ -16,11 +16,7 @@ use sim::task::TaskType;
 use sim::{Env, EnvConfig, LoadOptions};
 
 fn config() -> EnvConfig {
-    let mut c = EnvConfig::default();
-    c.render.renderer = sim::render::RendererKind::Cpu;
-    c.render.threads = 1;
-    c.render.on_demand = true;
-    c
+    sim::expert::solvability_config()
 }
 
 #[test]
@@ -80,16 +76,7 @@ fn expert_demonstrations_succeed_when_replayed_closed_loop_through_masks() {
 }
 
 /// Runs `hearth` and returns stderr; panics on failure.
-fn hearth(args: &[&str]) -> String {
-    let out = common::hearth().args(args).output().unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(
-        out.status.success(),
-        "hearth {args:?} failed:\n{}\n{stderr}",
-        String::from_utf8_lossy(&out.stdout)
-    );
-    stderr
-}
+use common::hearth_ok as hearth;
 
 #[test]
 fn datasets_are_deterministic_and_shards_and_resumed_runs_make_the_same_files() {
@@ -109,7 +96,7 @@ fn datasets_are_deterministic_and_shards_and_resumed_runs_make_the_same_files() 
             dir.to_str().unwrap(),
         ];
         args.extend_from_slice(extra);
-        hearth(&args)
+        hearth(&args).1
     };
     make(&a, &[]);
     make(&b, &["--shard", "0/2", "--jobs", "1"]);

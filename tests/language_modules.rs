@@ -94,13 +94,7 @@ fn a_small_pcc_trains_on_a_release_tree_and_scores_it_from_the_command_line() {
         "--lr",
         "0.01",
     ];
-    let out = common::hearth().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::hearth_ok(&args);
     for f in [
         "model.bpk",
         "vocab.json",
@@ -112,27 +106,19 @@ fn a_small_pcc_trains_on_a_release_tree_and_scores_it_from_the_command_line() {
         assert!(model.join(f).exists(), "{f} missing");
     }
     let results = model.join("results.json");
-    let out = common::hearth()
-        .args([
-            "lang",
-            "eval",
-            "pcc",
-            "--model",
-            model.to_str().unwrap(),
-            "--data",
-            data.to_str().unwrap(),
-            "--split",
-            "valid_seen",
-            "--out",
-            results.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::hearth_ok(&[
+        "lang",
+        "eval",
+        "pcc",
+        "--model",
+        model.to_str().unwrap(),
+        "--data",
+        data.to_str().unwrap(),
+        "--split",
+        "valid_seen",
+        "--out",
+        results.to_str().unwrap(),
+    ]);
     let r: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&results).unwrap()).unwrap();
     assert_eq!(

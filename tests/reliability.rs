@@ -6,16 +6,7 @@ mod common;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-fn hearth_ok(args: &[&str]) -> String {
-    let out = common::hearth().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "hearth {args:?}:\n{}\n{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
+use common::hearth_ok;
 
 /// Starts `hearth args`, waits until `ready` holds, then kills it with SIGKILL.
 fn kill_when(args: &[&str], ready: impl Fn() -> bool) {
@@ -194,8 +185,8 @@ fn replay_reproduces_the_recorded_final_state_across_processes_and_thread_counts
     {
         let traj = data.join(p.as_str().unwrap()).join("traj_data.json");
         let t = traj.to_str().unwrap();
-        let one = hearth_ok(&["replay", t, "--json", "--frames", "--threads", "1"]);
-        let two = hearth_ok(&["replay", t, "--json", "--frames", "--threads", "2"]);
+        let (one, _) = hearth_ok(&["replay", t, "--json", "--frames", "--threads", "1"]);
+        let (two, _) = hearth_ok(&["replay", t, "--json", "--frames", "--threads", "2"]);
         assert_eq!(one, two, "thread counts change the replay");
         let r: serde_json::Value = serde_json::from_str(&one).unwrap();
         assert_eq!(
@@ -206,7 +197,7 @@ fn replay_reproduces_the_recorded_final_state_across_processes_and_thread_counts
             r["first_failure"].is_null() && r["goal"]["success"] == true,
             "{r}"
         );
-        let human = hearth_ok(&["replay", t]);
+        let (human, _) = hearth_ok(&["replay", t]);
         assert!(human.contains("= recorded"), "{human}");
     }
     std::fs::remove_dir_all(data).unwrap();

@@ -64,6 +64,18 @@ pub fn hearth() -> std::process::Command {
     std::process::Command::new(env!("CARGO_BIN_EXE_hearth"))
 }
 
+/// Runs `hearth args`, requiring it to succeed (the failure shows both output streams); its
+/// standard output and standard error.
+pub fn hearth_ok(args: &[&str]) -> (String, String) {
+    let out = hearth().args(args).output().unwrap();
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    );
+    assert!(out.status.success(), "hearth {args:?}:\n{stdout}\n{stderr}");
+    (stdout, stderr)
+}
+
 /// A fresh, empty folder `hearth-<name>-<pid>` in the temporary directory.
 pub fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("hearth-{name}-{}", std::process::id()));
