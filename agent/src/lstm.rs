@@ -438,13 +438,23 @@ fn tanh(x: f32) -> f32 {
     2.0 / (1.0 + exp(-2.0 * x)) - 1.0
 }
 
+/// The forward pass on flex tensors: its trace and the output tensor
+/// (`[batch, time, directions * hidden]`).
+fn run_forward(
+    gates_in: FloatTensor<Flex>,
+    w_rec: FloatTensor<Flex>,
+) -> (Trace, FloatTensor<Flex>) {
+    let device = gates_in.device();
+    let dims = Dims::of(&gates_in.shape(), &w_rec.shape());
+    let trace = forward(floats(gates_in), floats(w_rec), dims);
+    let shape = Shape::new([dims.batch, dims.time, dims.directions * dims.hidden]);
+    let out = tensor(dims.time_major(&trace.hiddens, dims.hidden), shape, &device);
+    (trace, out)
+}
+
 impl FusedLstmBackend for Flex {
     fn fused_lstm(gates_in: FloatTensor<Self>, w_rec: FloatTensor<Self>) -> FloatTensor<Self> {
-        let device = gates_in.device();
-        let dims = Dims::of(&gates_in.shape(), &w_rec.shape());
-        let trace = forward(floats(gates_in), floats(w_rec), dims);
-        let shape = Shape::new([dims.batch, dims.time, dims.directions * dims.hidden]);
-        tensor(dims.time_major(&trace.hiddens, dims.hidden), shape, &device)
+        run_forward(gates_in, w_rec).1
     }
 }
 
@@ -488,13 +498,7 @@ impl<C: CheckpointStrategy> FusedLstmBackend for Autodiff<Flex, C> {
             .prepare::<C>([gates_in.node(), w_rec.node()])
             .compute_bound()
             .stateful();
-        let gates = gates_in.into_primitive();
-        let w = w_rec.into_primitive();
-        let device = gates.device();
-        let dims = Dims::of(&gates.shape(), &w.shape());
-        let shape = Shape::new([dims.batch, dims.time, dims.directions * dims.hidden]);
-        let trace = forward(floats(gates), floats(w), dims);
-        let out = tensor(dims.time_major(&trace.hiddens, dims.hidden), shape, &device);
+        let (trace, out) = run_forward(gates_in.into_primitive(), w_rec.into_primitive());
         match prep {
             OpsKind::Tracked(prep) => prep.finish(Arc::new(trace), out),
             OpsKind::UnTracked(prep) => prep.finish(out),

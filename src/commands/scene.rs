@@ -194,13 +194,8 @@ fn print_failure(file: &std::path::Path, problems: &[String], json: bool) {
 
 /// The task types `scene`'s room type allows that the sampler and expert could not solve in it.
 fn unsolvable_tasks(scene: sim::Scene) -> anyhow::Result<Vec<sim::task::TaskType>> {
-    // As the benchmark's solvability test: random starts, one render thread, frames on demand.
-    let mut config = sim::EnvConfig::default();
-    config.render.renderer = sim::render::RendererKind::Cpu;
-    config.render.threads = 1;
-    config.render.on_demand = true;
     let scene = std::sync::Arc::new(scene);
-    let mut env = sim::Env::new(config, scene.clone(), 0)?;
+    let mut env = sim::Env::new(sim::expert::solvability_config(), scene.clone(), 0)?;
     Ok(sim::expert::unsolvable_task_types(&mut env, &scene))
 }
 

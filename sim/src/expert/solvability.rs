@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use crate::env::Env;
+use crate::env::{Env, EnvConfig};
 use crate::expert::{Demonstration, ExpertConfig, solve};
 use crate::rng::Rng;
 use crate::scene::Scene;
@@ -10,6 +10,16 @@ use crate::task::{TaskType, sample_task};
 
 /// Draws of one task type tried before it counts as unsolvable in a scene.
 pub const SOLVABILITY_TRIES: u64 = 12;
+
+/// The environment configuration the check runs under: the CPU renderer on the caller's thread,
+/// drawing only when a frame is needed (the check reads masks, never looks at frames).
+pub fn solvability_config() -> EnvConfig {
+    let mut config = EnvConfig::default();
+    config.render.renderer = crate::render::RendererKind::Cpu;
+    config.render.threads = 1;
+    config.render.on_demand = true;
+    config
+}
 
 /// One solved task of `task_type` in `scene`, trying up to `tries` seeded draws (reset seed,
 /// sampler seed): the first demonstration the expert completes, or `None`.
