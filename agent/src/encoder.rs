@@ -123,28 +123,22 @@ impl LanguageEncoder {
             .reshape([batch, 2 * self.hidden])
     }
 
-    /// The BiLSTM's states through [`fused_lstm`]: one input projection for both directions,
-    /// then the whole recurrence (the backward direction reading time backwards) as one operation.
+    /// The BiLSTM's states through [`fused_lstm`]: both directions' input projections and
+    /// recurrences (the backward direction reading time backwards) as one operation.
     ///
     /// # Shapes
     ///
     /// - x: `[batch, time, embed]`
     /// - output: `[batch, time, 2 * hidden]`
     fn states_fused(&self, x: Tensor<3>) -> Tensor<3> {
-        let [batch, time, embed] = x.dims();
-        let (fwd, bwd) = (&self.forward_dir, &self.backward_dir);
-        // One input projection for both directions and every step.
-        let w_in = Tensor::cat(vec![fwd.input.weight.val(), bwd.input.weight.val()], 1);
-        let mut gates_in = x.reshape([batch * time, embed]).matmul(w_in); // [batch * time, 8h]
-        if let (Some(bf), Some(bb)) = (&fwd.input.bias, &bwd.input.bias) {
-            gates_in = gates_in + Tensor::cat(vec![bf.val(), bb.val()], 0).unsqueeze::<2>();
-        }
-        let gates_in = gates_in.reshape([batch, time, 8 * self.hidden]);
-        let w_rec = Tensor::stack::<3>(
-            vec![fwd.recurrent.weight.val(), bwd.recurrent.weight.val()],
-            0,
-        ); // [2, h, 4h]
-        fused_lstm(gates_in, w_rec)
+        let dirs = [&self.forward_dir, &self.backward_dir];
+        let w_in = Tensor::stack::<3>(dirs.map(|d| d.input.weight.val()).to_vec(), 0);
+        let bias = dirs.map(|d| match &d.input.bias {
+            Some(b) => b.val(),
+            None => Tensor::zeros([4 * self.hidden], &x.device()),
+        });
+        let w_rec = Tensor::stack::<3>(dirs.map(|d| d.recurrent.weight.val()).to_vec(), 0);
+        fused_lstm(x, w_in, Tensor::stack::<2>(bias.to_vec(), 0), w_rec)
     }
 
     /// The BiLSTM's states with burn's own operations, one step at a time (backends without
@@ -205,6 +199,14 @@ mod tests {
             let grads = (states.clone() * probe.clone()).sum().backward();
             let grad =
                 |p: &burn::module::Param<Tensor<2>>| p.val().grad(&grads).unwrap().into_data();
+            let bias_grad = |d: &LstmDirection| {
+                let bias = d
+                    .input
+                    .bias
+                    .as_ref()
+                    .expect("the input projection has a bias");
+                bias.val().grad(&grads).unwrap().into_data()
+            };
             (
                 states.into_data(),
                 [
@@ -212,6 +214,8 @@ mod tests {
                     grad(&encoder.backward_dir.recurrent.weight),
                     grad(&encoder.forward_dir.input.weight),
                     grad(&encoder.backward_dir.input.weight),
+                    bias_grad(&encoder.forward_dir),
+                    bias_grad(&encoder.backward_dir),
                     encoder.embed.weight.val().grad(&grads).unwrap().into_data(),
                 ],
             )

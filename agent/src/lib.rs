@@ -9,6 +9,7 @@ pub mod encoder;
 pub mod error;
 pub mod examples;
 pub mod lstm;
+pub mod optimizer;
 pub mod tokenizer;
 pub mod training;
 
@@ -17,5 +18,6 @@ pub use classifier::{Classifier, ClassifierConfig};
 pub use encoder::{LanguageEncoder, LanguageEncoderConfig};
 pub use error::AgentError;
 pub use examples::{Example, Module as LangModule, SUBGOAL_CLASSES, oem_examples, pcc_examples};
+pub use optimizer::{FusedAdam, FusedAdamConfig};
 pub use tokenizer::Tokenizer;
 pub use training::{EvalReport, LanguageModel, TrainConfig, TrainReport, compact, evaluate, train};

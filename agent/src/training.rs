@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use burn::module::{Module, ModuleMapper, Param};
 use burn::nn::loss::CrossEntropyLossConfig;
-use burn::optim::{AdamConfig, GradientsParams};
+use burn::optim::GradientsParams;
 use burn::tensor::{DType, Device, Int, Tensor, TensorData};
 use serde::{Deserialize, Serialize};
 
@@ -17,6 +17,7 @@ use crate::classifier::{Classifier, ClassifierConfig};
 use crate::encoder::LanguageEncoderConfig;
 use crate::error::AgentError;
 use crate::examples::{Example, Module as LangModule};
+use crate::optimizer::FusedAdamConfig;
 use crate::tokenizer::Tokenizer;
 
 /// Longest token sequence a module reads; longer texts are cut.
@@ -327,7 +328,7 @@ pub fn train(
     let device = Backend::from_env()?.device()?.autodiff();
     device.seed(config.seed);
     let mut model = classifier_config(config, tokenizer.len(), classes.len()).init(&device);
-    let mut optim = AdamConfig::new().init();
+    let mut optim = FusedAdamConfig::new().init();
     let mut report = TrainReport {
         examples: train.len(),
         epochs: Vec::new(),
