@@ -222,10 +222,8 @@ fn forward_direction(
     let rows = dims.time * batch;
     let x = dims.gather(x, d, e, 0, e);
     // gates = x · w_in + bias for every step at once: [rows, e] x [e, 4h].
-    let mut gates = vec![0.0f32; rows * 4 * h];
-    gates
-        .chunks_exact_mut(4 * h)
-        .for_each(|row| row.copy_from_slice(bias));
+    let mut gates = Vec::with_capacity(rows * 4 * h);
+    (0..rows).for_each(|_| gates.extend_from_slice(bias));
     matmul(
         &mut gates,
         &x,
