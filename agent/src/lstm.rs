@@ -745,6 +745,42 @@ impl<C: CheckpointStrategy> FusedLstmBackend for Autodiff<Flex, C> {
 mod tests {
     use super::*;
 
+    /// The cell loops give the same bits compiled for AVX-512 (where this CPU has it) and for the
+    /// baseline: the same IEEE operations, lane by lane.
+    #[test]
+    fn the_avx512_cell_loops_match_the_baseline_bit_for_bit() {
+        let (batch, h) = (3, 37);
+        let wave = |n: usize, k: usize| -> Vec<f32> {
+            (0..n)
+                .map(|i| ((i * k % 97) as f32 / 97.0 - 0.5) * 6.0)
+                .collect()
+        };
+        let (gates, c_prev, grad_h, dh_next) = (
+            wave(batch * 4 * h, 13),
+            wave(batch * h, 7),
+            wave(batch * h, 5),
+            wave(batch * h, 3),
+        );
+        let forward = |dispatch: bool| {
+            let mut g = gates.clone();
+            let [mut c, mut tc, mut hs] = [0, 1, 2].map(|_| vec![0.0f32; batch * h]);
+            if dispatch {
+                cell_forward(&mut g, &c_prev, &mut c, &mut tc, &mut hs, h);
+            } else {
+                cell_forward_rows(&mut g, &c_prev, &mut c, &mut tc, &mut hs, h);
+            }
+            let mut dg = vec![0.0f32; batch * 4 * h];
+            let mut dc = wave(batch * h, 11);
+            if dispatch {
+                cell_backward(&g, &tc, &c_prev, &grad_h, &mut dg, &dh_next, &mut dc, h);
+            } else {
+                cell_backward_rows(&g, &tc, &c_prev, &grad_h, &mut dg, &dh_next, &mut dc, h);
+            }
+            [g, c, tc, hs, dg, dc].map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<u32>>())
+        };
+        assert_eq!(forward(true), forward(false));
+    }
+
     #[test]
     fn the_fast_activations_match_libm() {
         for k in -2000..=2000 {
