@@ -184,22 +184,26 @@ fn tensor(values: Vec<f32>, shape: Shape, device: &BackendDevice<Flex>) -> Float
     Flex::float_from_data(TensorData::new(values, shape), device)
 }
 
-/// The forward pass, one thread per direction; `x` is `[batch, time, input]`.
-fn forward(x: &[f32], w_in: Vec<f32>, bias: &[f32], w_rec: Vec<f32>, dims: Dims) -> Trace {
-    let (e, four_h) = (dims.input, 4 * dims.hidden);
-    let directions = std::thread::scope(|s| {
-        let handles: Vec<_> = (0..dims.directions)
-            .map(|d| {
-                let w_in = &w_in[d * e * four_h..(d + 1) * e * four_h];
-                let bias = &bias[d * four_h..(d + 1) * four_h];
-                let w_rec = &w_rec[d * dims.hidden * four_h..(d + 1) * dims.hidden * four_h];
-                s.spawn(move || forward_direction(x, w_in, bias, w_rec, d, dims))
-            })
-            .collect();
+/// `work(d)` for every direction `d`, each on its own thread, the results in direction order.
+fn per_direction<T: Send>(directions: usize, work: impl Fn(usize) -> T + Sync) -> Vec<T> {
+    let work = &work;
+    std::thread::scope(|s| {
+        let handles: Vec<_> = (0..directions).map(|d| s.spawn(move || work(d))).collect();
         handles
             .into_iter()
             .map(|h| h.join().expect("an LSTM direction panicked"))
             .collect()
+    })
+}
+
+/// The forward pass, one thread per direction; `x` is `[batch, time, input]`.
+fn forward(x: &[f32], w_in: Vec<f32>, bias: &[f32], w_rec: Vec<f32>, dims: Dims) -> Trace {
+    let (e, four_h) = (dims.input, 4 * dims.hidden);
+    let directions = per_direction(dims.directions, |d| {
+        let w_in = &w_in[d * e * four_h..(d + 1) * e * four_h];
+        let bias = &bias[d * four_h..(d + 1) * four_h];
+        let w_rec = &w_rec[d * dims.hidden * four_h..(d + 1) * dims.hidden * four_h];
+        forward_direction(x, w_in, bias, w_rec, d, dims)
     });
     Trace {
         dims,
@@ -224,17 +228,7 @@ fn forward_direction(
     // gates = x · w_in + bias for every step at once: [rows, e] x [e, 4h].
     let mut gates = Vec::with_capacity(rows * 4 * h);
     (0..rows).for_each(|_| gates.extend_from_slice(bias));
-    matmul(
-        &mut gates,
-        &x,
-        (e as isize, 1),
-        w_in,
-        (4 * h as isize, 1),
-        rows,
-        4 * h,
-        e,
-        true,
-    );
+    matmul_rows(&mut gates, &x, w_in, rows, 4 * h, e, true);
     let mut cells = vec![0.0f32; rows * h];
     let mut cells_tanh = vec![0.0f32; rows * h];
     let mut hiddens = vec![0.0f32; rows * h];
@@ -247,17 +241,7 @@ fn forward_direction(
         if t > 0 {
             // g += h_{t-1} · w_rec: [batch, h] x [h, 4h].
             let h_prev = &before[(t - 1) * step_state..];
-            matmul(
-                g,
-                h_prev,
-                (h as isize, 1),
-                w_rec,
-                (4 * h as isize, 1),
-                batch,
-                4 * h,
-                h,
-                true,
-            );
+            matmul_rows(g, h_prev, w_rec, batch, 4 * h, h, true);
         }
         let (cells_before, cells_now) = cells.split_at_mut(t * step_state);
         let c_prev = if t > 0 {
@@ -284,21 +268,10 @@ fn forward_direction(
 fn backward(trace: &Trace, grad_out: &[f32]) -> Grads {
     let dims = trace.dims;
     let (e, h, four_h) = (dims.input, dims.hidden, 4 * dims.hidden);
-    let per_direction: Vec<DirectionGrads> = std::thread::scope(|s| {
-        let handles: Vec<_> = trace
-            .directions
-            .iter()
-            .enumerate()
-            .map(|(d, dt)| {
-                let w_in = &trace.w_in[d * e * four_h..(d + 1) * e * four_h];
-                let w_rec = &trace.w_rec[d * h * four_h..(d + 1) * h * four_h];
-                s.spawn(move || backward_direction(dt, w_in, w_rec, grad_out, d, dims))
-            })
-            .collect();
-        handles
-            .into_iter()
-            .map(|h| h.join().expect("an LSTM direction panicked"))
-            .collect()
+    let per_direction = per_direction(dims.directions, |d| {
+        let w_in = &trace.w_in[d * e * four_h..(d + 1) * e * four_h];
+        let w_rec = &trace.w_rec[d * h * four_h..(d + 1) * h * four_h];
+        backward_direction(&trace.directions[d], w_in, w_rec, grad_out, d, dims)
     });
     let mut grads = Grads {
         x: vec![0.0f32; dims.batch * dims.time * e],
@@ -356,17 +329,7 @@ fn backward_direction(
         cell_backward(a, tc, c_prev, gh, dg, &dh_next, &mut dc_next, h);
         if t > 0 {
             // dh_{t-1} = dG_t · w_recᵀ: [batch, 4h] x [4h, h].
-            matmul(
-                &mut dh_next,
-                dg,
-                (4 * h as isize, 1),
-                &w_t,
-                (h as isize, 1),
-                batch,
-                h,
-                4 * h,
-                false,
-            );
+            matmul_rows(&mut dh_next, dg, &w_t, batch, h, 4 * h, false);
         }
     }
     // dw_rec = Σ_t h_{t-1}ᵀ · dG_t, one product over steps 1.. (h_{-1} is zero).
@@ -424,11 +387,15 @@ fn backward_direction(
     }
 }
 
-/// Defines `$name`, which runs `$inner` (an `#[inline(always)]` function) compiled for AVX-512
-/// where the CPU has it and for the build's baseline (SSE2) elsewhere: the element-wise loops then
-/// run 16 lanes wide.
+/// Defines `$name`, which runs `$body` compiled for AVX-512 where the CPU has it and for the
+/// build's baseline (SSE2) elsewhere, so the element-wise loops run 16 lanes wide; `$baseline` is
+/// the same body without the dispatch (for tests).
 macro_rules! widest_simd {
-    ($(#[$doc:meta])* fn $name:ident => $inner:ident($($arg:ident: $ty:ty),* $(,)?)) => {
+    ($(#[$doc:meta])* fn $name:ident / $baseline:ident($($arg:ident: $ty:ty),* $(,)?) $body:block) => {
+        #[inline(always)]
+        #[allow(clippy::too_many_arguments)]
+        fn $baseline($($arg: $ty),*) $body
+
         $(#[$doc])*
         #[allow(clippy::too_many_arguments)]
         fn $name($($arg: $ty),*) {
@@ -437,14 +404,14 @@ macro_rules! widest_simd {
                 #[target_feature(enable = "avx512f")]
                 #[allow(clippy::too_many_arguments)]
                 fn avx512($($arg: $ty),*) {
-                    $inner($($arg),*)
+                    $baseline($($arg),*)
                 }
                 if std::arch::is_x86_feature_detected!("avx512f") {
                     // SAFETY: the CPU has AVX-512F, checked just above.
                     return unsafe { avx512($($arg),*) };
                 }
             }
-            $inner($($arg),*)
+            $baseline($($arg),*)
         }
     };
 }
@@ -453,44 +420,34 @@ widest_simd! {
     /// One step's cells for every batch row: activates `gates` (`[batch, 4h]`, pre-activations on
     /// entry) in place and writes the cell states, their `tanh` and the hidden states
     /// (`[batch, h]` each) from the previous cell states.
-    fn cell_forward => cell_forward_rows(
+    fn cell_forward / cell_forward_rows(
         gates: &mut [f32],
         c_prev: &[f32],
         cells: &mut [f32],
         cells_tanh: &mut [f32],
         hiddens: &mut [f32],
         h: usize,
-    )
-}
-
-#[inline(always)]
-fn cell_forward_rows(
-    gates: &mut [f32],
-    c_prev: &[f32],
-    cells: &mut [f32],
-    cells_tanh: &mut [f32],
-    hiddens: &mut [f32],
-    h: usize,
-) {
-    let rows = gates
-        .chunks_exact_mut(4 * h)
-        .zip(c_prev.chunks_exact(h))
-        .zip(cells.chunks_exact_mut(h))
-        .zip(cells_tanh.chunks_exact_mut(h))
-        .zip(hiddens.chunks_exact_mut(h));
-    for ((((row, cp), c), tc), hr) in rows {
-        let (i_f, rest) = row.split_at_mut(2 * h);
-        let (cand, o) = rest.split_at_mut(h);
-        i_f.iter_mut().for_each(|v| *v = sigmoid(*v));
-        cand.iter_mut().for_each(|v| *v = tanh(*v));
-        o.iter_mut().for_each(|v| *v = sigmoid(*v));
-        let (i, f) = (&i_f[..h], &i_f[h..2 * h]);
-        let (cand, o, cp) = (&cand[..h], &o[..h], &cp[..h]);
-        let (c, tc, hr) = (&mut c[..h], &mut tc[..h], &mut hr[..h]);
-        for j in 0..h {
-            c[j] = f[j] * cp[j] + i[j] * cand[j];
-            tc[j] = tanh(c[j]);
-            hr[j] = o[j] * tc[j];
+    ) {
+        let rows = gates
+            .chunks_exact_mut(4 * h)
+            .zip(c_prev.chunks_exact(h))
+            .zip(cells.chunks_exact_mut(h))
+            .zip(cells_tanh.chunks_exact_mut(h))
+            .zip(hiddens.chunks_exact_mut(h));
+        for ((((row, cp), c), tc), hr) in rows {
+            let (i_f, rest) = row.split_at_mut(2 * h);
+            let (cand, o) = rest.split_at_mut(h);
+            i_f.iter_mut().for_each(|v| *v = sigmoid(*v));
+            cand.iter_mut().for_each(|v| *v = tanh(*v));
+            o.iter_mut().for_each(|v| *v = sigmoid(*v));
+            let (i, f) = (&i_f[..h], &i_f[h..2 * h]);
+            let (cand, o, cp) = (&cand[..h], &o[..h], &cp[..h]);
+            let (c, tc, hr) = (&mut c[..h], &mut tc[..h], &mut hr[..h]);
+            for j in 0..h {
+                c[j] = f[j] * cp[j] + i[j] * cand[j];
+                tc[j] = tanh(c[j]);
+                hr[j] = o[j] * tc[j];
+            }
         }
     }
 }
@@ -501,7 +458,7 @@ widest_simd! {
     /// the hidden states from the output (`grad_h`) and from the next step (`dh_next`), and the
     /// cell gradient from the next step (`dc_next`, replaced by this step's), writes the
     /// pre-activation gate gradients `grad_gates`.
-    fn cell_backward => cell_backward_rows(
+    fn cell_backward / cell_backward_rows(
         gates: &[f32],
         cells_tanh: &[f32],
         c_prev: &[f32],
@@ -510,46 +467,56 @@ widest_simd! {
         dh_next: &[f32],
         dc_next: &mut [f32],
         h: usize,
-    )
-}
-
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn cell_backward_rows(
-    gates: &[f32],
-    cells_tanh: &[f32],
-    c_prev: &[f32],
-    grad_h: &[f32],
-    grad_gates: &mut [f32],
-    dh_next: &[f32],
-    dc_next: &mut [f32],
-    h: usize,
-) {
-    let rows = gates
-        .chunks_exact(4 * h)
-        .zip(grad_gates.chunks_exact_mut(4 * h))
-        .zip(cells_tanh.chunks_exact(h))
-        .zip(c_prev.chunks_exact(h))
-        .zip(grad_h.chunks_exact(h))
-        .zip(dh_next.chunks_exact(h))
-        .zip(dc_next.chunks_exact_mut(h));
-    for ((((((ar, dgr), tc), cp), gh), dhn), dcn) in rows {
-        let (i, f, cand, o) = (&ar[..h], &ar[h..2 * h], &ar[2 * h..3 * h], &ar[3 * h..]);
-        let (di, rest) = dgr.split_at_mut(h);
-        let (df, rest) = rest.split_at_mut(h);
-        let (dcand, d_o) = rest.split_at_mut(h);
-        let (df, dcand, d_o) = (&mut df[..h], &mut dcand[..h], &mut d_o[..h]);
-        let (tc, cp, gh, dhn, dcn) = (&tc[..h], &cp[..h], &gh[..h], &dhn[..h], &mut dcn[..h]);
-        for j in 0..h {
-            let dh = gh[j] + dhn[j];
-            let dc = dh * o[j] * (1.0 - tc[j] * tc[j]) + dcn[j];
-            d_o[j] = dh * tc[j] * o[j] * (1.0 - o[j]);
-            di[j] = dc * cand[j] * i[j] * (1.0 - i[j]);
-            dcand[j] = dc * i[j] * (1.0 - cand[j] * cand[j]);
-            df[j] = dc * cp[j] * f[j] * (1.0 - f[j]);
-            dcn[j] = dc * f[j];
+    ) {
+        let rows = gates
+            .chunks_exact(4 * h)
+            .zip(grad_gates.chunks_exact_mut(4 * h))
+            .zip(cells_tanh.chunks_exact(h))
+            .zip(c_prev.chunks_exact(h))
+            .zip(grad_h.chunks_exact(h))
+            .zip(dh_next.chunks_exact(h))
+            .zip(dc_next.chunks_exact_mut(h));
+        for ((((((ar, dgr), tc), cp), gh), dhn), dcn) in rows {
+            let (i, f, cand, o) = (&ar[..h], &ar[h..2 * h], &ar[2 * h..3 * h], &ar[3 * h..]);
+            let (di, rest) = dgr.split_at_mut(h);
+            let (df, rest) = rest.split_at_mut(h);
+            let (dcand, d_o) = rest.split_at_mut(h);
+            let (df, dcand, d_o) = (&mut df[..h], &mut dcand[..h], &mut d_o[..h]);
+            let (tc, cp, gh, dhn, dcn) = (&tc[..h], &cp[..h], &gh[..h], &dhn[..h], &mut dcn[..h]);
+            for j in 0..h {
+                let dh = gh[j] + dhn[j];
+                let dc = dh * o[j] * (1.0 - tc[j] * tc[j]) + dcn[j];
+                d_o[j] = dh * tc[j] * o[j] * (1.0 - o[j]);
+                di[j] = dc * cand[j] * i[j] * (1.0 - i[j]);
+                dcand[j] = dc * i[j] * (1.0 - cand[j] * cand[j]);
+                df[j] = dc * cp[j] * f[j] * (1.0 - f[j]);
+                dcn[j] = dc * f[j];
+            }
         }
     }
+}
+
+/// [`matmul`] with `lhs` (`[m, k]`) and `rhs` (`[k, n]`) both row-major and contiguous.
+fn matmul_rows(
+    dst: &mut [f32],
+    lhs: &[f32],
+    rhs: &[f32],
+    m: usize,
+    n: usize,
+    k: usize,
+    accumulate: bool,
+) {
+    matmul(
+        dst,
+        lhs,
+        (k as isize, 1),
+        rhs,
+        (n as isize, 1),
+        m,
+        n,
+        k,
+        accumulate,
+    );
 }
 
 /// `dst (+)= lhs · rhs` for row-major `dst` `[m, n]`; `lhs` `[m, k]` and `rhs` `[k, n]` given with

@@ -132,6 +132,14 @@ mod tests {
         w
     }
 
+    fn largest_difference(a: &Linear, b: &Linear) -> f32 {
+        weights(a)
+            .iter()
+            .zip(weights(b))
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0f32, f32::max)
+    }
+
     /// Three steps of the fused update give burn's Adam's weights, and a state saved by one
     /// optimizer continues in the other.
     #[test]
@@ -146,11 +154,7 @@ mod tests {
             weights(&fused),
             "the steps moved the weights"
         );
-        let worst = weights(&burns)
-            .iter()
-            .zip(weights(&fused))
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0f32, f32::max);
+        let worst = largest_difference(&burns, &fused);
         assert!(worst <= 1e-6, "fused Adam differs from burn's by {worst}");
         // A state written by burn's Adam resumes in the fused one, and the other way round.
         let resumed = FusedAdamConfig::new()
@@ -163,11 +167,7 @@ mod tests {
             .unwrap();
         let (a, _) = run(resumed, burns.clone(), 1);
         let (b, _) = run(back, burns.clone(), 1);
-        let worst = weights(&a)
-            .iter()
-            .zip(weights(&b))
-            .map(|(x, y)| (x - y).abs())
-            .fold(0.0f32, f32::max);
+        let worst = largest_difference(&a, &b);
         assert!(worst <= 1e-5, "resumed steps differ by {worst}");
     }
 }
