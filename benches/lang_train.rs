@@ -1,6 +1,7 @@
 //! Training throughput of the language encoder (PCC head): one epoch over 640 synthetic
-//! instructions of 12 tokens, batches of 64, forward + backward + Adam, on burn's flex backend
-//! (or the one `HEARTH_BURN_BACKEND` names).
+//! instructions of 12 tokens, batches of 64, forward + backward + Adam, with 128 LSTM units per
+//! direction (Hearth's default) and 512 (the paper's), on burn's flex backend (or the one
+//! `HEARTH_BURN_BACKEND` names).
 //! Instructions per second = 640 / the time criterion reports. The agent crate's bench:
 //! `cargo bench -p agent --bench lang_train`; another backend with
 //! `HEARTH_BURN_BACKEND=ndarray cargo bench -p agent --features ndarray --bench lang_train`.
@@ -30,22 +31,27 @@ fn synthetic() -> Vec<Example> {
 
 fn bench(c: &mut Criterion) {
     let examples = synthetic();
-    let config = TrainConfig {
-        epochs: 1,
-        min_count: 1,
-        ..TrainConfig::new(LangModule::Pcc)
-    };
-    let dir = std::env::temp_dir().join(format!("hearth-lang-bench-{}", std::process::id()));
     let mut g = c.benchmark_group("lang_train");
     g.sample_size(10);
-    g.bench_function("pcc_epoch_640x12_hidden128", |b| {
-        b.iter(|| {
-            let _ = std::fs::remove_dir_all(&dir);
-            train(&examples, &[], &config, &dir, &mut |_, _| {}).unwrap()
-        })
-    });
+    // Hearth's default size, and the paper's (512 units per direction).
+    for hidden in [128, 512] {
+        let config = TrainConfig {
+            epochs: 1,
+            min_count: 1,
+            hidden,
+            ..TrainConfig::new(LangModule::Pcc)
+        };
+        let dir =
+            std::env::temp_dir().join(format!("hearth-lang-bench-{}-{hidden}", std::process::id()));
+        g.bench_function(format!("pcc_epoch_640x12_hidden{hidden}"), |b| {
+            b.iter(|| {
+                let _ = std::fs::remove_dir_all(&dir);
+                train(&examples, &[], &config, &dir, &mut |_, _| {}).unwrap()
+            })
+        });
+        let _ = std::fs::remove_dir_all(&dir);
+    }
     g.finish();
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 criterion_group!(benches, bench);

@@ -4,10 +4,12 @@ Embeddings (100) -> bidirectional LSTM (128 per direction) -> attention pooling 
 one epoch over 640 synthetic instructions of 12 tokens in batches of 64, Adam (lr 0.002).
 
     pip install torch numpy
-    python3 tools/pytorch_lang_bench.py [--checkpoint]
+    python3 tools/pytorch_lang_bench.py [--checkpoint] [--hidden N]
 
 Prints instructions per second (median of 10 epochs). With --checkpoint each epoch also saves the
-model and optimizer state, as the burn side (`hearth`'s `train`) does after every epoch.
+model and optimizer state, as the burn side (`hearth`'s `train`) does after every epoch. --hidden
+sets the LSTM's units per direction (default 128; the paper's MCR-Agent uses 512), as the bench's
+`hidden512` case does.
 """
 import os
 import statistics
@@ -38,7 +40,8 @@ def main():
     vocab, n, length, batch = 18, 640, 12, 64
     tokens = torch.randint(2, vocab, (n, length))
     labels = torch.arange(n) % 8
-    model = Classifier(vocab)
+    hidden = int(sys.argv[sys.argv.index("--hidden") + 1]) if "--hidden" in sys.argv else 128
+    model = Classifier(vocab, hidden=hidden)
     optim = torch.optim.Adam(model.parameters(), lr=0.002)
     loss_fn = nn.CrossEntropyLoss()
     checkpoint = os.path.join(tempfile.mkdtemp(), "checkpoint.pt") if "--checkpoint" in sys.argv else None
@@ -55,7 +58,7 @@ def main():
         times.append(time.perf_counter() - start)
     t = statistics.median(times)
     what = " with a checkpoint per epoch" if checkpoint else ""
-    print(f"torch {torch.__version__}, {torch.get_num_threads()} threads{what}: {n / t:.0f} instructions/s ({t * 1000:.1f} ms per epoch)")
+    print(f"torch {torch.__version__}, {torch.get_num_threads()} threads, hidden {hidden}{what}: {n / t:.0f} instructions/s ({t * 1000:.1f} ms per epoch)")
 
 
 if __name__ == "__main__":

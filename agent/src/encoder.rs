@@ -171,14 +171,20 @@ mod tests {
     use super::*;
     use burn::tensor::{Distribution, TensorData};
 
-    /// The fused recurrence and burn's per-step operations agree on the states and on every
-    /// weight's gradient.
+    /// The fused layer and burn's per-step operations agree on the states and on the gradients
+    /// of every weight, bias and input, with 5 hidden units and with 32.
     #[test]
     fn the_fused_lstm_matches_the_per_step_cell_forward_and_backward() {
+        for hidden in [5, 32] {
+            fused_matches_per_step(hidden);
+        }
+    }
+
+    fn fused_matches_per_step(hidden: usize) {
         let device = Device::flex().autodiff();
         let encoder = LanguageEncoderConfig::new(20)
             .with_embed_dim(6)
-            .with_hidden(5)
+            .with_hidden(hidden)
             .init(&device);
         let tokens = Tensor::<2, Int>::from_data(
             TensorData::from([
@@ -188,7 +194,8 @@ mod tests {
             ]),
             &device,
         );
-        let probe = Tensor::<3>::random([3, 7, 10], Distribution::Normal(0.0, 1.0), &device);
+        let probe =
+            Tensor::<3>::random([3, 7, 2 * hidden], Distribution::Normal(0.0, 1.0), &device);
         let run = |fused: bool| {
             let x = encoder.embed.forward(tokens.clone());
             let states = if fused {
@@ -227,7 +234,7 @@ mod tests {
                 a.try_to_vec::<f32>().unwrap(),
                 b.try_to_vec::<f32>().unwrap(),
             );
-            assert_eq!(a.len(), b.len(), "{what}");
+            assert_eq!(a.len(), b.len(), "{what}, hidden {hidden}");
             let worst = a
                 .iter()
                 .zip(&b)
@@ -237,7 +244,7 @@ mod tests {
             assert!(scale > 1e-3, "{what}: all zero");
             assert!(
                 worst <= 1e-5 * scale.max(1.0),
-                "{what}: differs by {worst} (scale {scale})"
+                "{what}, hidden {hidden}: differs by {worst} (scale {scale})"
             );
         };
         close(&fused_states, &step_states, "states");
