@@ -46,7 +46,7 @@ fn ten_thousand_reset_and_step_cycles_across_scenes_keep_resident_memory_flat() 
         for a in &actions {
             env.step(a);
         }
-        if i % 20 == 0 {
+        if i.is_multiple_of(20) {
             // Now and then a frame and the surround views, so the renderer's buffers count too.
             env.current_frame();
             env.surround_views();

@@ -5,6 +5,10 @@
 //! [`catalogue`], [`physics`] builds a rapier world from it, and [`Env::step`] validates an
 //! [`Action`], applies it, advances physics and returns a [`StepResult`] with metadata.
 
+// One file per concept, as in rapier: `agent/agent.rs` beside `agent/random_agent.rs`, with the
+// folder's `mod.rs` holding re-exports.
+#![allow(clippy::module_inception)]
+
 pub mod action;
 pub mod agent;
 pub mod articulation;

@@ -153,13 +153,13 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
             .map_init(
                 || None::<Env>,
                 |env, traj| {
-                    if let Some(p) = part_of(traj).filter(|p| p.exists()) {
-                        if let Ok(r) = serde_json::from_str::<EpisodeResult>(
+                    if let Some(p) = part_of(traj).filter(|p| p.exists())
+                        && let Ok(r) = serde_json::from_str::<EpisodeResult>(
                             &std::fs::read_to_string(&p).unwrap_or_default(),
-                        ) {
-                            bar.inc(1);
-                            return Ok(r);
-                        }
+                        )
+                    {
+                        bar.inc(1);
+                        return Ok(r);
                     }
                     let scene = scenes[&traj.scene.hearth_scene].clone();
                     let env = match env {
@@ -238,11 +238,11 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
             std::fs::remove_dir_all(d).with_context(|| d.display().to_string())?;
         }
     }
-    if let Some(min) = args.min_sr {
-        if metrics.sr < min {
-            eprintln!("SR {:.2} is below the required {min:.2}", metrics.sr);
-            return Ok(ExitCode::FAILURE);
-        }
+    if let Some(min) = args.min_sr
+        && metrics.sr < min
+    {
+        eprintln!("SR {:.2} is below the required {min:.2}", metrics.sr);
+        return Ok(ExitCode::FAILURE);
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -186,7 +186,8 @@ impl Env {
     /// out of range.
     pub fn place_agent(&mut self, pose: AgentPose) -> Result<Metadata, String> {
         let cfg = &self.config.agent;
-        if !(pose.horizon_deg >= cfg.min_horizon_deg && pose.horizon_deg <= cfg.max_horizon_deg)
+        // A NaN horizon is outside every range.
+        if !(cfg.min_horizon_deg..=cfg.max_horizon_deg).contains(&pose.horizon_deg)
             || !pose.rotation_deg.is_finite()
         {
             return Err(format!(
@@ -330,7 +331,7 @@ impl Env {
         let camera = self.camera();
         let recycled: Vec<Frame> = self.frame.take().into_iter().collect();
         if let Some(frame) = self
-            .render_views(&metadata, &[camera], recycled)
+            .render_views(metadata, &[camera], recycled)
             .and_then(|mut f| f.pop())
         {
             let counts = frame.entity_pixel_counts(self.entities.len());

@@ -414,7 +414,6 @@ impl Env {
         } else {
             Vec3::new(original.size_m.x, original.size_m.y, piece_len * 0.9)
         };
-        let size = Vec3::from(size);
         self.states[i].is_sliced = true;
         self.physics.set_detached(i, true);
         self.removed[i] = true;

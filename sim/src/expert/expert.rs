@@ -452,14 +452,14 @@ impl Run<'_> {
         let held = self.env.held();
         self.step(k, action, Some(id))?;
         // What is put down must stay there: a learner is judged on it (the subgoal check).
-        if let (PUT, Some(h)) = (verb, held) {
-            if !self.parents_of(h).contains(&i) {
-                return Err(format!(
-                    "{} did not come to rest in or on {}",
-                    self.env.entities()[h].id,
-                    self.env.entities()[i].id
-                ));
-            }
+        if let (PUT, Some(h)) = (verb, held)
+            && !self.parents_of(h).contains(&i)
+        {
+            return Err(format!(
+                "{} did not come to rest in or on {}",
+                self.env.entities()[h].id,
+                self.env.entities()[i].id
+            ));
         }
         Ok(())
     }

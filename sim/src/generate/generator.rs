@@ -258,8 +258,8 @@ impl Gen<'_> {
                 let basin = Rect::around(
                     sx,
                     sz,
-                    if wall % 2 == 0 { 0.225 } else { 0.19 },
-                    if wall % 2 == 0 { 0.19 } else { 0.225 },
+                    if wall.is_multiple_of(2) { 0.225 } else { 0.19 },
+                    if wall.is_multiple_of(2) { 0.19 } else { 0.225 },
                 );
                 self.l.surfaces.push(Surface {
                     rect: basin,
@@ -439,31 +439,31 @@ impl Gen<'_> {
                     owner: "CounterTop".into(),
                     taken: vec![basin, Rect::around(x - s * 0.22, z - c * 0.22, 0.05, 0.05)],
                 });
-                if self.chance(self.freq("Bathtub")) {
-                    if let Some((bx, bz, byaw)) = self.wall_piece("Bathtub", None) {
-                        let (w, _, d) = self.size("Bathtub");
-                        let (sw, sd) = (w - 0.2, d - 0.15);
-                        self.l.furniture.push(item(
-                            "BathtubBasin",
-                            bx,
-                            0.51,
-                            bz,
-                            byaw,
-                            Some((sw, 0.04, sd)),
-                        ));
-                        let (hw, hd) = if byaw == 90.0 || byaw == 270.0 {
-                            (sd / 2.0, sw / 2.0)
-                        } else {
-                            (sw / 2.0, sd / 2.0)
-                        };
-                        self.l.surfaces.push(Surface {
-                            rect: Rect::around(bx, bz, hw, hd),
-                            yaw: byaw,
-                            top_m: 0.55,
-                            owner: "BathtubBasin".into(),
-                            taken: Vec::new(),
-                        });
-                    }
+                if self.chance(self.freq("Bathtub"))
+                    && let Some((bx, bz, byaw)) = self.wall_piece("Bathtub", None)
+                {
+                    let (w, _, d) = self.size("Bathtub");
+                    let (sw, sd) = (w - 0.2, d - 0.15);
+                    self.l.furniture.push(item(
+                        "BathtubBasin",
+                        bx,
+                        0.51,
+                        bz,
+                        byaw,
+                        Some((sw, 0.04, sd)),
+                    ));
+                    let (hw, hd) = if byaw == 90.0 || byaw == 270.0 {
+                        (sd / 2.0, sw / 2.0)
+                    } else {
+                        (sw / 2.0, sd / 2.0)
+                    };
+                    self.l.surfaces.push(Surface {
+                        rect: Rect::around(bx, bz, hw, hd),
+                        yaw: byaw,
+                        top_m: 0.55,
+                        owner: "BathtubBasin".into(),
+                        taken: Vec::new(),
+                    });
                 }
                 self.wall_piece("GarbageCan", None);
                 if self.chance(self.freq("Cabinet")) {
@@ -545,49 +545,49 @@ impl Gen<'_> {
             let (w, _, d) = t.size_m;
             // A pan goes on the back-left burner, its handle along the wall; the stove is then
             // full, so the pan's footprint is kept clear on every surface under it.
-            if kind == "Pan" {
-                if let Some(b) = self
+            if kind == "Pan"
+                && let Some(b) = self
                     .l
                     .surfaces
                     .iter()
                     .position(|s| s.owner == "StoveBurner" && s.taken.is_empty())
+            {
+                let (x, z, top, yaw) = {
+                    let s = &self.l.surfaces[b];
+                    (
+                        (s.rect.x0 + s.rect.x1) / 2.0,
+                        (s.rect.z0 + s.rect.z1) / 2.0,
+                        s.top_m,
+                        s.yaw,
+                    )
+                };
+                let along = (yaw / 90.0).round() as i32 % 2 == 0;
+                let footprint = if along {
+                    Rect::around(x, z, d / 2.0, w / 2.0)
+                } else {
+                    Rect::around(x, z, w / 2.0, d / 2.0)
+                };
+                for s in self
+                    .l
+                    .surfaces
+                    .iter_mut()
+                    .filter(|s| s.rect.overlaps(&footprint.grow(0.3)) && s.owner != "SinkBasin")
                 {
-                    let (x, z, top, yaw) = {
-                        let s = &self.l.surfaces[b];
-                        (
-                            (s.rect.x0 + s.rect.x1) / 2.0,
-                            (s.rect.z0 + s.rect.z1) / 2.0,
-                            s.top_m,
-                            s.yaw,
-                        )
-                    };
-                    let along = (yaw / 90.0).round() as i32 % 2 == 0;
-                    let footprint = if along {
-                        Rect::around(x, z, d / 2.0, w / 2.0)
+                    s.taken.push(if s.owner == "StoveBurner" {
+                        s.rect
                     } else {
-                        Rect::around(x, z, w / 2.0, d / 2.0)
-                    };
-                    for s in
-                        self.l.surfaces.iter_mut().filter(|s| {
-                            s.rect.overlaps(&footprint.grow(0.3)) && s.owner != "SinkBasin"
-                        })
-                    {
-                        s.taken.push(if s.owner == "StoveBurner" {
-                            s.rect
-                        } else {
-                            footprint.grow(0.02)
-                        });
-                    }
-                    self.l.objects.push(item(
-                        &kind,
-                        x,
-                        top,
-                        z,
-                        crate::types::wrap_deg(yaw + 90.0),
-                        None,
-                    ));
-                    continue;
+                        footprint.grow(0.02)
+                    });
                 }
+                self.l.objects.push(item(
+                    &kind,
+                    x,
+                    top,
+                    z,
+                    crate::types::wrap_deg(yaw + 90.0),
+                    None,
+                ));
+                continue;
             }
             // Floor things (plungers, brushes) stand against a wall.
             if t.placement == crate::catalogue::Placement::Floor {
@@ -861,7 +861,7 @@ impl Notch {
             _ => r.x0 <= 0.0,
         };
         touches.then(|| {
-            if wall % 2 == 0 {
+            if wall.is_multiple_of(2) {
                 (r.x0, r.x1)
             } else {
                 (r.z0, r.z1)

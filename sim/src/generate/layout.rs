@@ -95,7 +95,7 @@ pub(crate) fn item(
 
 impl Layout {
     pub fn wall_length(&self, wall: WallIndex) -> f32 {
-        if wall % 2 == 0 {
+        if wall.is_multiple_of(2) {
             self.width_m
         } else {
             self.depth_m

@@ -274,10 +274,9 @@ fn navigation(demo: &Demonstration, i: usize, w: &mut Words<'_>) -> String {
         .landmark
         .as_ref()
         .filter(|x| **x != location && !location.starts_with(x.as_str()))
+        && w.chance(40)
     {
-        if w.chance(40) {
-            dest = format!("{dest} {}", fill(w.pick(NEAR), &[("x", &w.noun(x))]));
-        }
+        dest = format!("{dest} {}", fill(w.pick(NEAR), &[("x", &w.noun(x))]));
     }
     if w.chance(25) {
         return fill(w.pick(SHORT_GOTO), &[("dest", &dest)]);

@@ -76,6 +76,8 @@ impl AgentConfig {
                 return Err(format!("agent.{name} must be a positive number, got {v}"));
             }
         }
+        // Written so that a NaN bound fails too.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
         if !(self.min_horizon_deg <= self.max_horizon_deg)
             || self.height_m <= 2.0 * self.radius_m + self.clearance_m
         {

@@ -306,10 +306,10 @@ impl PhysicsWorld {
         } else {
             rp::RigidBodyType::Dynamic
         };
-        if let Some(b) = self.world.bodies.get_mut(self.bodies[i]) {
-            if b.body_type() != rp::RigidBodyType::Fixed {
-                b.set_body_type(kind, true);
-            }
+        if let Some(b) = self.world.bodies.get_mut(self.bodies[i])
+            && b.body_type() != rp::RigidBodyType::Fixed
+        {
+            b.set_body_type(kind, true);
         }
         for &h in &self.colliders[i] {
             if let Some(c) = self.world.colliders.get_mut(h) {

@@ -49,10 +49,10 @@ impl Frame {
     pub fn entity_pixel_counts(&self, entities: usize) -> Vec<u32> {
         let mut counts = vec![0u32; entities];
         for &id in &self.instance {
-            if let Some(i) = instance_entity(id) {
-                if i < entities {
-                    counts[i] += 1;
-                }
+            if let Some(i) = instance_entity(id)
+                && i < entities
+            {
+                counts[i] += 1;
             }
         }
         counts

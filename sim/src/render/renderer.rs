@@ -119,10 +119,10 @@ impl Renderer {
             )),
             RendererKind::Auto => {
                 #[cfg(feature = "gpu")]
-                if super::gpu_renderer::GpuRenderer::hardware_available() {
-                    if let Ok(gpu) = super::gpu_renderer::GpuRenderer::new(true) {
-                        return Ok(Renderer::Gpu(Box::new(gpu)));
-                    }
+                if super::gpu_renderer::GpuRenderer::hardware_available()
+                    && let Ok(gpu) = super::gpu_renderer::GpuRenderer::new(true)
+                {
+                    return Ok(Renderer::Gpu(Box::new(gpu)));
                 }
                 Ok(Renderer::Cpu(
                     CpuRenderer::new(config.threads).with_colour(config.colour),

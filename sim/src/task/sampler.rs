@@ -84,12 +84,10 @@ pub fn candidates(scene: &Scene, task_type: TaskType) -> Vec<TaskCandidate> {
                         push(o, r, "", "", sliced);
                     }
                 }
-                TaskType::PickTwoObjAndPlace => {
-                    // Two of the object, or one to slice into many.
-                    if sliced || count(o) >= 2 {
-                        for &r in parents.iter().filter(|r| accepts(r, goal)) {
-                            push(o, r, "", "", sliced);
-                        }
+                // Two of the object, or one to slice into many.
+                TaskType::PickTwoObjAndPlace if sliced || count(o) >= 2 => {
+                    for &r in parents.iter().filter(|r| accepts(r, goal)) {
+                        push(o, r, "", "", sliced);
                     }
                 }
                 TaskType::LookAtObjInLight => {
