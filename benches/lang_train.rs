@@ -2,11 +2,11 @@
 //! instructions of 12 tokens, batches of 64, forward + backward + Adam, with 128 LSTM units per
 //! direction (Hearth's default) and 512 (the paper's), on burn's flex backend (or the one
 //! `HEARTH_BURN_BACKEND` names).
-//! Instructions per second = 640 / the time criterion reports. The agent crate's bench:
+//! Criterion reports the time per epoch and, as "thrpt", instructions per second. The agent crate's bench:
 //! `cargo bench -p agent --bench lang_train`; another backend with
 //! `HEARTH_BURN_BACKEND=ndarray cargo bench -p agent --features ndarray --bench lang_train`.
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
 use agent::{Example, LangModule, TrainConfig, train};
 
@@ -33,6 +33,8 @@ fn bench(c: &mut Criterion) {
     let examples = synthetic();
     let mut g = c.benchmark_group("lang_train");
     g.sample_size(10);
+    // Criterion's "thrpt" line is then instructions per second.
+    g.throughput(Throughput::Elements(examples.len() as u64));
     // Hearth's default size, and the paper's (512 units per direction).
     for hidden in [128, 512] {
         let config = TrainConfig {
