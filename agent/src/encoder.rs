@@ -1,7 +1,8 @@
 //! The language encoder MCR-Agent's modules share: word embeddings → bidirectional LSTM →
-//! self-attention pooling. On flex the recurrence is one fused operation over every step and
-//! both directions ([`crate::lstm`]); elsewhere a fused cell of burn operations: one input
-//! projection for every step at once, then one hidden matrix product per step and direction.
+//! self-attention pooling. On flex the whole BiLSTM layer, input projections and recurrence of
+//! both directions, is one fused operation ([`crate::lstm`]); elsewhere a fused cell of burn
+//! operations: one input projection for every step at once, then one hidden matrix product per
+//! step and direction.
 
 use burn::config::Config;
 use burn::module::Module;

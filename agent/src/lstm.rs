@@ -79,6 +79,12 @@ impl Dims {
         if d % 2 == 1 { self.time - 1 - s } else { s }
     }
 
+    /// Direction `d`'s block of a per-direction array laid out `[directions, ..]`.
+    fn block<'a>(&self, values: &'a [f32], d: usize) -> &'a [f32] {
+        let len = values.len() / self.directions;
+        &values[d * len..(d + 1) * len]
+    }
+
     /// Pairs of (step-major row `s * batch + b`, time-major row `b * time + t`) of direction `d`.
     fn rows(&self, d: usize) -> impl Iterator<Item = (usize, usize)> + '_ {
         (0..self.time).flat_map(move |s| {
@@ -198,11 +204,12 @@ fn per_direction<T: Send>(directions: usize, work: impl Fn(usize) -> T + Sync) -
 
 /// The forward pass, one thread per direction; `x` is `[batch, time, input]`.
 fn forward(x: &[f32], w_in: Vec<f32>, bias: &[f32], w_rec: Vec<f32>, dims: Dims) -> Trace {
-    let (e, four_h) = (dims.input, 4 * dims.hidden);
     let directions = per_direction(dims.directions, |d| {
-        let w_in = &w_in[d * e * four_h..(d + 1) * e * four_h];
-        let bias = &bias[d * four_h..(d + 1) * four_h];
-        let w_rec = &w_rec[d * dims.hidden * four_h..(d + 1) * dims.hidden * four_h];
+        let (w_in, bias, w_rec) = (
+            dims.block(&w_in, d),
+            dims.block(bias, d),
+            dims.block(&w_rec, d),
+        );
         forward_direction(x, w_in, bias, w_rec, d, dims)
     });
     Trace {
@@ -269,8 +276,7 @@ fn backward(trace: &Trace, grad_out: &[f32]) -> Grads {
     let dims = trace.dims;
     let (e, h, four_h) = (dims.input, dims.hidden, 4 * dims.hidden);
     let per_direction = per_direction(dims.directions, |d| {
-        let w_in = &trace.w_in[d * e * four_h..(d + 1) * e * four_h];
-        let w_rec = &trace.w_rec[d * h * four_h..(d + 1) * h * four_h];
+        let (w_in, w_rec) = (dims.block(&trace.w_in, d), dims.block(&trace.w_rec, d));
         backward_direction(&trace.directions[d], w_in, w_rec, grad_out, d, dims)
     });
     let mut grads = Grads {
@@ -288,10 +294,8 @@ fn backward(trace: &Trace, grad_out: &[f32]) -> Grads {
     grads
 }
 
-/// One direction's share of [`Grads`]; `x` is time-major.
-type DirectionGrads = Grads;
-
-/// Backpropagation through time for one direction, then the input projection's gradients.
+/// Backpropagation through time for one direction, then the input projection's gradients: the
+/// direction's share of [`Grads`] (`x` time-major, the weights and bias its own blocks).
 fn backward_direction(
     dt: &DirectionTrace,
     w_in: &[f32],
@@ -299,7 +303,7 @@ fn backward_direction(
     grad_out: &[f32],
     d: usize,
     dims: Dims,
-) -> DirectionGrads {
+) -> Grads {
     let (batch, h, e) = (dims.batch, dims.hidden, dims.input);
     let rows = dims.time * batch;
     let step_gates = batch * 4 * h;
