@@ -223,26 +223,32 @@ fn learning_curve(report: &agent::TrainReport) -> RgbImage {
             h - pad - ((h - 2 * pad) as f64 * v.clamp(0.0, 1.0)) as i32,
         )
     };
-    let series: [(
-        Box<dyn Fn(&agent::training::EpochStats) -> Option<f64>>,
-        [u8; 3],
-    ); 3] = [
-        (
-            Box::new(move |e| Some(e.train_loss / max_loss)),
-            [220, 40, 40],
-        ),
-        (Box::new(|e| Some(e.train_accuracy / 100.0)), [40, 80, 220]),
-        (
-            Box::new(|e| e.valid_accuracy.map(|v| v / 100.0)),
-            [30, 160, 60],
-        ),
+    // Each curve as one value (0..1, or none where an epoch has no validation score) per epoch.
+    let loss = report
+        .epochs
+        .iter()
+        .map(|e| Some(e.train_loss / max_loss))
+        .collect::<Vec<_>>();
+    let train = report
+        .epochs
+        .iter()
+        .map(|e| Some(e.train_accuracy / 100.0))
+        .collect::<Vec<_>>();
+    let valid = report
+        .epochs
+        .iter()
+        .map(|e| e.valid_accuracy.map(|v| v / 100.0))
+        .collect::<Vec<_>>();
+    let series = [
+        (loss, [220, 40, 40]),
+        (train, [40, 80, 220]),
+        (valid, [30, 160, 60]),
     ];
     for (value, colour) in &series {
-        let pts: Vec<(i32, i32)> = report
-            .epochs
+        let pts: Vec<(i32, i32)> = value
             .iter()
             .enumerate()
-            .filter_map(|(k, e)| value(e).map(|v| point(k, v)))
+            .filter_map(|(k, v)| v.map(|v| point(k, v)))
             .collect();
         for p in &pts {
             for dx in -2..=2 {
