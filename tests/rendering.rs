@@ -66,7 +66,8 @@ fn mean_rgb_error(a: &[u8], b: &[u8]) -> f64 {
 
 /// Golden images live in tests/golden/<scene>_<backend>.png. Tolerance: mean absolute RGB error
 /// ≤ 1.0 (of 255) against the stored image. Source machine: a 2-core Intel Xeon CI VM, Debian 12;
-/// the GPU goldens from Mesa lavapipe (llvmpipe, LLVM 15) through Vulkan. `UPDATE_GOLDEN=1`
+/// the GPU goldens from Mesa lavapipe (llvmpipe, LLVM 15) through Vulkan (GL on llvmpipe, Mesa
+/// 22.3.6, passes against them too). `UPDATE_GOLDEN=1`
 /// rewrites them.
 fn check_golden(name: &str, frame: &Frame) {
     let path = common::repo()

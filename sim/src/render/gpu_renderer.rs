@@ -1,6 +1,7 @@
 //! The wgpu backend: headless, on any adapter (a GPU, or lavapipe/llvmpipe). The only file in
-//! Hearth that talks to wgpu. Depth is written to an `R32Float` colour target (GL cannot copy
-//! depth textures) and instance ids to `R32Uint`.
+//! Hearth that talks to wgpu. Depth is written as the bits of an `f32` to an `R32Uint` colour
+//! target (GL cannot copy depth textures, and GLES cannot render to `R32Float` without
+//! `EXT_color_buffer_float`), and instance ids to another `R32Uint`.
 
 use std::collections::HashMap;
 
@@ -14,7 +15,7 @@ use super::lighting::MAX_LIGHTS;
 use crate::error::SimError;
 
 const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
-const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
 const INSTANCE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
 const Z_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
@@ -81,6 +82,12 @@ impl GpuRenderer {
             // Probing for a real GPU: the native APIs only, not GL (whose EGL probe is slow and noisy).
             desc.backends = wgpu::Backends::PRIMARY;
         }
+        Self::open(desc, hardware_only)
+    }
+
+    /// Opens the first adapter of `desc`'s backends; an adapter that cannot render to one of the
+    /// targets' formats is refused with a message naming it, rather than failing validation later.
+    fn open(desc: wgpu::InstanceDescriptor, hardware_only: bool) -> Result<GpuRenderer, SimError> {
         let instance = wgpu::Instance::new(desc);
         let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
             power_preference: wgpu::PowerPreference::HighPerformance,
@@ -97,6 +104,15 @@ impl GpuRenderer {
             )
         {
             return Err(err(format!("{} is a software adapter", info.name)));
+        }
+        for format in [COLOUR_FORMAT, DEPTH_FORMAT, INSTANCE_FORMAT, Z_FORMAT] {
+            let usages = adapter.get_texture_format_features(format).allowed_usages;
+            if !usages.contains(wgpu::TextureUsages::RENDER_ATTACHMENT) {
+                return Err(err(format!(
+                    "{} ({:?}) cannot render to {format:?}",
+                    info.name, info.backend
+                )));
+            }
         }
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("hearth"),
@@ -490,5 +506,43 @@ impl GpuRenderer {
             frames.push(frame);
         }
         Ok(frames)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Depth used to go to an `R32Float` target, which GLES does not render to without
+    /// `EXT_color_buffer_float`: on a machine whose only adapter was GL (llvmpipe), creating the
+    /// pipeline failed wgpu's validation and panicked. Skipped where no GL adapter opens.
+    #[test]
+    fn regression_gles_adapter_could_not_render_depth() {
+        let gl = || {
+            let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+            desc.backends = wgpu::Backends::GL;
+            desc
+        };
+        let instance = wgpu::Instance::new(gl());
+        let Ok(adapter) =
+            pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions::default()))
+        else {
+            eprintln!("no GL adapter here: skipping");
+            return;
+        };
+        for format in [COLOUR_FORMAT, DEPTH_FORMAT, INSTANCE_FORMAT, Z_FORMAT] {
+            let usages = adapter.get_texture_format_features(format).allowed_usages;
+            assert!(
+                usages.contains(wgpu::TextureUsages::RENDER_ATTACHMENT),
+                "{format:?} is not renderable on {:?}",
+                adapter.get_info()
+            );
+        }
+        let renderer = GpuRenderer::open(gl(), false).expect("the GL adapter opens");
+        assert!(
+            renderer.adapter_name().contains("Gl"),
+            "{}",
+            renderer.adapter_name()
+        );
     }
 }

@@ -1,5 +1,6 @@
 // Hearth's one render pipeline: per-vertex shading exactly as render/lighting.rs computes it,
-// written to colour (sRGB bytes), view depth (metres) and instance id targets.
+// written to colour (sRGB bytes), view depth (metres, as the bits of an f32 in a u32 target:
+// GLES cannot render to R32Float) and instance id targets.
 
 struct Globals {
     view_proj: mat4x4<f32>,
@@ -64,7 +65,7 @@ fn vs_main(v: VertexIn) -> VertexOut {
 
 struct FragmentOut {
     @location(0) colour: vec4<f32>,
-    @location(1) depth: f32,
+    @location(1) depth: u32,
     @location(2) instance: u32,
 };
 
@@ -72,7 +73,7 @@ struct FragmentOut {
 fn fs_main(in: VertexOut) -> FragmentOut {
     var out: FragmentOut;
     out.colour = vec4<f32>(pow(clamp(in.colour, vec3<f32>(0.0), vec3<f32>(1.0)), vec3<f32>(1.0 / 2.2)), 1.0);
-    out.depth = in.view_z;
+    out.depth = bitcast<u32>(in.view_z);
     out.instance = in.instance;
     return out;
 }
