@@ -18,6 +18,19 @@ const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
 const INSTANCE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
 const Z_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// Every format the pipeline renders to.
+const TARGET_FORMATS: [wgpu::TextureFormat; 4] =
+    [COLOUR_FORMAT, DEPTH_FORMAT, INSTANCE_FORMAT, Z_FORMAT];
+
+/// The first of the pipeline's target formats `adapter` cannot render to, if any.
+fn unrenderable_format(adapter: &wgpu::Adapter) -> Option<wgpu::TextureFormat> {
+    TARGET_FORMATS.into_iter().find(|&format| {
+        !adapter
+            .get_texture_format_features(format)
+            .allowed_usages
+            .contains(wgpu::TextureUsages::RENDER_ATTACHMENT)
+    })
+}
 
 /// Per-draw data: model and normal matrices, albedo and glow, instance id (144 bytes).
 #[repr(C)]
@@ -105,14 +118,11 @@ impl GpuRenderer {
         {
             return Err(err(format!("{} is a software adapter", info.name)));
         }
-        for format in [COLOUR_FORMAT, DEPTH_FORMAT, INSTANCE_FORMAT, Z_FORMAT] {
-            let usages = adapter.get_texture_format_features(format).allowed_usages;
-            if !usages.contains(wgpu::TextureUsages::RENDER_ATTACHMENT) {
-                return Err(err(format!(
-                    "{} ({:?}) cannot render to {format:?}",
-                    info.name, info.backend
-                )));
-            }
+        if let Some(format) = unrenderable_format(&adapter) {
+            return Err(err(format!(
+                "{} ({:?}) cannot render to {format:?}",
+                info.name, info.backend
+            )));
         }
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("hearth"),
@@ -530,13 +540,8 @@ mod tests {
             eprintln!("no GL adapter here: skipping");
             return;
         };
-        for format in [COLOUR_FORMAT, DEPTH_FORMAT, INSTANCE_FORMAT, Z_FORMAT] {
-            let usages = adapter.get_texture_format_features(format).allowed_usages;
-            assert!(
-                usages.contains(wgpu::TextureUsages::RENDER_ATTACHMENT),
-                "{format:?} is not renderable on {:?}",
-                adapter.get_info()
-            );
+        if let Some(format) = unrenderable_format(&adapter) {
+            panic!("{format:?} is not renderable on {:?}", adapter.get_info());
         }
         let renderer = GpuRenderer::open(gl(), false).expect("the GL adapter opens");
         assert!(
