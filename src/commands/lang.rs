@@ -201,7 +201,7 @@ fn run_eval(a: EvalArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Loss (red, scaled to its first epoch) and train (blue) and held-out (green) accuracy per epoch.
+/// Loss (red, scaled to its highest epoch) and train (blue) and held-out (green) accuracy per epoch.
 fn learning_curve(report: &agent::TrainReport) -> RgbImage {
     let (w, h, pad) = (480i32, 300i32, 30i32);
     let mut img = RgbImage::filled(w as u32, h as u32, [255, 255, 255]);
@@ -224,21 +224,12 @@ fn learning_curve(report: &agent::TrainReport) -> RgbImage {
         )
     };
     // Each curve as one value (0..1, or none where an epoch has no validation score) per epoch.
-    let loss = report
-        .epochs
-        .iter()
-        .map(|e| Some(e.train_loss / max_loss))
-        .collect::<Vec<_>>();
-    let train = report
-        .epochs
-        .iter()
-        .map(|e| Some(e.train_accuracy / 100.0))
-        .collect::<Vec<_>>();
-    let valid = report
-        .epochs
-        .iter()
-        .map(|e| e.valid_accuracy.map(|v| v / 100.0))
-        .collect::<Vec<_>>();
+    let curve = |value: &dyn Fn(&agent::training::EpochStats) -> Option<f64>| {
+        report.epochs.iter().map(value).collect::<Vec<_>>()
+    };
+    let loss = curve(&|e| Some(e.train_loss / max_loss));
+    let train = curve(&|e| Some(e.train_accuracy / 100.0));
+    let valid = curve(&|e| e.valid_accuracy.map(|v| v / 100.0));
     let series = [
         (loss, [220, 40, 40]),
         (train, [40, 80, 220]),
