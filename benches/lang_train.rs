@@ -22,7 +22,7 @@ fn synthetic() -> Vec<Example> {
                 .collect();
             Example {
                 text: text.join(" "),
-                label: agent::SUBGOAL_CLASSES[i % 8].to_string(),
+                label: hearth_api::SubgoalKind::ALL[i % 8].name().to_string(),
                 group: i,
             }
         })

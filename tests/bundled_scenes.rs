@@ -3,19 +3,36 @@
 mod common;
 
 #[test]
-fn every_bundled_scene_loads() {
+fn every_bundled_scene_loads_five_per_room_type_each_with_thirty_objects_or_more() {
     let dir = common::repo().join("scenes");
-    let mut count = 0;
+    let mut per_room = std::collections::BTreeMap::new();
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "ron") && !path.ends_with("splits.ron") {
             let scene = sim::load_scene(&path, &sim::LoadOptions::default())
                 .unwrap_or_else(|e| panic!("{e}"));
-            assert!(!scene.entities.is_empty(), "{}", path.display());
-            count += 1;
+            assert!(
+                scene.entities.len() >= 30,
+                "{}: {} objects",
+                path.display(),
+                scene.entities.len()
+            );
+            *per_room
+                .entry(format!("{:?}", scene.room_type))
+                .or_insert(0) += 1;
         }
     }
-    assert!(count >= 2, "expected bundled scenes in {}", dir.display());
+    let want: std::collections::BTreeMap<String, i32> =
+        ["Bathroom", "Bedroom", "Kitchen", "LivingRoom"]
+            .into_iter()
+            .map(|r| (r.to_string(), 5))
+            .collect();
+    assert_eq!(
+        per_room,
+        want,
+        "the twenty bundled scenes in {}",
+        dir.display()
+    );
 }
 
 #[test]

@@ -6,19 +6,48 @@ use common::hearth;
 
 #[test]
 fn every_command_has_help() {
-    for args in [
-        &["--help"][..],
-        &["run", "--help"],
-        &["scene", "--help"],
-        &["scene", "check", "--help"],
-        &["lang", "compact", "--help"],
-        &["play", "--help"],
-    ] {
-        let out = hearth().args(args).output().unwrap();
-        assert!(out.status.success(), "{args:?}");
+    // Walk the command tree from the top: each command's help lists its subcommands.
+    let mut todo = vec![Vec::<String>::new()];
+    let mut seen = Vec::new();
+    while let Some(path) = todo.pop() {
+        let out = hearth().args(&path).arg("--help").output().unwrap();
+        let text = String::from_utf8_lossy(&out.stdout).into_owned();
         assert!(
-            String::from_utf8_lossy(&out.stdout).contains("Usage:"),
-            "{args:?}"
+            out.status.success() && text.contains("Usage:"),
+            "{path:?}: {text}"
+        );
+        let subcommands = text
+            .lines()
+            .skip_while(|l| !l.starts_with("Commands:"))
+            .skip(1)
+            .take_while(|l| !l.trim().is_empty())
+            .filter_map(|l| l.split_whitespace().next())
+            .filter(|c| *c != "help");
+        for c in subcommands {
+            let mut next = path.clone();
+            next.push(c.to_string());
+            todo.push(next);
+        }
+        seen.push(path.join(" "));
+    }
+    seen.sort();
+    for command in [
+        "run",
+        "gen",
+        "eval",
+        "replay",
+        "lang train",
+        "lang eval",
+        "lang compact",
+        "scene check",
+        "scene generate",
+        "scene render",
+        "play",
+        "bench",
+    ] {
+        assert!(
+            seen.iter().any(|s| s == command),
+            "{command} not found in {seen:?}"
         );
     }
 }

@@ -131,7 +131,7 @@ fn about_a_third_of_kitchens_and_living_rooms_are_l_shaped_and_pass_scene_check(
         let mut l_shaped = 0;
         for seed in 0..60 {
             let (text, scene) = generate(room, seed, &options).unwrap();
-            let file = sim::scene::parse_scene_file_str(&text, "gen.ron").unwrap();
+            let file = sim::load::parse_scene_file_str(&text, "gen.ron").unwrap();
             if file.rooms[0].outline.len() == 6 {
                 l_shaped += 1;
                 assert!(text.contains("L-shaped"), "{room:?} {seed}");

@@ -6,8 +6,7 @@ mod common;
 use std::sync::Arc;
 
 use glam::{Vec2, Vec3};
-use sim::action::{Mask, Target};
-use sim::render::entity_instance;
+use sim::action::{Mask, Target, Verb};
 use sim::state::Temperature;
 use sim::{Action, Env, EnvConfig};
 
@@ -705,7 +704,7 @@ fn go_to(env: &mut Env, target: &str) {
                     must(env, Action::LookUp);
                 }
                 assert_eq!(
-                    object(&env.metadata_with_visibility(), target).visible,
+                    object(&env.observe(), target).visible,
                     Some(true),
                     "{target} should be in view"
                 );
@@ -717,48 +716,43 @@ fn go_to(env: &mut Env, target: &str) {
 }
 
 /// The instance mask of `target` in the current frame, as an agent's mask.
-fn mask_of(env: &Env, target: &str) -> Target {
+fn mask_of(env: &mut Env, target: &str) -> Target {
     let i = env.entity_index(target).unwrap();
-    let frame = env.frame().unwrap();
-    let bits: Vec<u8> = frame
-        .instance
-        .iter()
-        .map(|&p| u8::from(p == entity_instance(i)))
-        .collect();
+    let agent = env.agent();
+    let mask = env.frame().unwrap().entity_mask(i);
     assert!(
-        bits.iter().any(|&b| b != 0),
-        "{target} (entity {i}) is not in the frame; agent {:?}",
-        env.agent()
+        !mask.runs.is_empty(),
+        "{target} (entity {i}) is not in the frame; agent {agent:?}"
     );
-    Target::Mask(Mask::from_bitmap(&bits, frame.width, frame.height))
+    Target::Mask(mask)
 }
 
 #[test]
 fn heat_an_apple_and_put_it_on_the_table_through_masks_only() {
     let mut e = env();
     go_to(&mut e, "Apple_1");
-    let m = mask_of(&e, "Apple_1");
+    let m = mask_of(&mut e, "Apple_1");
     must(&mut e, Action::PickupObject { target: m });
     go_to(&mut e, "Microwave_1");
     for verb in [
-        "OpenObject",
-        "PutObject",
-        "CloseObject",
-        "ToggleObjectOn",
-        "ToggleObjectOff",
-        "OpenObject",
+        Verb::OpenObject,
+        Verb::PutObject,
+        Verb::CloseObject,
+        Verb::ToggleObjectOn,
+        Verb::ToggleObjectOff,
+        Verb::OpenObject,
     ] {
-        let m = mask_of(&e, "Microwave_1");
-        must(&mut e, Action::interaction(verb, m).unwrap());
+        let m = mask_of(&mut e, "Microwave_1");
+        must(&mut e, Action::interaction(verb, m));
     }
     go_to(&mut e, "Apple_1");
-    let m = mask_of(&e, "Apple_1");
+    let m = mask_of(&mut e, "Apple_1");
     must(&mut e, Action::PickupObject { target: m });
     go_to(&mut e, "Microwave_1");
-    let m = mask_of(&e, "Microwave_1");
+    let m = mask_of(&mut e, "Microwave_1");
     must(&mut e, Action::CloseObject { target: m });
     go_to(&mut e, "SideTable_1");
-    let m = mask_of(&e, "SideTable_1");
+    let m = mask_of(&mut e, "SideTable_1");
     let end = must(&mut e, Action::PutObject { target: m }).metadata;
     let apple = object(&end, "Apple_1");
     assert_eq!(apple.state.temperature, Temperature::Hot);
@@ -772,15 +766,7 @@ fn random_actions_with_random_masks_never_panic_lose_objects_or_leave_them_astra
     config.render.width = 64;
     config.render.height = 64;
     let mut rng = sim::rng::Rng::new(2026);
-    let verbs = [
-        "PickupObject",
-        "PutObject",
-        "OpenObject",
-        "CloseObject",
-        "ToggleObjectOn",
-        "ToggleObjectOff",
-        "SliceObject",
-    ];
+    let verbs = Verb::ALL;
     let moves = [
         Action::MoveAhead,
         Action::MoveBack,
@@ -809,7 +795,6 @@ fn random_actions_with_random_masks_never_panic_lose_objects_or_leave_them_astra
                         verbs[rng.below(verbs.len())],
                         Target::Mask(Mask::from_bitmap(&bits, w, h)),
                     )
-                    .unwrap()
                 }
                 _ => {
                     let (x0, y0) = (rng.below(w as usize) as u32, rng.below(h as usize) as u32);
@@ -823,7 +808,6 @@ fn random_actions_with_random_masks_never_panic_lose_objects_or_leave_them_astra
                         verbs[rng.below(verbs.len())],
                         Target::Mask(Mask::from_bitmap(&bits, w, h)),
                     )
-                    .unwrap()
                 }
             };
             let r = e.step(&action);
@@ -882,7 +866,7 @@ fn rests_on_something(m: &sim::Metadata, o: &sim::env::ObjectMetadata) -> bool {
 #[test]
 fn every_articulated_type_has_a_urdf_model_whose_joints_move_its_parts() {
     let catalogue = sim::Catalogue::bundled();
-    let assets = sim::scene::default_assets_dir();
+    let assets = sim::load::default_assets_dir();
     let mut names = Vec::new();
     for t in catalogue.types().iter().filter(|t| t.asset.is_some()) {
         let model =

@@ -48,7 +48,7 @@ fn ten_thousand_reset_and_step_cycles_across_scenes_keep_resident_memory_flat() 
         }
         if i.is_multiple_of(20) {
             // Now and then a frame and the surround views, so the renderer's buffers count too.
-            env.current_frame();
+            env.frame();
             env.surround_views();
         }
     };

@@ -6,7 +6,7 @@ mod common;
 use std::path::Path;
 use std::sync::Arc;
 
-use sim::render::{Frame, RendererKind, entity_instance};
+use sim::render::{Frame, InstanceId, RendererKind};
 use sim::{Action, Env, EnvConfig};
 
 fn env_on(path: &Path, renderer: RendererKind) -> Option<Env> {
@@ -164,8 +164,8 @@ fn a_table_in_front_of_the_agent_fills_the_middle_of_the_instance_mask() {
     let m = env.step(&Action::Done).metadata;
     let frame = env.frame().unwrap();
     let at = |x: u32, y: u32| frame.instance[(y * frame.width + x) as usize];
-    let table = entity_instance(0);
-    let apple = entity_instance(1);
+    let table = InstanceId::entity(0);
+    let apple = InstanceId::entity(1);
     assert_eq!(at(150, 200), table, "the table's top below the centre");
     assert!(
         (165..195).any(|y| at(150, y) == apple),
@@ -173,7 +173,7 @@ fn a_table_in_front_of_the_agent_fills_the_middle_of_the_instance_mask() {
     );
     assert_eq!(
         at(150, 5),
-        sim::render::STRUCTURE_INSTANCE + 1 + 2,
+        InstanceId::structure(1 + 2),
         "the far wall at the top"
     );
     let visible: Vec<_> = m

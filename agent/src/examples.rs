@@ -1,18 +1,17 @@
 //! Training examples for the two language modules, from ALFRED trajectories.
 
+use hearth_api::SubgoalKind;
+
 use crate::alfred_data::{Trajectory, object_class};
 
-/// The PCC's classes: ALFRED's eight subgoal types (NoOp excluded).
-pub const SUBGOAL_CLASSES: [&str; 8] = [
-    "GotoLocation",
-    "PickupObject",
-    "PutObject",
-    "CoolObject",
-    "HeatObject",
-    "CleanObject",
-    "SliceObject",
-    "ToggleObject",
-];
+/// The PCC's classes: ALFRED's eight subgoal types (NoOp excluded), in the interface crate's
+/// one order (`SubgoalKind::ALL`, MCR-Agent's `action_high` order).
+pub fn subgoal_classes() -> Vec<String> {
+    SubgoalKind::ALL
+        .iter()
+        .map(|k| k.name().to_string())
+        .collect()
+}
 
 /// Which module.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]

@@ -10,6 +10,7 @@ pub mod error;
 pub mod examples;
 pub mod lstm;
 pub mod optimizer;
+mod rng;
 pub mod tokenizer;
 pub mod training;
 
@@ -17,7 +18,7 @@ pub use backend::Backend;
 pub use classifier::{Classifier, ClassifierConfig};
 pub use encoder::{LanguageEncoder, LanguageEncoderConfig};
 pub use error::AgentError;
-pub use examples::{Example, Module as LangModule, SUBGOAL_CLASSES, oem_examples, pcc_examples};
+pub use examples::{Example, Module as LangModule, oem_examples, pcc_examples, subgoal_classes};
 pub use optimizer::{FusedAdam, FusedAdamConfig};
 pub use tokenizer::Tokenizer;
 pub use training::{EvalReport, LanguageModel, TrainConfig, TrainReport, compact, evaluate, train};

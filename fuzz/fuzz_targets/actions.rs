@@ -5,7 +5,7 @@
 use std::sync::{Arc, Mutex, OnceLock};
 
 use libfuzzer_sys::fuzz_target;
-use sim::action::{Action, Mask, Target};
+use sim::action::{Action, Mask, Target, Verb};
 use sim::{Env, EnvConfig};
 
 fn env() -> &'static Mutex<Env> {
@@ -22,7 +22,7 @@ fn env() -> &'static Mutex<Env> {
     })
 }
 
-const VERBS: [&str; 7] = ["PickupObject", "PutObject", "OpenObject", "CloseObject", "ToggleObjectOn", "ToggleObjectOff", "SliceObject"];
+const VERBS: [Verb; 7] = Verb::ALL;
 
 fuzz_target!(|data: &[u8]| {
     let mut env = env().lock().unwrap();
@@ -58,7 +58,7 @@ fuzz_target!(|data: &[u8]| {
                     })
                     .collect();
                 i += 1 + n * 3;
-                Action::interaction(VERBS[(k as usize) % VERBS.len()], Target::Mask(Mask { width: w, height: h, runs })).expect("known verbs")
+                Action::interaction(VERBS[(k as usize) % VERBS.len()], Target::Mask(Mask { width: w, height: h, runs }))
             }
         };
         let r = env.step(&action);

@@ -2,7 +2,7 @@
 
 use thiserror::Error;
 
-use crate::scene::Diagnostic;
+use crate::diagnostic::Diagnostic;
 
 /// Everything that can go wrong in `sim`. A refused *action* is not an error: it is a
 /// [`StepResult`](crate::StepResult) with `success: false` and a message, as in AI2-THOR.
@@ -17,6 +17,9 @@ pub enum SimError {
     /// A scene failed to load or validate; every problem found is listed.
     #[error("{}", format_diagnostics(.0))]
     Scene(Vec<Diagnostic>),
+    /// The agent cannot stand at the pose it was to be placed at (the reason).
+    #[error("{0}")]
+    Placement(String),
     /// A configuration value is out of range.
     #[error("config: {0}")]
     Config(String),
@@ -29,9 +32,9 @@ pub enum SimError {
     /// A dataset file is malformed or does not match the simulator.
     #[error("{path}: {message}")]
     Dataset { path: String, message: String },
-    /// An action string could not be parsed.
-    #[error("bad action {text:?}: {message}")]
-    ActionSyntax { text: String, message: String },
+    /// An action string or a dataset file of the interface crate could not be read.
+    #[error(transparent)]
+    Api(#[from] hearth_api::ApiError),
 }
 
 fn format_diagnostics(list: &[Diagnostic]) -> String {

@@ -9,14 +9,15 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::{Args, ValueEnum};
 use rayon::prelude::*;
-use sim::agent::{Agent, ExpertAgent, RandomAgent};
-use sim::dataset::TrajData;
-use sim::evaluation::{EvalLimits, run_episode, run_subgoal};
-use sim::metrics::{EpisodeOutcome, SplitMetrics};
+use sim::agent::{AgentFactory, ExpertFactory, RandomFactory};
+use sim::dataset::{DatasetDir, TrajData};
+use sim::evaluation::{EpisodeResult, EvalHooks, EvalLimits, EvalOptions, evaluate_episodes};
+use sim::metrics::SplitMetrics;
 use sim::output::{encode_gif, rgb_image, write_atomic, write_png};
-use sim::{Env, Scene};
+use sim::render::Frame;
+use sim::{Scene, SimError};
 
-use super::dataset_dir::{load_scenes, markers, progress, splits_manifest};
+use super::dataset_dir::{load_scenes, progress, splits_manifest};
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum AgentKind {
@@ -70,40 +71,17 @@ pub struct EvalArgs {
     pub min_sr: Option<f64>,
 }
 
-/// One episode's result; with `--out`, also kept in `<out>.parts/<task_id>.json` so that an
-/// interrupted evaluation resumes without redoing finished episodes.
-#[derive(serde::Serialize, serde::Deserialize)]
-struct EpisodeResult {
-    outcome: EpisodeOutcome,
-    subgoals: Vec<(String, bool)>,
+/// `--agent`'s factory: agents are made once per worker and reset for every episode.
+fn factory(args: &EvalArgs) -> Box<dyn AgentFactory> {
+    match args.agent {
+        AgentKind::Expert => Box::new(ExpertFactory),
+        AgentKind::Random => Box::new(RandomFactory { seed: args.seed }),
+    }
 }
 
 pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
-    let all = markers(&args.data, &args.split)?;
-    let mut paths: Vec<PathBuf> = all
-        .values()
-        .filter(|m| m.failure.is_none())
-        .map(|m| args.data.join(&m.path).join("traj_data.json"))
-        .collect();
-    if paths.is_empty() {
-        anyhow::bail!(
-            "{}: no episodes of split {:?} (run `hearth gen --split {} --out {}` first)",
-            args.data.display(),
-            args.split,
-            args.split,
-            args.data.display()
-        );
-    }
-    if let Some(n) = args.limit {
-        paths.truncate(n);
-    }
+    let trajs = load_episodes(&args)?;
     let (jobs, pool) = super::worker_pool(args.jobs)?;
-    let trajs: Vec<TrajData> = pool.install(|| {
-        paths
-            .par_iter()
-            .map(|p| TrajData::load(p).map_err(anyhow::Error::from))
-            .collect::<anyhow::Result<_>>()
-    })?;
     let splits = splits_manifest(args.scenes.as_deref())?;
     let mut refs: Vec<_> = trajs.iter().map(|t| t.scene.hearth_scene.clone()).collect();
     refs.sort();
@@ -114,106 +92,32 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
         .collect();
     let config =
         super::episode_worker_config(super::env_config(args.config.as_deref())?, args.renderer);
-    let limits = EvalLimits::default();
     if let Some(dir) = &args.save_frames {
         std::fs::create_dir_all(dir).with_context(|| dir.display().to_string())?;
     }
-    let agent_name = match args.agent {
-        AgentKind::Expert => "expert",
-        AgentKind::Random => "random",
-    };
+    let factory = factory(&args);
     eprintln!(
         "eval {} agent on {} episodes of {} ({jobs} jobs)",
-        agent_name,
+        factory.name(),
         trajs.len(),
         args.split
     );
-    // Results of episodes an interrupted run finished, written one file each, atomically.
-    let parts = args.out.as_ref().map(|o| o.with_extension("parts"));
-    let part_of = |traj: &TrajData| {
-        parts
-            .as_ref()
-            .map(|d| d.join(format!("{}-{}.json", agent_name, traj.task_id)))
-    };
-    if let Some(d) = &parts {
-        std::fs::create_dir_all(d).with_context(|| d.display().to_string())?;
-    }
+    let hooks = Hooks::new(&args, factory.name(), trajs.len())?;
     let done = trajs
         .iter()
-        .filter(|t| part_of(t).is_some_and(|p| p.exists()))
+        .filter(|t| hooks.part_of(t).is_some_and(|p| p.exists()))
         .count();
     if done > 0 {
         eprintln!("resuming: {done} episodes already evaluated");
     }
-    let bar = progress(trajs.len() as u64, "episodes");
     let started = Instant::now();
-    let results: anyhow::Result<Vec<EpisodeResult>> = pool.install(|| {
-        trajs
-            .par_iter()
-            .map_init(
-                || None::<Env>,
-                |env, traj| {
-                    if let Some(p) = part_of(traj).filter(|p| p.exists())
-                        && let Ok(r) = serde_json::from_str::<EpisodeResult>(
-                            &std::fs::read_to_string(&p).unwrap_or_default(),
-                        )
-                    {
-                        bar.inc(1);
-                        return Ok(r);
-                    }
-                    let scene = scenes[&traj.scene.hearth_scene].clone();
-                    let env = match env {
-                        Some(e) => e,
-                        None => env.insert(Env::new(config.clone(), scene.clone(), 0)?),
-                    };
-                    let demo = traj
-                        .demonstration()
-                        .map_err(|e| anyhow::anyhow!("{}: {e}", traj.task_id))?;
-                    let mut agent: Box<dyn Agent> = match args.agent {
-                        AgentKind::Expert => Box::new(ExpertAgent::default()),
-                        AgentKind::Random => Box::new(RandomAgent::new(args.seed)),
-                    };
-                    let mut frames = Vec::new();
-                    let keep = args.save_frames.is_some().then_some(&mut frames);
-                    let outcome = run_episode(
-                        env,
-                        scene.clone(),
-                        traj,
-                        &demo,
-                        agent.as_mut(),
-                        &limits,
-                        keep,
-                    )?;
-                    if let Some(dir) = &args.save_frames {
-                        save_frames(dir, &traj.task_id, &frames)?;
-                    }
-                    let mut subgoals = Vec::new();
-                    if !args.no_subgoals {
-                        for k in 0..demo.subgoals.len() {
-                            let ok = run_subgoal(
-                                env,
-                                scene.clone(),
-                                traj,
-                                &demo,
-                                k,
-                                agent.as_mut(),
-                                &limits,
-                            )?;
-                            subgoals.push((demo.subgoals[k].kind.name().to_string(), ok));
-                        }
-                    }
-                    let result = EpisodeResult { outcome, subgoals };
-                    if let Some(p) = part_of(traj) {
-                        write_atomic(&p, serde_json::to_string(&result)?.as_bytes())?;
-                    }
-                    bar.inc(1);
-                    Ok(result)
-                },
-            )
-            .collect()
-    });
-    bar.finish_and_clear();
-    let results = results?;
+    let options = EvalOptions {
+        jobs,
+        limits: EvalLimits::default(),
+        subgoals: !args.no_subgoals,
+    };
+    let results = evaluate_episodes(&trajs, &scenes, &config, factory.as_ref(), &options, &hooks)?;
+    hooks.bar.finish_and_clear();
     let seconds = started.elapsed().as_secs_f64();
     let subgoals: Vec<(String, bool)> = results
         .iter()
@@ -221,7 +125,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
         .collect();
     let metrics = SplitMetrics::new(
         &args.split,
-        agent_name,
+        factory.name(),
         results.into_iter().map(|r| r.outcome).collect(),
         &subgoals,
     );
@@ -234,7 +138,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
     if let Some(out) = &args.out {
         write_atomic(out, serde_json::to_string_pretty(&metrics)?.as_bytes())?;
         println!("wrote {}", out.display());
-        if let Some(d) = &parts {
+        if let Some(d) = &hooks.parts {
             std::fs::remove_dir_all(d).with_context(|| d.display().to_string())?;
         }
     }
@@ -247,13 +151,98 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn save_frames(
-    dir: &std::path::Path,
-    task_id: &str,
-    frames: &[sim::render::Frame],
-) -> anyhow::Result<()> {
+/// The split's episodes (the first `--limit`), read in parallel.
+fn load_episodes(args: &EvalArgs) -> anyhow::Result<Vec<TrajData>> {
+    let mut paths = DatasetDir::new(&args.data).episodes(&args.split)?;
+    if paths.is_empty() {
+        anyhow::bail!(
+            "{}: no episodes of split {:?} (run `hearth gen --split {} --out {}` first)",
+            args.data.display(),
+            args.split,
+            args.split,
+            args.data.display()
+        );
+    }
+    if let Some(n) = args.limit {
+        paths.truncate(n);
+    }
+    let (_, pool) = super::worker_pool(args.jobs)?;
+    Ok(pool.install(|| {
+        paths
+            .par_iter()
+            .map(|p| TrajData::load(p))
+            .collect::<Result<_, _>>()
+    })?)
+}
+
+/// Around each episode: resume from `<out>.parts/`, save frames, keep results, the progress bar.
+struct Hooks {
+    /// Results of episodes an interrupted run finished, written one file each, atomically.
+    parts: Option<PathBuf>,
+    agent: String,
+    save_frames: Option<PathBuf>,
+    bar: indicatif::ProgressBar,
+}
+
+impl Hooks {
+    fn new(args: &EvalArgs, agent: &str, episodes: usize) -> anyhow::Result<Hooks> {
+        let parts = args.out.as_ref().map(|o| o.with_extension("parts"));
+        if let Some(d) = &parts {
+            std::fs::create_dir_all(d).with_context(|| d.display().to_string())?;
+        }
+        let hooks = Hooks {
+            parts,
+            agent: agent.to_string(),
+            save_frames: args.save_frames.clone(),
+            bar: progress(episodes as u64, "episodes"),
+        };
+        Ok(hooks)
+    }
+
+    fn part_of(&self, traj: &TrajData) -> Option<PathBuf> {
+        self.parts
+            .as_ref()
+            .map(|d| d.join(format!("{}-{}.json", self.agent, traj.task_id)))
+    }
+}
+
+impl EvalHooks for Hooks {
+    fn resumed(&self, traj: &TrajData) -> Option<EpisodeResult> {
+        let text = std::fs::read_to_string(self.part_of(traj)?).ok()?;
+        serde_json::from_str(&text).ok()
+    }
+
+    fn keeps_frames(&self) -> bool {
+        self.save_frames.is_some()
+    }
+
+    fn finished(
+        &self,
+        traj: &TrajData,
+        result: &EpisodeResult,
+        frames: &[Frame],
+    ) -> Result<(), SimError> {
+        if let Some(dir) = self.save_frames.as_ref().filter(|_| !frames.is_empty()) {
+            save_frames(dir, &traj.task_id, frames)?;
+        }
+        if let Some(p) = self.part_of(traj).filter(|p| !p.exists()) {
+            let json = serde_json::to_string(result).map_err(|e| SimError::Io {
+                path: p.display().to_string(),
+                message: e.to_string(),
+            })?;
+            write_atomic(&p, json.as_bytes())?;
+        }
+        self.bar.inc(1);
+        Ok(())
+    }
+}
+
+fn save_frames(dir: &std::path::Path, task_id: &str, frames: &[Frame]) -> Result<(), SimError> {
     let folder = dir.join(task_id);
-    std::fs::create_dir_all(&folder).with_context(|| folder.display().to_string())?;
+    std::fs::create_dir_all(&folder).map_err(|e| SimError::Io {
+        path: folder.display().to_string(),
+        message: e.to_string(),
+    })?;
     let images: Vec<_> = frames.iter().map(rgb_image).collect();
     for (k, im) in images.iter().enumerate() {
         write_png(&folder.join(format!("{k:04}.png")), im)?;

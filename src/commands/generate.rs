@@ -15,7 +15,9 @@ use sim::expert::ExpertConfig;
 use sim::language::LanguageStats;
 use sim::output::{encode_png, rgb_image, write_atomic};
 
-use super::dataset_dir::{Marker, load_scenes, marker_path, markers, progress, splits_manifest};
+use sim::dataset::{DatasetDir, Marker};
+
+use super::dataset_dir::{load_scenes, progress, splits_manifest};
 
 #[derive(Args)]
 pub struct GenArgs {
@@ -108,10 +110,11 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
     config.render.colour = args.frames;
     let (jobs, pool) = super::worker_pool(args.jobs)?;
     let scenes = pool.install(|| load_scenes(&splits, &refs))?;
-    std::fs::create_dir_all(args.out.join(&args.split).join("index"))
+    let dataset = DatasetDir::new(&args.out);
+    std::fs::create_dir_all(dataset.index_dir(&args.split))
         .with_context(|| args.out.display().to_string())?;
-    remove_stale_temporaries(&args.out.join(&args.split).join("index"))?;
-    let done = markers(&args.out, &args.split)?;
+    remove_stale_temporaries(&dataset.index_dir(&args.split))?;
+    let done = dataset.markers(&args.split)?;
     let todo: Vec<u64> = (0..args.episodes)
         .filter(|i| i % args.shard.count == args.shard.index && !done.contains_key(i))
         .collect();
@@ -163,7 +166,7 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
                         }
                     };
                     write_atomic(
-                        &marker_path(&args.out, &args.split, index),
+                        &dataset.marker(&args.split, index),
                         serde_json::to_string(&marker)?.as_bytes(),
                     )?;
                     bar.inc(1);
@@ -195,16 +198,14 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
 /// Writes an episode's files (frames first, `traj_data.json` last) and returns its marker.
 fn write_episode(out: &Path, split: &str, rec: Recording) -> anyhow::Result<Marker> {
     let mut traj = rec.traj;
-    let rel = PathBuf::from(split)
-        .join(traj.pddl_params_folder())
-        .join(&traj.task_id);
+    let rel = DatasetDir::episode_rel(split, &traj);
     let dir = out.join(&rel);
     std::fs::create_dir_all(&dir).with_context(|| dir.display().to_string())?;
     // A killed run may have left temporary files here; the episode is rewritten whole.
     remove_stale_temporaries(&dir)?;
-    remove_stale_temporaries(&dir.join("raw_images"))?;
+    remove_stale_temporaries(&DatasetDir::raw_images(&dir))?;
     if !rec.frames.is_empty() {
-        let images = dir.join("raw_images");
+        let images = DatasetDir::raw_images(&dir);
         std::fs::create_dir_all(&images).with_context(|| images.display().to_string())?;
         let (w, h) = (rec.frames[0].width as usize, rec.frames[0].height as usize);
         let mut all = Vec::with_capacity(rec.frames.len() * w * h * 3);
@@ -226,12 +227,12 @@ fn write_episode(out: &Path, split: &str, rec: Recording) -> anyhow::Result<Mark
             });
         }
         write_atomic(
-            &dir.join("frames.npy"),
+            &DatasetDir::frames_npy(&dir),
             &write_npy_u8(&[rec.frames.len(), h, w, 3], &all),
         )?;
     }
     write_atomic(
-        &dir.join("traj_data.json"),
+        &DatasetDir::traj_data(&dir),
         serde_json::to_string_pretty(&traj)?.as_bytes(),
     )?;
     Ok(Marker {
@@ -251,7 +252,7 @@ pub fn write_manifest(out: &Path, seed: u64) -> anyhow::Result<()> {
     let mut splits = serde_json::Map::new();
     let mut summaries = serde_json::Map::new();
     for split in sim::splits::SPLIT_NAMES {
-        let m = markers(out, split)?;
+        let m = DatasetDir::new(out).markers(split)?;
         if m.is_empty() {
             continue;
         }
@@ -276,7 +277,7 @@ pub fn write_manifest(out: &Path, seed: u64) -> anyhow::Result<()> {
     }
     let manifest = serde_json::json!({ "format": "hearth-alfred-1", "seed": seed, "splits": splits, "summary": summaries });
     write_atomic(
-        &out.join("manifest.json"),
+        &DatasetDir::new(out).manifest(),
         serde_json::to_string_pretty(&manifest)?.as_bytes(),
     )?;
     for (split, s) in &summaries {

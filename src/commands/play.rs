@@ -47,7 +47,7 @@ pub fn run(args: PlayArgs) -> anyhow::Result<ExitCode> {
         std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("{}: {e}", dir.display()))?;
     }
     let mut gif_frames = Vec::new();
-    let mut keep = |env: &Env, step: usize| -> anyhow::Result<()> {
+    let mut keep = |env: &mut Env, step: usize| -> anyhow::Result<()> {
         if let Some(frame) = env.frame() {
             let image = sim::output::rgb_image(frame);
             if let Some(dir) = &args.frames {
@@ -59,7 +59,7 @@ pub fn run(args: PlayArgs) -> anyhow::Result<ExitCode> {
         }
         Ok(())
     };
-    keep(&env, 0)?;
+    keep(&mut env, 0)?;
     let initial = env.metadata();
     if args.json {
         println!("{}", serde_json::json!({"step": 0, "metadata": initial}));
@@ -78,7 +78,7 @@ pub fn run(args: PlayArgs) -> anyhow::Result<ExitCode> {
     let mut failures = 0;
     for (i, action) in actions.iter().enumerate() {
         let result = env.step(action);
-        keep(&env, i + 1)?;
+        keep(&mut env, i + 1)?;
         if !result.success {
             failures += 1;
         }
@@ -139,5 +139,7 @@ fn load_mask_target(action: Action) -> anyhow::Result<Action> {
         .map(|p| u8::from(p.iter().any(|&v| v > 127)))
         .collect();
     let mask = sim::action::Mask::from_bitmap(&bits, image.width, image.height);
-    Ok(Action::interaction(action.name(), sim::action::Target::Mask(mask)).unwrap_or(action))
+    Ok(action
+        .with_target(sim::action::Target::Mask(mask))
+        .unwrap_or(action))
 }

@@ -13,7 +13,9 @@ use sim::metrics::SplitMetrics;
 use sim::output::{encode_gif, rgb_image, write_atomic};
 use sim::{Env, LoadOptions, load_scene};
 
-use super::dataset_dir::{load_scenes, markers, splits_manifest};
+use sim::dataset::DatasetDir;
+
+use super::dataset_dir::{load_scenes, splits_manifest};
 
 #[derive(Args)]
 pub struct RunArgs {
@@ -75,11 +77,12 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     })?;
     // 4. One episode to look at.
     let gif = args.out.join("episode.gif");
-    let first = markers(&data, &args.split)?
-        .into_values()
-        .find(|m| m.failure.is_none())
+    let first = DatasetDir::new(&data)
+        .episodes(&args.split)?
+        .into_iter()
+        .next()
         .context("no episode was generated")?;
-    let traj = TrajData::load(&data.join(&first.path).join("traj_data.json"))?;
+    let traj = TrajData::load(&first)?;
     let splits = splits_manifest(None)?;
     let (_, scene) =
         load_scenes(&splits, std::slice::from_ref(&traj.scene.hearth_scene))?.remove(0);

@@ -271,7 +271,7 @@ fn visible_in(frame: &sim::render::Frame, i: usize) -> bool {
     frame
         .instance
         .iter()
-        .filter(|&&p| p == sim::render::entity_instance(i))
+        .filter(|&&p| p == sim::render::InstanceId::entity(i))
         .count()
         >= 10
 }

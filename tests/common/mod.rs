@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use sim::{Env, EnvConfig, LoadOptions, Scene, SimError, scene::load_scene_str};
+use sim::{Env, EnvConfig, LoadOptions, Scene, SimError, load::load_scene_str};
 
 /// A 3 x 3 m room with the agent in the middle facing +z, plus the given furniture and objects
 /// (RON list items, without the surrounding brackets).

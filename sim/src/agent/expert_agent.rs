@@ -1,16 +1,27 @@
 //! The expert as an agent: it replays the demonstration, cutting each interaction's mask from
 //! the privileged instance buffer of the frame in front of it.
 
-use super::{Agent, EpisodeInfo, Observation};
-use crate::action::{Action, Mask, Target};
-use crate::expert::LowAction;
-use crate::render::entity_instance;
+use hearth_api::{Action, Agent, AgentFactory, EpisodeInfo, LowAction, Observation, Target};
 
 /// Replays demonstrations; privileged.
 #[derive(Default)]
 pub struct ExpertAgent {
     actions: Vec<LowAction>,
     next: usize,
+}
+
+/// Makes [`ExpertAgent`]s.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ExpertFactory;
+
+impl AgentFactory for ExpertFactory {
+    fn name(&self) -> &str {
+        "expert"
+    }
+
+    fn make(&self) -> Box<dyn Agent> {
+        Box::new(ExpertAgent::default())
+    }
 }
 
 impl Agent for ExpertAgent {
@@ -48,14 +59,7 @@ impl Agent for ExpertAgent {
         let Some(i) = p.metadata.objects.iter().position(|o| &o.id == id) else {
             return a.action;
         };
-        let want = entity_instance(i);
-        let bits: Vec<u8> = p
-            .frame
-            .instance
-            .iter()
-            .map(|&v| u8::from(v == want))
-            .collect();
-        let mask = Mask::from_bitmap(&bits, p.frame.width, p.frame.height);
-        Action::interaction(a.action.name(), Target::Mask(mask)).unwrap_or(a.action)
+        let mask = p.frame.entity_mask(i);
+        a.action.with_target(Target::Mask(mask)).unwrap_or(a.action)
     }
 }

@@ -1,9 +1,9 @@
-//! The agent interface of closed-loop evaluation, and two reference agents.
+//! The agent interface of closed-loop evaluation (defined in the interface crate), and two
+//! reference agents with their factories.
 
-mod agent;
 mod expert_agent;
 mod random_agent;
 
-pub use agent::{Agent, EpisodeInfo, Observation, Privileged};
-pub use expert_agent::ExpertAgent;
-pub use random_agent::RandomAgent;
+pub use expert_agent::{ExpertAgent, ExpertFactory};
+pub use hearth_api::{Agent, AgentFactory, EpisodeInfo, Observation, Privileged};
+pub use random_agent::{RandomAgent, RandomFactory};

@@ -1,7 +1,7 @@
 //! A uniformly random agent: the floor any learned agent must clear.
 
-use super::{Agent, EpisodeInfo, Observation};
-use crate::action::{Action, Mask, Target};
+use hearth_api::{Action, Agent, AgentFactory, EpisodeInfo, Mask, Observation, Target, Verb};
+
 use crate::rng::Rng;
 
 /// Picks among the five navigation actions and seven interactions uniformly; an interaction's
@@ -21,15 +21,21 @@ impl RandomAgent {
     }
 }
 
-const VERBS: [&str; 7] = [
-    "PickupObject",
-    "PutObject",
-    "OpenObject",
-    "CloseObject",
-    "ToggleObjectOn",
-    "ToggleObjectOff",
-    "SliceObject",
-];
+/// Makes [`RandomAgent`]s with one seed.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RandomFactory {
+    pub seed: u64,
+}
+
+impl AgentFactory for RandomFactory {
+    fn name(&self) -> &str {
+        "random"
+    }
+
+    fn make(&self) -> Box<dyn Agent> {
+        Box::new(RandomAgent::new(self.seed))
+    }
+}
 
 impl Agent for RandomAgent {
     fn name(&self) -> &str {
@@ -47,7 +53,7 @@ impl Agent for RandomAgent {
     }
 
     fn act(&mut self, obs: &Observation<'_>) -> Action {
-        let k = self.rng.below(5 + VERBS.len());
+        let k = self.rng.below(5 + Verb::ALL.len());
         match k {
             0 => Action::MoveAhead,
             1 => Action::RotateLeft,
@@ -55,7 +61,7 @@ impl Agent for RandomAgent {
             3 => Action::LookUp,
             4 => Action::LookDown,
             _ => {
-                let (w, h) = (obs.width.max(1), obs.height.max(1));
+                let (w, h) = (obs.rgb.width.max(1), obs.rgb.height.max(1));
                 let (x0, y0) = (
                     self.rng.below(w as usize) as u32,
                     self.rng.below(h as usize) as u32,
@@ -66,14 +72,13 @@ impl Agent for RandomAgent {
                 );
                 let runs = (y0..y1).map(|y| [y * w + x0, x1 - x0]).collect();
                 Action::interaction(
-                    VERBS[k - 5],
+                    Verb::ALL[k - 5],
                     Target::Mask(Mask {
                         width: w,
                         height: h,
                         runs,
                     }),
                 )
-                .expect("known verbs")
             }
         }
     }

@@ -36,6 +36,30 @@ pub enum Shape {
     Plant,
 }
 
+impl Shape {
+    /// Every shape, in declaration order (the mesh library's order).
+    pub const ALL: [Shape; 18] = [
+        Shape::Box,
+        Shape::Sphere,
+        Shape::Cylinder,
+        Shape::Bottle,
+        Shape::Mug,
+        Shape::Bowl,
+        Shape::Plate,
+        Shape::Utensil,
+        Shape::Basin,
+        Shape::Table,
+        Shape::Chair,
+        Shape::Sofa,
+        Shape::Bed,
+        Shape::Cabinet,
+        Shape::Shelf,
+        Shape::Lamp,
+        Shape::Laptop,
+        Shape::Plant,
+    ];
+}
+
 /// How an instance of a type is placed in a scene.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Placement {

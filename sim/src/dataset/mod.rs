@@ -3,11 +3,10 @@
 mod npy;
 mod recorder;
 mod replay;
-mod traj_data;
 
+pub use hearth_api::dataset::*;
 pub use npy::{read_npy_u8, write_npy_u8};
 pub use recorder::{
     EpisodeRequest, Recording, episode_seed, record_episode, replay_frames, task_type_of,
 };
 pub use replay::{Digest, ReplayReport, replay, state_digest};
-pub use traj_data::{HighPddl, ImageRef, LowActionJson, TrajData};

@@ -3,19 +3,20 @@
 
 use std::sync::Arc;
 
-use super::traj_data::{
-    HearthInfo, InitAction, ObjectPose, ObjectToggle, TrajData, TrajScene, Xyz,
-};
 use crate::env::{Env, EnvConfig};
 use crate::error::SimError;
 use crate::expert::{ExpertConfig, solve};
 use crate::language::annotate;
+use crate::navigation::random_pose;
 use crate::render::Frame;
 use crate::rng::Rng;
 use crate::scene::Scene;
-use crate::splits::SceneRef;
 use crate::task::{TaskType, sample_task};
-use crate::types::{AgentPose, wrap_deg};
+use crate::types::AgentPose;
+use hearth_api::SceneRef;
+use hearth_api::dataset::{
+    HearthInfo, InitAction, ObjectPose, ObjectToggle, TrajData, TrajScene, Xyz,
+};
 
 /// What to make.
 #[derive(Clone, Debug)]
@@ -195,19 +196,7 @@ fn start<'e>(
 /// A random reachable cell and heading, at the configured start horizon; places the agent there.
 fn draw_start(env: &mut Env, rng: &mut Rng) -> Option<AgentPose> {
     let cells = env.reachable_positions();
-    if cells.is_empty() {
-        return None;
-    }
-    let p = cells[rng.below(cells.len())];
-    let turns = (360.0 / env.config().agent.rotate_step_deg)
-        .round()
-        .max(1.0) as usize;
-    let rotation = wrap_deg(rng.below(turns) as f32 * env.config().agent.rotate_step_deg);
-    let pose = AgentPose {
-        position: p,
-        rotation_deg: rotation,
-        horizon_deg: env.agent().horizon_deg,
-    };
+    let pose = random_pose(&cells, &env.config().agent, env.agent().horizon_deg, rng)?;
     env.place_agent(pose).ok()?;
     Some(pose)
 }
@@ -219,12 +208,12 @@ pub fn replay_frames(
     scene: Arc<Scene>,
     traj: &TrajData,
 ) -> Result<Vec<Frame>, SimError> {
-    let demo = traj.demonstration().map_err(SimError::Expert)?;
-    traj.start_in(env, scene)?;
+    let demo = traj.demonstration()?;
+    env.start_episode(scene, traj)?;
     let mut frames = Vec::with_capacity(demo.actions.len() + 1);
     for (k, a) in demo.actions.iter().enumerate() {
         frames.push(
-            env.current_frame()
+            env.frame()
                 .cloned()
                 .ok_or_else(|| SimError::Expert("replay needs rendering".into()))?,
         );
@@ -237,6 +226,6 @@ pub fn replay_frames(
             )));
         }
     }
-    frames.extend(env.current_frame().cloned());
+    frames.extend(env.frame().cloned());
     Ok(frames)
 }

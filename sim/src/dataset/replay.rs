@@ -77,7 +77,7 @@ fn frame_digest(d: &mut Digest, f: &Frame) {
         d.update(&v.to_bits().to_le_bytes());
     }
     for v in &f.instance {
-        d.update(&v.to_le_bytes());
+        d.update(&v.raw().to_le_bytes());
     }
 }
 
@@ -89,18 +89,12 @@ pub fn replay(
     traj: &TrajData,
     frames: bool,
 ) -> Result<ReplayReport, SimError> {
-    let demo = traj.demonstration().map_err(|message| SimError::Dataset {
-        path: traj.task_id.clone(),
-        message,
-    })?;
-    traj.start_in(env, scene)?;
+    let demo = traj.demonstration()?;
+    env.start_episode(scene, traj)?;
     let mut digest = frames.then(Digest::default);
     let mut first_failure = None;
     for (k, a) in demo.actions.iter().enumerate() {
-        if let (Some(d), Some(f)) = (
-            digest.as_mut(),
-            if frames { env.current_frame() } else { None },
-        ) {
+        if let (Some(d), Some(f)) = (digest.as_mut(), if frames { env.frame() } else { None }) {
             frame_digest(d, f);
         }
         let r = env.step(&a.action);
@@ -108,13 +102,10 @@ pub fn replay(
             first_failure = Some((k, r.error.unwrap_or_default()));
         }
     }
-    if let (Some(d), Some(f)) = (
-        digest.as_mut(),
-        if frames { env.current_frame() } else { None },
-    ) {
+    if let (Some(d), Some(f)) = (digest.as_mut(), if frames { env.frame() } else { None }) {
         frame_digest(d, f);
     }
-    let end = env.metadata_with_visibility();
+    let end = env.observe();
     Ok(ReplayReport {
         task_id: traj.task_id.clone(),
         actions: demo.actions.len(),

@@ -3,11 +3,11 @@
 
 use glam::Vec3;
 
-use super::env::{Effect, Env};
+use super::view::Sight;
+use super::world::{Effect, GridChange, World};
 use crate::action::{Action, Mask, Target};
 use crate::containment::{contents, parent_chain};
 use crate::physics::BodyRef;
-use crate::render::instance_entity;
 use crate::scene::{Entity, EntityKind};
 use crate::types::{ObjectId, Pose, sin_cos_deg};
 
@@ -16,22 +16,22 @@ const PUT_SPACING_M: f32 = 0.03;
 /// How far a placed object may sink into its neighbours and still count as free, metres.
 const PUT_TOLERANCE_M: f32 = 0.003;
 
-impl Env {
+impl World {
     /// The entity an interaction names: by id, or by ALFRED's mask rule over the current frame.
-    fn resolve_target(&self, target: &Target) -> Result<usize, String> {
+    fn resolve_target(&self, target: &Target, sight: Option<&Sight>) -> Result<usize, String> {
         match target {
             Target::ObjectId(id) => match self.entity_index(id) {
                 Some(i) if !self.removed[i] => Ok(i),
                 _ => Err(format!("no object {id:?} in this scene")),
             },
-            Target::Mask(mask) => self.resolve_mask(mask),
+            Target::Mask(mask) => self.resolve_mask(mask, sight),
         }
     }
 
     /// ALFRED's rule: IoU of the mask with every instance; the held object is dropped, only
     /// interactable types are kept; the best IoU wins (ties: the lower index). No minimum IoU.
-    fn resolve_mask(&self, mask: &Mask) -> Result<usize, String> {
-        let frame = self.frame().ok_or("masks need rendering on")?;
+    fn resolve_mask(&self, mask: &Mask, sight: Option<&Sight>) -> Result<usize, String> {
+        let frame = &sight.ok_or("masks need rendering on")?.frame;
         if (mask.width, mask.height) != (frame.width, frame.height) {
             return Err(format!(
                 "bad interact mask: {}x{} does not match the {}x{} frame",
@@ -45,7 +45,7 @@ impl Env {
         let mut mask_area = 0u32;
         for (&b, &id) in bits.iter().zip(&frame.instance) {
             mask_area += u32::from(b != 0);
-            if let Some(i) = instance_entity(id).filter(|&i| i < n) {
+            if let Some(i) = id.entity_index().filter(|&i| i < n) {
                 area[i] += 1;
                 inter[i] += u32::from(b != 0);
             }
@@ -63,7 +63,7 @@ impl Env {
     }
 
     /// AI2-THOR's precondition: visible in the current frame and within reach.
-    fn check_reachable(&self, verb: &str, i: usize) -> Result<(), String> {
+    fn check_reachable(&self, verb: &str, i: usize, sight: Option<&Sight>) -> Result<(), String> {
         let id = &self.entities[i].id;
         let distance = self.entities[i]
             .bounds_at(&self.pose(i))
@@ -74,7 +74,7 @@ impl Env {
                 "{verb} failed: {id} is too far ({distance:.2} m; reach is {reach} m)"
             ));
         }
-        if self.visible.get(i) != Some(&true) {
+        if sight.and_then(|s| s.visible.get(i)) != Some(&true) {
             return Err(format!("{verb} failed: {id} is not visible"));
         }
         Ok(())
@@ -87,13 +87,17 @@ impl Env {
             .find(|&p| self.object_type(p).openable && !self.states[p].is_open)
     }
 
-    pub(super) fn validate_interaction(&self, action: &Action) -> Result<Effect, String> {
+    pub(super) fn validate_interaction(
+        &self,
+        action: &Action,
+        sight: Option<&Sight>,
+    ) -> Result<Effect, String> {
         let verb = action.name();
         let target = action
             .target()
             .ok_or_else(|| format!("{verb} is not an interaction"))?;
         let i = self
-            .resolve_target(target)
+            .resolve_target(target, sight)
             .map_err(|e| format!("{verb} failed: {e}"))?;
         let t = self.object_type(i);
         let id = self.entities[i].id.clone();
@@ -109,7 +113,7 @@ impl Env {
             return Err(format!("{verb} failed: {id} is in the hand"));
         }
         if Some(i) != self.held {
-            self.check_reachable(verb, i)?;
+            self.check_reachable(verb, i, sight)?;
         }
         match action {
             Action::PickupObject { .. } => {
@@ -320,7 +324,7 @@ impl Env {
         }
     }
 
-    pub(super) fn apply_interaction(&mut self, effect: Effect) {
+    pub(super) fn apply_interaction(&mut self, effect: Effect) -> GridChange {
         match effect {
             Effect::Pickup(i) => {
                 let parents = self.parents();
@@ -349,11 +353,13 @@ impl Env {
                 // Taking an object can only free space; the reachable grid changes only when it
                 // stood on the floor itself (objects on furniture lie within its footprint).
                 if parents[i].is_none() {
-                    self.nav = None;
+                    return GridChange::Changed;
                 }
             }
             Effect::Put(pose) => {
-                let Some(h) = self.held.take() else { return };
+                let Some(h) = self.held.take() else {
+                    return GridChange::Unchanged;
+                };
                 self.physics.set_entity_pose(h, &pose);
                 self.physics.set_detached(h, false);
                 for (c, local) in std::mem::take(&mut self.carried) {
@@ -372,7 +378,7 @@ impl Env {
                 let e = self.entities[i].clone();
                 self.physics
                     .set_openness(i, &e, if open { 1.0 } else { 0.0 });
-                self.nav = None;
+                return GridChange::Changed;
             }
             Effect::Toggle(i, on) => {
                 self.states[i].is_on = on;
@@ -383,6 +389,7 @@ impl Env {
             Effect::Slice(i) => self.slice(i),
             Effect::Agent(_) | Effect::Nothing => {}
         }
+        GridChange::Unchanged
     }
 
     /// Replaces entity `i` by pieces of its sliced type laid side by side along its longest

@@ -5,8 +5,11 @@ mod env;
 mod env_config;
 mod interaction;
 mod state_rules;
-mod step_result;
+mod view;
+mod world;
 
 pub use env::{Env, Probe};
 pub use env_config::EnvConfig;
-pub use step_result::{AgentMetadata, Metadata, ObjectMetadata, StepResult};
+pub use hearth_api::{AgentMetadata, Metadata, ObjectMetadata, StepResult};
+pub use view::Sight;
+pub use world::World;

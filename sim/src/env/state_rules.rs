@@ -1,19 +1,19 @@
 //! The state rules ALFRED's tasks count on, applied after physics every step.
 
-use super::env::Env;
+use super::world::World;
 use crate::containment::contents;
 use crate::state::Temperature;
 
 /// How far a faucet reaches to the sink basin it fills, metres (horizontal).
 const FAUCET_REACH_M: f32 = 1.0;
 
-impl Env {
+impl World {
     /// Microwave on and closed → contents hot; a lit burner (or toaster) → what is on it, and in
     /// a pan or pot on it, hot; fridge closed → contents cold; faucet on → contents of its sink
     /// basin clean.
     pub(super) fn apply_state_rules(&mut self, parents: &[Option<usize>]) {
         let n = self.entities.len();
-        let name = |env: &Env, i: usize| env.object_type(i).name.clone();
+        let name = |env: &World, i: usize| env.object_type(i).name.clone();
         let mut heat = Vec::new();
         let mut cool = Vec::new();
         let mut wash = Vec::new();

@@ -15,6 +15,7 @@ use crate::metrics::{EpisodeOutcome, StopReason};
 use crate::render::Frame;
 use crate::scene::Scene;
 use crate::task::evaluate;
+use hearth_api::RgbView;
 
 /// ALFRED's episode limits.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -74,35 +75,36 @@ fn control(
             };
         }
         let want_frame = agent.wants_frame() || frames.is_some();
+        let privileged = agent.privileged();
         let surround = if agent.wants_surround() {
             env.surround_views()
         } else {
             Vec::new()
         };
-        let metadata = if agent.privileged() {
-            Some(env.metadata())
-        } else {
-            None
-        };
+        // An unprivileged agent sees the surround views' colour only.
+        let surround_rgb: Vec<RgbView<'_>> = surround.iter().map(Frame::rgb_view).collect();
+        let metadata = privileged.then(|| env.metadata());
         let (w, h) = (env.config().render.width, env.config().render.height);
         // Borrowed, not copied: the frame is only copied when the caller keeps frames.
-        let frame = if want_frame {
-            env.current_frame()
-        } else {
-            None
-        };
+        let frame = if want_frame { env.frame() } else { None };
         if let (Some(f), Some(store)) = (frame, frames.as_deref_mut()) {
             store.push(f.clone());
         }
         let obs = Observation {
             step: steps,
             last_success,
-            rgb: frame.map(|f| f.rgb.as_slice()).unwrap_or(&[]),
-            width: w,
-            height: h,
-            surround: &surround,
-            privileged: match (agent.privileged(), frame, &metadata) {
-                (true, Some(frame), Some(metadata)) => Some(Privileged { frame, metadata }),
+            rgb: RgbView {
+                width: w,
+                height: h,
+                data: frame.map(|f| f.rgb.as_slice()).unwrap_or(&[]),
+            },
+            surround: &surround_rgb,
+            privileged: match (frame, &metadata) {
+                (Some(frame), Some(metadata)) => Some(Privileged {
+                    frame,
+                    surround: &surround,
+                    metadata,
+                }),
                 _ => None,
             },
         };
@@ -151,12 +153,12 @@ pub fn run_episode(
     limits: &EvalLimits,
     mut frames: Option<&mut Vec<Frame>>,
 ) -> Result<EpisodeOutcome, SimError> {
-    traj.start_in(env, scene)?;
+    env.start_episode(scene, traj)?;
     reset_agent(agent, traj, demo, 0);
     let c = control(env, agent, limits, frames.as_deref_mut(), &|_| false);
-    let end = env.metadata_with_visibility();
+    let end = env.observe();
     if let Some(store) = frames {
-        store.extend(env.current_frame().cloned());
+        store.extend(env.frame().cloned());
     }
     let report = evaluate(&demo.task, &end);
     Ok(EpisodeOutcome {
@@ -184,7 +186,7 @@ pub fn run_subgoal(
     agent: &mut dyn Agent,
     limits: &EvalLimits,
 ) -> Result<bool, SimError> {
-    traj.start_in(env, scene)?;
+    env.start_episode(scene, traj)?;
     let first = demo.first_action_of(k);
     for (i, a) in demo.actions[..first].iter().enumerate() {
         let r = env.step(&a.action);
@@ -202,7 +204,7 @@ pub fn run_subgoal(
     reset_agent(agent, traj, demo, first);
     let subgoal = &demo.subgoals[k];
     let c = control(env, agent, limits, None, &|env: &mut Env| {
-        subgoal_done(subgoal, &env.metadata_with_visibility())
+        subgoal_done(subgoal, &env.observe())
     });
     Ok(c.done_early)
 }

@@ -9,11 +9,10 @@
 use serde::{Deserialize, Serialize};
 
 use super::{Demonstration, LowAction, Subgoal, SubgoalContext, SubgoalKind, find_view};
-use crate::action::{Action, Mask, Target};
+use crate::action::{Action, Target, Verb};
 use crate::catalogue::{Placement, TypeSource};
 use crate::env::Env;
 use crate::error::SimError;
-use crate::render::entity_instance;
 use crate::task::{TaskParams, TaskType, evaluate};
 
 /// Settings of the expert.
@@ -49,10 +48,10 @@ pub fn solve(
     task: &TaskParams,
     config: &ExpertConfig,
 ) -> Result<Demonstration, SimError> {
-    if env.current_frame().is_none() {
+    if env.frame().is_none() {
         return Err(SimError::Expert("the expert needs rendering on".into()));
     }
-    if evaluate(task, &env.metadata_with_visibility()).success {
+    if evaluate(task, &env.observe()).success {
         return Err(SimError::Expert(
             "the goal is already met at the start".into(),
         ));
@@ -69,7 +68,7 @@ pub fn solve(
         },
     };
     run.plan(task).map_err(SimError::Expert)?;
-    let report = evaluate(task, &run.env.metadata_with_visibility());
+    let report = evaluate(task, &run.env.observe());
     if !report.success {
         return Err(SimError::Expert(format!(
             "the plan ran but met {} of {} goal conditions",
@@ -79,19 +78,19 @@ pub fn solve(
     Ok(run.demo)
 }
 
-/// Verb names of the interactions.
-const PICKUP: &str = "PickupObject";
-const PUT: &str = "PutObject";
-const OPEN: &str = "OpenObject";
-const CLOSE: &str = "CloseObject";
-const ON: &str = "ToggleObjectOn";
-const OFF: &str = "ToggleObjectOff";
-const SLICE: &str = "SliceObject";
+/// The interactions, by the short names the plans below use.
+const PICKUP: Verb = Verb::PickupObject;
+const PUT: Verb = Verb::PutObject;
+const OPEN: Verb = Verb::OpenObject;
+const CLOSE: Verb = Verb::CloseObject;
+const ON: Verb = Verb::ToggleObjectOn;
+const OFF: Verb = Verb::ToggleObjectOff;
+const SLICE: Verb = Verb::SliceObject;
 
 /// One way to start a subgoal: the instance it is about, and its first interaction.
 struct Option_ {
     instance: usize,
-    first: (&'static str, usize),
+    first: (Verb, usize),
 }
 
 struct Run<'a> {
@@ -103,187 +102,235 @@ struct Run<'a> {
 type Step = Result<(), String>;
 
 impl Run<'_> {
+    /// The subgoals of `task`, carried out: slicing first when the task asks for slices, then
+    /// the task type's own plan.
     fn plan(&mut self, task: &TaskParams) -> Step {
-        let mut object_type = task.object_target.clone();
-        if task.object_sliced {
-            let knife = self.pickup_any(&["Knife", "ButterKnife"], &[])?;
-            let whole = self.of_type(&task.object_target);
-            let options = whole
-                .iter()
-                .map(|&i| Option_ {
-                    instance: i,
-                    first: (SLICE, i),
-                })
-                .collect();
-            let target = self.goto(options)?;
-            let before = self.env.entities().len();
-            let k = self.subgoal(
-                SubgoalKind::SliceObject,
-                vec![task.object_target.clone()],
-                target,
-                None,
-            );
-            self.act(k, SLICE, target)?;
-            if self.env.entities().len() == before {
-                return Err("slicing made no pieces".into());
-            }
-            self.put_down(knife)?;
-            object_type = task.goal_object();
-        }
+        let object_type = if task.object_sliced {
+            self.slice_first(task)?;
+            task.goal_object()
+        } else {
+            task.object_target.clone()
+        };
         let goal = object_type.as_str();
         let parent = task.parent_target.as_str();
         match task.task_type {
-            TaskType::PickAndPlaceSimple => {
-                self.pickup_any(&[goal], &[])?;
-                self.place(parent)?;
-            }
-            TaskType::PickTwoObjAndPlace => {
-                let first = self.pickup_any(&[goal], &[])?;
-                // A receptacle that holds no target yet, so that both placements count.
-                let empty: Vec<usize> = self
-                    .of_type(parent)
-                    .into_iter()
-                    .filter(|&r| {
-                        !self
-                            .contents_of(r)
-                            .iter()
-                            .any(|&c| self.type_name(c) == goal)
-                    })
-                    .collect();
-                let r = self.place_in(empty)?;
-                let exclude: Vec<usize> = self.contents_of(r).into_iter().chain([first]).collect();
-                self.pickup_any(&[goal], &exclude)?;
-                self.place_in(vec![r])?;
-            }
-            TaskType::LookAtObjInLight => {
-                self.pickup_any(&[goal], &[])?;
-                let lamps = self.of_type(&task.toggle_target);
-                let off: Vec<usize> = lamps
-                    .iter()
-                    .copied()
-                    .filter(|&l| !self.env.object_state(l).is_on)
-                    .collect();
-                if off.is_empty() {
-                    // A lamp is already lit: going where it is in view and in reach is enough
-                    // (a switch-off that would work is the test of "in view and in reach").
-                    let options = lamps
-                        .iter()
-                        .map(|&l| Option_ {
-                            instance: l,
-                            first: (OFF, l),
-                        })
-                        .collect();
-                    self.goto(options)?;
-                } else {
-                    let options = off
-                        .iter()
-                        .map(|&l| Option_ {
-                            instance: l,
-                            first: (ON, l),
-                        })
-                        .collect();
-                    let lamp = self.goto(options)?;
-                    let k = self.subgoal(
-                        SubgoalKind::ToggleObject,
-                        vec![task.toggle_target.clone()],
-                        lamp,
-                        None,
-                    );
-                    self.act(k, ON, lamp)?;
-                }
-            }
-            TaskType::PickCleanThenPlaceInRecep => {
-                let x = self.pickup_any(&[goal], &[])?;
-                let basins = self.of_type("SinkBasin");
-                let options = basins
-                    .iter()
-                    .map(|&b| Option_ {
-                        instance: b,
-                        first: (PUT, b),
-                    })
-                    .collect();
-                let basin = self.goto(options)?;
-                let faucet = self
-                    .nearest_of_type("Faucet", basin)
-                    .ok_or("no faucet by the sink")?;
-                let k = self.subgoal(
-                    SubgoalKind::CleanObject,
-                    vec![goal.to_string()],
-                    basin,
-                    Some(x),
-                );
-                for (verb, i) in [(PUT, basin), (ON, faucet), (OFF, faucet), (PICKUP, x)] {
-                    self.act(k, verb, i)?;
-                }
-                self.place(parent)?;
-            }
+            TaskType::PickAndPlaceSimple => self.pick_and_place(goal, parent),
+            TaskType::PickTwoObjAndPlace => self.pick_two_and_place(goal, parent),
+            TaskType::LookAtObjInLight => self.look_at_in_light(task, goal),
+            TaskType::PickCleanThenPlaceInRecep => self.clean_then_place(goal, parent),
             TaskType::PickHeatThenPlaceInRecep | TaskType::PickCoolThenPlaceInRecep => {
-                let heat = task.task_type == TaskType::PickHeatThenPlaceInRecep;
-                let x = self.pickup_any(&[goal], &[])?;
-                let appliance = if heat { "Microwave" } else { "Fridge" };
-                let units = self.of_type(appliance);
-                let options = units
-                    .iter()
-                    .map(|&u| Option_ {
-                        instance: u,
-                        first: (if self.is_open(u) { PUT } else { OPEN }, u),
-                    })
-                    .collect();
-                let unit = self.goto(options)?;
-                let kind = if heat {
-                    SubgoalKind::HeatObject
-                } else {
-                    SubgoalKind::CoolObject
-                };
-                let k = self.subgoal(kind, vec![goal.to_string()], unit, Some(x));
-                let mut verbs = Vec::new();
-                if !self.is_open(unit) {
-                    verbs.push((OPEN, unit));
-                }
-                verbs.extend([(PUT, unit), (CLOSE, unit)]);
-                if heat {
-                    verbs.extend([(ON, unit), (OFF, unit)]);
-                }
-                verbs.extend([(OPEN, unit), (PICKUP, x), (CLOSE, unit)]);
-                for (verb, i) in verbs {
-                    self.act(k, verb, i)?;
-                }
-                self.place(parent)?;
+                self.heat_or_cool_then_place(task, goal, parent)
             }
             TaskType::PickAndPlaceWithMovableRecep => {
-                let x = self.pickup_any(&[goal], &[])?;
-                let holders: Vec<usize> = self.of_type(&task.mrecep_target);
-                let options = holders
-                    .iter()
-                    .map(|&m| Option_ {
-                        instance: m,
-                        first: (if self.needs_opening(m) { OPEN } else { PUT }, m),
-                    })
-                    .collect();
-                let m = self.goto(options)?;
-                let k = self.subgoal(
-                    SubgoalKind::PutObject,
-                    vec![goal.to_string(), task.mrecep_target.clone()],
-                    m,
-                    Some(x),
-                );
-                if self.needs_opening(m) {
-                    self.act(k, OPEN, m)?;
-                    self.act(k, PUT, m)?;
-                    self.act(k, CLOSE, m)?;
-                } else {
-                    self.act(k, PUT, m)?;
-                }
-                let k = self.subgoal(
-                    SubgoalKind::PickupObject,
-                    vec![task.mrecep_target.clone()],
-                    m,
-                    None,
-                );
-                self.act(k, PICKUP, m)?;
-                self.place(parent)?;
+                self.place_with_movable_receptacle(task, goal, parent)
             }
         }
+    }
+
+    /// A sliced task begins by slicing: pick up a knife, slice the object, put the knife down.
+    fn slice_first(&mut self, task: &TaskParams) -> Step {
+        let knife = self.pickup_any(&["Knife", "ButterKnife"], &[])?;
+        let whole = self.of_type(&task.object_target);
+        let options = whole
+            .iter()
+            .map(|&i| Option_ {
+                instance: i,
+                first: (SLICE, i),
+            })
+            .collect();
+        let target = self.goto(options)?;
+        let before = self.env.entities().len();
+        let k = self.subgoal(
+            SubgoalKind::SliceObject,
+            vec![task.object_target.clone()],
+            target,
+            None,
+        );
+        self.act(k, SLICE, target)?;
+        if self.env.entities().len() == before {
+            return Err("slicing made no pieces".into());
+        }
+        self.put_down(knife)?;
+
+        Ok(())
+    }
+
+    /// pick_and_place_simple: pick the goal object up and put it in the parent.
+    fn pick_and_place(&mut self, goal: &str, parent: &str) -> Step {
+        self.pickup_any(&[goal], &[])?;
+        self.place(parent)?;
+
+        Ok(())
+    }
+
+    /// pick_two_obj_and_place: two goal objects into one parent that held none.
+    fn pick_two_and_place(&mut self, goal: &str, parent: &str) -> Step {
+        let first = self.pickup_any(&[goal], &[])?;
+        // A receptacle that holds no target yet, so that both placements count.
+        let empty: Vec<usize> = self
+            .of_type(parent)
+            .into_iter()
+            .filter(|&r| {
+                !self
+                    .contents_of(r)
+                    .iter()
+                    .any(|&c| self.type_name(c) == goal)
+            })
+            .collect();
+        let r = self.place_in(empty)?;
+        let exclude: Vec<usize> = self.contents_of(r).into_iter().chain([first]).collect();
+        self.pickup_any(&[goal], &exclude)?;
+        self.place_in(vec![r])?;
+
+        Ok(())
+    }
+
+    /// look_at_obj_in_light: the goal object in hand, go to a lamp and switch it on (or to a lit one).
+    fn look_at_in_light(&mut self, task: &TaskParams, goal: &str) -> Step {
+        self.pickup_any(&[goal], &[])?;
+        let lamps = self.of_type(&task.toggle_target);
+        let off: Vec<usize> = lamps
+            .iter()
+            .copied()
+            .filter(|&l| !self.env.object_state(l).is_on)
+            .collect();
+        if off.is_empty() {
+            // A lamp is already lit: going where it is in view and in reach is enough
+            // (a switch-off that would work is the test of "in view and in reach").
+            let options = lamps
+                .iter()
+                .map(|&l| Option_ {
+                    instance: l,
+                    first: (OFF, l),
+                })
+                .collect();
+            self.goto(options)?;
+        } else {
+            let options = off
+                .iter()
+                .map(|&l| Option_ {
+                    instance: l,
+                    first: (ON, l),
+                })
+                .collect();
+            let lamp = self.goto(options)?;
+            let k = self.subgoal(
+                SubgoalKind::ToggleObject,
+                vec![task.toggle_target.clone()],
+                lamp,
+                None,
+            );
+            self.act(k, ON, lamp)?;
+        }
+
+        Ok(())
+    }
+
+    /// pick_clean_then_place_in_recep: wash it in a sink basin, then place it.
+    fn clean_then_place(&mut self, goal: &str, parent: &str) -> Step {
+        let x = self.pickup_any(&[goal], &[])?;
+        let basins = self.of_type("SinkBasin");
+        let options = basins
+            .iter()
+            .map(|&b| Option_ {
+                instance: b,
+                first: (PUT, b),
+            })
+            .collect();
+        let basin = self.goto(options)?;
+        let faucet = self
+            .nearest_of_type("Faucet", basin)
+            .ok_or("no faucet by the sink")?;
+        let k = self.subgoal(
+            SubgoalKind::CleanObject,
+            vec![goal.to_string()],
+            basin,
+            Some(x),
+        );
+        for (verb, i) in [(PUT, basin), (ON, faucet), (OFF, faucet), (PICKUP, x)] {
+            self.act(k, verb, i)?;
+        }
+        self.place(parent)?;
+
+        Ok(())
+    }
+
+    /// pick_heat_then_place_in_recep and pick_cool_then_place_in_recep: microwave or fridge, then place it.
+    fn heat_or_cool_then_place(&mut self, task: &TaskParams, goal: &str, parent: &str) -> Step {
+        let heat = task.task_type == TaskType::PickHeatThenPlaceInRecep;
+        let x = self.pickup_any(&[goal], &[])?;
+        let appliance = if heat { "Microwave" } else { "Fridge" };
+        let units = self.of_type(appliance);
+        let options = units
+            .iter()
+            .map(|&u| Option_ {
+                instance: u,
+                first: (if self.is_open(u) { PUT } else { OPEN }, u),
+            })
+            .collect();
+        let unit = self.goto(options)?;
+        let kind = if heat {
+            SubgoalKind::HeatObject
+        } else {
+            SubgoalKind::CoolObject
+        };
+        let k = self.subgoal(kind, vec![goal.to_string()], unit, Some(x));
+        let mut verbs = Vec::new();
+        if !self.is_open(unit) {
+            verbs.push((OPEN, unit));
+        }
+        verbs.extend([(PUT, unit), (CLOSE, unit)]);
+        if heat {
+            verbs.extend([(ON, unit), (OFF, unit)]);
+        }
+        verbs.extend([(OPEN, unit), (PICKUP, x), (CLOSE, unit)]);
+        for (verb, i) in verbs {
+            self.act(k, verb, i)?;
+        }
+        self.place(parent)?;
+
+        Ok(())
+    }
+
+    /// pick_and_place_with_movable_recep: into a movable receptacle, which is then carried to the parent.
+    fn place_with_movable_receptacle(
+        &mut self,
+        task: &TaskParams,
+        goal: &str,
+        parent: &str,
+    ) -> Step {
+        let x = self.pickup_any(&[goal], &[])?;
+        let holders: Vec<usize> = self.of_type(&task.mrecep_target);
+        let options = holders
+            .iter()
+            .map(|&m| Option_ {
+                instance: m,
+                first: (if self.needs_opening(m) { OPEN } else { PUT }, m),
+            })
+            .collect();
+        let m = self.goto(options)?;
+        let k = self.subgoal(
+            SubgoalKind::PutObject,
+            vec![goal.to_string(), task.mrecep_target.clone()],
+            m,
+            Some(x),
+        );
+        if self.needs_opening(m) {
+            self.act(k, OPEN, m)?;
+            self.act(k, PUT, m)?;
+            self.act(k, CLOSE, m)?;
+        } else {
+            self.act(k, PUT, m)?;
+        }
+        let k = self.subgoal(
+            SubgoalKind::PickupObject,
+            vec![task.mrecep_target.clone()],
+            m,
+            None,
+        );
+        self.act(k, PICKUP, m)?;
+        self.place(parent)?;
+
         Ok(())
     }
 
@@ -420,7 +467,7 @@ impl Run<'_> {
     // ----- low level -----
 
     /// Does `verb` on entity `i`, walking to a better pose first if it cannot be done from here.
-    fn act(&mut self, k: usize, verb: &'static str, i: usize) -> Step {
+    fn act(&mut self, k: usize, verb: Verb, i: usize) -> Step {
         let action = self.by_id(verb, i);
         let agent = self.env.agent();
         let probe = self.env.probe(agent, &action);
@@ -437,17 +484,14 @@ impl Run<'_> {
                 self.step(k, a, None)?;
             }
         }
-        let frame = self.env.current_frame().ok_or("no frame")?;
-        let id = entity_instance(i);
-        let bits: Vec<u8> = frame.instance.iter().map(|&p| u8::from(p == id)).collect();
-        let mask = Mask::from_bitmap(&bits, frame.width, frame.height);
+        let mask = self.env.frame().ok_or("no frame")?.entity_mask(i);
         if mask.runs.is_empty() {
             return Err(format!(
                 "{} is not in the frame for {verb}",
                 self.env.entities()[i].id
             ));
         }
-        let action = Action::interaction(verb, Target::Mask(mask)).expect("a known verb");
+        let action = Action::interaction(verb, Target::Mask(mask));
         let id = self.env.entities()[i].id.clone();
         let held = self.env.held();
         self.step(k, action, Some(id))?;
@@ -538,12 +582,11 @@ impl Run<'_> {
         }
     }
 
-    fn by_id(&self, verb: &str, i: usize) -> Action {
+    fn by_id(&self, verb: Verb, i: usize) -> Action {
         Action::interaction(
             verb,
             Target::ObjectId(self.env.entities()[i].id.to_string()),
         )
-        .expect("a known verb")
     }
 
     fn type_name(&self, i: usize) -> String {

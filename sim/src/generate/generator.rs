@@ -6,11 +6,20 @@ use std::path::Path;
 use super::layout::{Layout, Rect, Surface, item};
 use crate::catalogue::Catalogue;
 use crate::error::SimError;
+use crate::load::{LoadOptions, load_scene_str};
 use crate::rng::Rng;
-use crate::scene::{
-    AgentStartDesc, DoorwayDesc, LightDesc, LoadOptions, RoomDesc, RoomType, Scene, SceneFile,
-    load_scene_str,
-};
+use crate::scene::{AgentStartDesc, DoorwayDesc, LightDesc, RoomDesc, RoomType, Scene, SceneFile};
+
+/// A bathroom vanity's sink base (width, height, depth), metres; the counter top sits on it.
+const VANITY_SIZE_M: (f32, f32, f32) = (0.9, 0.8, 0.55);
+/// Height of the vanity's counter top and basin surfaces, metres.
+const VANITY_TOP_M: f32 = 0.85;
+/// How far the faucet stands behind the basin's centre, towards the wall, metres.
+const FAUCET_SETBACK_M: f32 = 0.22;
+/// Heights of the centres of what hangs on walls, metres.
+const WINDOW_Y_M: f32 = 1.0;
+const PICTURE_Y_M: f32 = 1.35;
+const LIGHT_SWITCH_Y_M: f32 = 1.2;
 
 /// Most attempts (derived seeds) before giving up on a seed.
 pub const MAX_ATTEMPTS: u64 = 32;
@@ -22,16 +31,6 @@ pub fn room_key(room: RoomType) -> &'static str {
         RoomType::LivingRoom => "LivingRoom",
         RoomType::Bedroom => "Bedroom",
         RoomType::Bathroom => "Bathroom",
-    }
-}
-
-/// The lower-case name used on the command line and in scene names.
-pub fn room_slug(room: RoomType) -> &'static str {
-    match room {
-        RoomType::Kitchen => "kitchen",
-        RoomType::LivingRoom => "living_room",
-        RoomType::Bedroom => "bedroom",
-        RoomType::Bathroom => "bathroom",
     }
 }
 
@@ -308,196 +307,251 @@ impl Gen<'_> {
         true
     }
 
+    /// The room type's furniture, then what hangs on its walls. `false` when a piece every room of
+    /// the type needs finds no place.
     fn furnish(&mut self) -> bool {
-        match self.room {
-            RoomType::Kitchen => {
-                if !self.counter_run() {
-                    return false;
-                }
-                if self.wall_piece("Fridge", None).is_none() {
-                    return false;
-                }
-                for kind in ["Microwave", "CoffeeMachine", "Toaster"] {
-                    if !self.on_furniture(kind, &["CounterTop"]) {
-                        return false;
-                    }
-                }
-                self.wall_piece("GarbageCan", None);
-                if self.island("DiningTable", 0.75).is_none()
-                    && self.wall_piece("DiningTable", None).is_none()
-                {
-                    return false;
-                }
-                if self.chance(self.freq("Chair")) {
-                    self.wall_piece("Chair", None);
-                }
-                if self.chance(self.freq("Shelf")) {
-                    self.wall_piece("SideTable", None);
-                }
-            }
-            RoomType::LivingRoom => {
-                let Some(_) = self.wall_piece("Sofa", None) else {
-                    return false;
-                };
-                if self.wall_piece("TVStand", None).is_none()
-                    || !self.on_furniture("Television", &["TVStand"])
-                {
-                    return false;
-                }
-                if self.island("CoffeeTable", 0.7).is_none() {
-                    return false;
-                }
-                if self.wall_piece("SideTable", None).is_none() {
-                    return false;
-                }
-                let desk_lamp = self.chance(0.5) && self.on_furniture("DeskLamp", &["SideTable"]);
-                // Every living room has a lamp to switch on (ALFRED's look-at task).
-                if self.wall_piece("FloorLamp", None).is_none() && !desk_lamp {
-                    return false;
-                }
-                self.wall_piece("GarbageCan", None);
-                self.wall_piece("HousePlant", None);
-                for kind in ["ArmChair", "Dresser", "DiningTable"] {
-                    if self.chance(self.freq(kind)) {
-                        self.wall_piece(kind, None);
-                    }
-                }
-            }
-            RoomType::Bedroom => {
-                if self.wall_piece("Bed", None).is_none()
-                    || self.wall_piece("SideTable", None).is_none()
-                {
-                    return false;
-                }
-                // Every bedroom has a lamp to switch on (ALFRED's look-at task).
-                let mut lamp = self.chance(self.freq("DeskLamp"))
-                    && self.on_furniture("DeskLamp", &["SideTable"]);
-                if self.chance(self.freq("Desk"))
-                    && self.wall_piece("Desk", None).is_some()
-                    && (self.chance(0.7) || !lamp)
-                {
-                    lamp |= self.on_furniture("DeskLamp", &["Desk"]);
-                }
-                if !lamp && !self.on_furniture("DeskLamp", &["SideTable"]) {
-                    return false;
-                }
-                if self.wall_piece("Dresser", None).is_none() {
-                    return false;
-                }
-                self.wall_piece("GarbageCan", None);
-                if self.chance(self.freq("Chair")) {
-                    self.wall_piece("Chair", None);
-                }
-            }
-            RoomType::Bathroom => {
-                if self.wall_piece("Toilet", None).is_none() {
-                    return false;
-                }
-                // The vanity: a sink base under a short counter top with a basin and faucet.
-                let Some((x, z, yaw)) = self.wall_piece("Sink", Some((0.9, 0.8, 0.55))) else {
-                    return false;
-                };
-                let (hx, hz) = if yaw == 90.0 || yaw == 270.0 {
-                    (0.275, 0.45)
-                } else {
-                    (0.45, 0.275)
-                };
-                self.l
-                    .furniture
-                    .push(item("CounterTop", x, 0.8, z, yaw, Some((0.9, 0.05, 0.55))));
-                self.l
-                    .furniture
-                    .push(item("SinkBasin", x, 0.81, z, yaw, Some((0.4, 0.04, 0.3))));
-                let (s, c) = crate::types::sin_cos_deg(yaw);
-                self.l.furniture.push(item(
-                    "Faucet",
-                    x - s * 0.22,
-                    0.85,
-                    z - c * 0.22,
-                    yaw,
-                    Some((0.06, 0.2, 0.08)),
-                ));
-                let rect = Rect::around(x, z, hx, hz);
-                let basin = Rect::around(
-                    x,
-                    z,
-                    if hx > hz { 0.2 } else { 0.15 },
-                    if hx > hz { 0.15 } else { 0.2 },
-                );
-                // The basin is kept clear: it is small, and the clean task needs room in it.
-                self.l.surfaces.push(Surface {
-                    rect: basin,
-                    yaw,
-                    top_m: 0.85,
-                    owner: "SinkBasin".into(),
-                    taken: vec![basin],
-                });
-                self.l.surfaces.push(Surface {
-                    rect,
-                    yaw,
-                    top_m: 0.85,
-                    owner: "CounterTop".into(),
-                    taken: vec![basin, Rect::around(x - s * 0.22, z - c * 0.22, 0.05, 0.05)],
-                });
-                if self.chance(self.freq("Bathtub"))
-                    && let Some((bx, bz, byaw)) = self.wall_piece("Bathtub", None)
-                {
-                    let (w, _, d) = self.size("Bathtub");
-                    let (sw, sd) = (w - 0.2, d - 0.15);
-                    self.l.furniture.push(item(
-                        "BathtubBasin",
-                        bx,
-                        0.51,
-                        bz,
-                        byaw,
-                        Some((sw, 0.04, sd)),
-                    ));
-                    let (hw, hd) = if byaw == 90.0 || byaw == 270.0 {
-                        (sd / 2.0, sw / 2.0)
-                    } else {
-                        (sw / 2.0, sd / 2.0)
-                    };
-                    self.l.surfaces.push(Surface {
-                        rect: Rect::around(bx, bz, hw, hd),
-                        yaw: byaw,
-                        top_m: 0.55,
-                        owner: "BathtubBasin".into(),
-                        taken: Vec::new(),
-                    });
-                }
-                self.wall_piece("GarbageCan", None);
-                if self.chance(self.freq("Cabinet")) {
-                    self.wall_piece("Cabinet", Some((0.6, 0.8, 0.4)));
-                }
-                // Holders hang on walls with what they hold resting on them.
-                for (holder, held, y) in [
-                    ("TowelHolder", "Towel", 1.2),
-                    ("HandTowelHolder", "HandTowel", 1.1),
-                    ("ToiletPaperHanger", "ToiletPaper", 0.7),
-                ] {
-                    let (w, h, d) = self.size(holder);
-                    if let Some((hx, hz, hyaw)) = self.l.hang(&mut self.rng, w, h, d + 0.1, y, 40) {
-                        // Stand the holder off the wall so what it holds clears the wall.
-                        let (s, c) = crate::types::sin_cos_deg(hyaw);
-                        let (px, pz) = (hx + s * 0.05, hz + c * 0.05);
-                        self.l.furniture.push(item(holder, px, y, pz, hyaw, None));
-                        self.l.objects.push(item(held, px, y + h, pz, hyaw, None));
-                    }
-                }
+        let placed = match self.room {
+            RoomType::Kitchen => self.furnish_kitchen(),
+            RoomType::LivingRoom => self.furnish_living_room(),
+            RoomType::Bedroom => self.furnish_bedroom(),
+            RoomType::Bathroom => self.furnish_bathroom(),
+        };
+        if placed {
+            self.hang_wall_pieces();
+        }
+        placed
+    }
+
+    /// A counter run with its appliances, the fridge, a dining table (an island where it fits).
+    fn furnish_kitchen(&mut self) -> bool {
+        if !self.counter_run() {
+            return false;
+        }
+        if self.wall_piece("Fridge", None).is_none() {
+            return false;
+        }
+        for kind in ["Microwave", "CoffeeMachine", "Toaster"] {
+            if !self.on_furniture(kind, &["CounterTop"]) {
+                return false;
             }
         }
-        // Walls: a window, a painting or mirror, a light switch.
-        self.hang("Window", 1.0);
+        self.wall_piece("GarbageCan", None);
+        if self.island("DiningTable", 0.75).is_none()
+            && self.wall_piece("DiningTable", None).is_none()
+        {
+            return false;
+        }
+        if self.chance(self.freq("Chair")) {
+            self.wall_piece("Chair", None);
+        }
+        if self.chance(self.freq("Shelf")) {
+            self.wall_piece("SideTable", None);
+        }
+
+        true
+    }
+
+    /// A sofa facing a TV on its stand, a coffee table, a side table and a lamp to switch on.
+    fn furnish_living_room(&mut self) -> bool {
+        let Some(_) = self.wall_piece("Sofa", None) else {
+            return false;
+        };
+        if self.wall_piece("TVStand", None).is_none()
+            || !self.on_furniture("Television", &["TVStand"])
+        {
+            return false;
+        }
+        if self.island("CoffeeTable", 0.7).is_none() {
+            return false;
+        }
+        if self.wall_piece("SideTable", None).is_none() {
+            return false;
+        }
+        let desk_lamp = self.chance(0.5) && self.on_furniture("DeskLamp", &["SideTable"]);
+        // Every living room has a lamp to switch on (ALFRED's look-at task).
+        if self.wall_piece("FloorLamp", None).is_none() && !desk_lamp {
+            return false;
+        }
+        self.wall_piece("GarbageCan", None);
+        self.wall_piece("HousePlant", None);
+        for kind in ["ArmChair", "Dresser", "DiningTable"] {
+            if self.chance(self.freq(kind)) {
+                self.wall_piece(kind, None);
+            }
+        }
+
+        true
+    }
+
+    /// A bed, a side table, a desk lamp (on the side table or a desk), a dresser.
+    fn furnish_bedroom(&mut self) -> bool {
+        if self.wall_piece("Bed", None).is_none() || self.wall_piece("SideTable", None).is_none() {
+            return false;
+        }
+        // Every bedroom has a lamp to switch on (ALFRED's look-at task).
+        let mut lamp =
+            self.chance(self.freq("DeskLamp")) && self.on_furniture("DeskLamp", &["SideTable"]);
+        if self.chance(self.freq("Desk"))
+            && self.wall_piece("Desk", None).is_some()
+            && (self.chance(0.7) || !lamp)
+        {
+            lamp |= self.on_furniture("DeskLamp", &["Desk"]);
+        }
+        if !lamp && !self.on_furniture("DeskLamp", &["SideTable"]) {
+            return false;
+        }
+        if self.wall_piece("Dresser", None).is_none() {
+            return false;
+        }
+        self.wall_piece("GarbageCan", None);
+        if self.chance(self.freq("Chair")) {
+            self.wall_piece("Chair", None);
+        }
+
+        true
+    }
+
+    /// A toilet, a vanity, maybe a bathtub and a cabinet, and the holders on the walls.
+    fn furnish_bathroom(&mut self) -> bool {
+        if self.wall_piece("Toilet", None).is_none() {
+            return false;
+        }
+        if !self.vanity() {
+            return false;
+        }
+        if self.chance(self.freq("Bathtub")) {
+            self.bathtub();
+        }
+        self.wall_piece("GarbageCan", None);
+        if self.chance(self.freq("Cabinet")) {
+            self.wall_piece("Cabinet", Some((0.6, 0.8, 0.4)));
+        }
+        self.holders();
+        true
+    }
+
+    /// The vanity: a sink base under a short counter top with a basin and a faucet.
+    fn vanity(&mut self) -> bool {
+        let Some((x, z, yaw)) = self.wall_piece("Sink", Some(VANITY_SIZE_M)) else {
+            return false;
+        };
+        let (hx, hz) = if yaw == 90.0 || yaw == 270.0 {
+            (0.275, 0.45)
+        } else {
+            (0.45, 0.275)
+        };
+        self.l.furniture.push(item(
+            "CounterTop",
+            x,
+            VANITY_SIZE_M.1,
+            z,
+            yaw,
+            Some((VANITY_SIZE_M.0, 0.05, VANITY_SIZE_M.2)),
+        ));
+        self.l
+            .furniture
+            .push(item("SinkBasin", x, 0.81, z, yaw, Some((0.4, 0.04, 0.3))));
+        let (s, c) = crate::types::sin_cos_deg(yaw);
+        self.l.furniture.push(item(
+            "Faucet",
+            x - s * FAUCET_SETBACK_M,
+            0.85,
+            z - c * FAUCET_SETBACK_M,
+            yaw,
+            Some((0.06, 0.2, 0.08)),
+        ));
+        let rect = Rect::around(x, z, hx, hz);
+        let basin = Rect::around(
+            x,
+            z,
+            if hx > hz { 0.2 } else { 0.15 },
+            if hx > hz { 0.15 } else { 0.2 },
+        );
+        // The basin is kept clear: it is small, and the clean task needs room in it.
+        self.l.surfaces.push(Surface {
+            rect: basin,
+            yaw,
+            top_m: VANITY_TOP_M,
+            owner: "SinkBasin".into(),
+            taken: vec![basin],
+        });
+        self.l.surfaces.push(Surface {
+            rect,
+            yaw,
+            top_m: VANITY_TOP_M,
+            owner: "CounterTop".into(),
+            taken: vec![
+                basin,
+                Rect::around(
+                    x - s * FAUCET_SETBACK_M,
+                    z - c * FAUCET_SETBACK_M,
+                    0.05,
+                    0.05,
+                ),
+            ],
+        });
+        true
+    }
+
+    /// A bathtub against a wall, with its basin.
+    fn bathtub(&mut self) {
+        let Some((bx, bz, byaw)) = self.wall_piece("Bathtub", None) else {
+            return;
+        };
+        let (w, _, d) = self.size("Bathtub");
+        let (sw, sd) = (w - 0.2, d - 0.15);
+        self.l.furniture.push(item(
+            "BathtubBasin",
+            bx,
+            0.51,
+            bz,
+            byaw,
+            Some((sw, 0.04, sd)),
+        ));
+        let (hw, hd) = if byaw == 90.0 || byaw == 270.0 {
+            (sd / 2.0, sw / 2.0)
+        } else {
+            (sw / 2.0, sd / 2.0)
+        };
+        self.l.surfaces.push(Surface {
+            rect: Rect::around(bx, bz, hw, hd),
+            yaw: byaw,
+            top_m: 0.55,
+            owner: "BathtubBasin".into(),
+            taken: Vec::new(),
+        });
+    }
+
+    /// Towel holders and a toilet paper hanger on the walls, each holding what it is for.
+    fn holders(&mut self) {
+        for (holder, held, y) in [
+            ("TowelHolder", "Towel", 1.2),
+            ("HandTowelHolder", "HandTowel", 1.1),
+            ("ToiletPaperHanger", "ToiletPaper", 0.7),
+        ] {
+            let (w, h, d) = self.size(holder);
+            if let Some((hx, hz, hyaw)) = self.l.hang(&mut self.rng, w, h, d + 0.1, y, 40) {
+                // Stand the holder off the wall so what it holds clears the wall.
+                let (s, c) = crate::types::sin_cos_deg(hyaw);
+                let (px, pz) = (hx + s * 0.05, hz + c * 0.05);
+                self.l.furniture.push(item(holder, px, y, pz, hyaw, None));
+                self.l.objects.push(item(held, px, y + h, pz, hyaw, None));
+            }
+        }
+    }
+
+    /// Walls: a window, a painting or mirror, a light switch.
+    fn hang_wall_pieces(&mut self) {
+        self.hang("Window", WINDOW_Y_M);
         self.hang(
             if matches!(self.room, RoomType::Bathroom | RoomType::Bedroom) {
                 "Mirror"
             } else {
                 "Painting"
             },
-            1.35,
+            PICTURE_Y_M,
         );
-        self.hang("LightSwitch", 1.2);
-        true
+        self.hang("LightSwitch", LIGHT_SWITCH_Y_M);
     }
 
     /// Objects: the required ones, then others by their ALFRED frequency in this room type, each
@@ -762,12 +816,12 @@ fn attempt(
         description: format!(
             "Generated {}{} {:.2} x {:.2} m (seed {seed}).",
             if notch.is_some() { "L-shaped " } else { "" },
-            room_slug(room).replace('_', " "),
+            room.slug().replace('_', " "),
             width,
             depth
         ),
         rooms: vec![RoomDesc {
-            name: Some(room_slug(room).to_string()),
+            name: Some(room.slug().to_string()),
             outline: match &notch {
                 Some(n) => n.outline(width, depth),
                 None => vec![(0.0, 0.0), (width, 0.0), (width, depth), (0.0, depth)],
@@ -900,11 +954,12 @@ pub fn generate_layout(
     variant: u64,
     options: &LoadOptions,
 ) -> Result<(String, Scene), SimError> {
-    let name = if variant == 0 {
-        format!("gen_{}_{seed}", room_slug(room))
-    } else {
-        format!("gen_{}_{seed}_v{variant}", room_slug(room))
-    };
+    let name = hearth_api::SceneRef::Generated {
+        room,
+        seed,
+        variant,
+    }
+    .name();
     let mut last = None;
     for k in 0..MAX_ATTEMPTS {
         let derived = seed.wrapping_mul(0x1000_0000_01B3).wrapping_add(k);
@@ -920,7 +975,7 @@ pub fn generate_layout(
     Err(last.unwrap_or_else(|| {
         SimError::Config(format!(
             "no layout of a {} fitted for seed {seed}",
-            room_slug(room)
+            room.slug()
         ))
     }))
 }

@@ -3,4 +3,4 @@
 mod generator;
 mod layout;
 
-pub use generator::{MAX_ATTEMPTS, generate, generate_layout, room_key, room_slug, to_ron};
+pub use generator::{MAX_ATTEMPTS, generate, generate_layout, room_key, to_ron};

@@ -11,17 +11,7 @@ use crate::expert::{Demonstration, Subgoal, SubgoalKind};
 use crate::rng::Rng;
 use crate::task::TaskType;
 use crate::types::wrap_deg;
-
-/// One person's description of an episode, as ALFRED's `turk_annotations.anns` holds it.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Annotation {
-    /// Which annotator wrote it (`hearth_<k>`).
-    pub assignment_id: String,
-    /// The goal, one sentence.
-    pub task_desc: String,
-    /// One instruction per subgoal.
-    pub high_descs: Vec<String>,
-}
+pub use hearth_api::Annotation;
 
 /// `count` annotations of `demo`, each drawn with its own random stream from `seed`.
 pub fn annotate(demo: &Demonstration, seed: u64, count: usize) -> Vec<Annotation> {

@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::SimError;
 use crate::physics::AgentShape;
 
 /// The agent's constants. Defaults are AI2-THOR's as ALFRED uses them.
@@ -61,7 +62,7 @@ impl AgentConfig {
     }
 
     /// Checks the values make sense, so that stepping never meets a nonsensical config.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), SimError> {
         let positive = [
             ("step_m", self.step_m),
             ("rotate_step_deg", self.rotate_step_deg),
@@ -73,7 +74,9 @@ impl AgentConfig {
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!("agent.{name} must be a positive number, got {v}"));
+                return Err(SimError::Config(format!(
+                    "agent.{name} must be a positive number, got {v}"
+                )));
             }
         }
         // Written so that a NaN bound fails too.
@@ -81,7 +84,9 @@ impl AgentConfig {
         if !(self.min_horizon_deg <= self.max_horizon_deg)
             || self.height_m <= 2.0 * self.radius_m + self.clearance_m
         {
-            return Err("agent: horizon range or body size is inconsistent".into());
+            return Err(SimError::Config(
+                "agent: horizon range or body size is inconsistent".into(),
+            ));
         }
         Ok(())
     }

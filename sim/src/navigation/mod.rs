@@ -2,8 +2,10 @@
 
 mod agent_config;
 mod nav_graph;
+mod random_pose;
 mod reachable;
 
 pub use agent_config::AgentConfig;
 pub use nav_graph::{MAX_GRID_CELLS, NavGraph, PathTree};
+pub use random_pose::random_pose;
 pub use reachable::{Blocked, check_move, check_stand};

@@ -1,7 +1,6 @@
 //! Writing files atomically: a temporary file beside the target, then a rename, so a reader
 //! never sees half a file.
 
-use std::io::Write;
 use std::path::Path;
 
 use super::image::RgbImage;
@@ -14,18 +13,9 @@ fn io_err(path: &Path, e: impl std::fmt::Display) -> SimError {
     }
 }
 
-/// Writes `bytes` to `path` atomically.
+/// Writes a file atomically (the interface crate's, shared with the agent's checkpoints).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SimError> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
-    let mut f = std::fs::File::create(&tmp).map_err(|e| io_err(&tmp, e))?;
-    f.write_all(bytes).map_err(|e| io_err(&tmp, e))?;
-    f.sync_all().map_err(|e| io_err(&tmp, e))?;
-    drop(f);
-    std::fs::rename(&tmp, path).map_err(|e| io_err(path, e))
+    Ok(hearth_api::write_atomic(path, bytes)?)
 }
 
 /// Encodes an image as PNG.

@@ -1,6 +1,6 @@
 //! Turning frames into pictures: RGB as is, depth through a colour map, instances in distinct colours.
 
-use crate::render::{Frame, NO_INSTANCE, STRUCTURE_INSTANCE};
+use crate::render::{Frame, InstanceId};
 
 /// An 8-bit RGB image.
 #[derive(Clone, Debug, PartialEq)]
@@ -69,15 +69,15 @@ pub fn depth_image(frame: &Frame, max_m: f32) -> RgbImage {
 }
 
 /// A stable, distinct colour for an instance id.
-pub fn instance_colour(id: u32) -> [u8; 3] {
-    if id == NO_INSTANCE {
+pub fn instance_colour(id: InstanceId) -> [u8; 3] {
+    if id == InstanceId::NONE {
         return [0, 0, 0];
     }
-    if id >= STRUCTURE_INSTANCE {
-        let g = 60 + ((id - STRUCTURE_INSTANCE) * 23 % 60) as u8;
+    if id.is_structure() {
+        let g = 60 + ((id.raw() - InstanceId::STRUCTURE.raw()) * 23 % 60) as u8;
         return [g, g, g];
     }
-    let mut h = id.wrapping_mul(0x9E37_79B1);
+    let mut h = id.raw().wrapping_mul(0x9E37_79B1);
     h ^= h >> 15;
     h = h.wrapping_mul(0x85EB_CA77);
     h ^= h >> 13;

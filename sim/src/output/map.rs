@@ -4,9 +4,9 @@ use font8x8::UnicodeFonts;
 use glam::Vec2;
 
 use super::image::RgbImage;
-use crate::env::Metadata;
 use crate::geometry::{OrientedBox, point_in_polygon};
 use crate::scene::{EntityKind, Scene};
+use hearth_api::Metadata;
 
 /// Pixels per metre.
 const SCALE: f32 = 80.0;

@@ -1,5 +1,7 @@
 //! What a collider stands for, in the simulator's own terms.
 
+use crate::scene::{Entity, Scene};
+
 /// The scene element behind a collider.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum BodyRef {
@@ -12,6 +14,18 @@ pub enum BodyRef {
 }
 
 impl BodyRef {
+    /// The element in words, for messages: `the floor`, `a wall of room "Kitchen"`, `Mug_1`
+    /// (`entities` are the episode's: the scene's, then sliced pieces).
+    pub fn describe(self, scene: &Scene, entities: &[Entity]) -> String {
+        match self {
+            BodyRef::Floor => "the floor".into(),
+            BodyRef::Wall(w) => {
+                format!("a wall of room {:?}", scene.rooms[scene.walls[w].room].name)
+            }
+            BodyRef::Entity(j) => entities[j].id.to_string(),
+        }
+    }
+
     const WALL: u128 = 1 << 64;
     const ENTITY: u128 = 2 << 64;
 

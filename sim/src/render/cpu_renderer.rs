@@ -7,8 +7,8 @@ use wide::f32x8;
 
 use super::camera::{Camera, NEAR_M};
 use super::extract::{FrameScene, MeshLibrary};
-use super::frame::Frame;
 use super::lighting::shade;
+use hearth_api::{Frame, InstanceId};
 
 /// Rows per band of parallel work.
 const BAND_ROWS: usize = 32;
@@ -30,7 +30,7 @@ struct ScreenTriangle {
     y: [f32; 3],
     inv_z: [f32; 3],
     c: [Vec3; 3],
-    instance: u32,
+    instance: InstanceId,
     y_min: i32,
     y_max: i32,
 }
@@ -134,7 +134,7 @@ impl CpuRenderer {
                             ((&'a mut [f32], &'a mut [f32]), &'a mut [f32]),
                             &'a mut [f32],
                         ),
-                        &'a mut [u32],
+                        &'a mut [InstanceId],
                     ),
                     &'a mut [f32],
                 ),
@@ -143,7 +143,7 @@ impl CpuRenderer {
         );
         let body = |(b, ((((((r, g), bl), iz), inst), depth), rgb)): Band<'_>| {
             iz.fill(0.0);
-            inst.fill(super::frame::NO_INSTANCE);
+            inst.fill(InstanceId::NONE);
             let y0 = (b * BAND_ROWS) as i32;
             let y1 = (y0 + BAND_ROWS as i32).min(h as i32);
             for t in &triangles {
@@ -343,7 +343,7 @@ fn clip_near(tri: &[ViewVertex; 3], out: &mut [ViewVertex; 4]) -> usize {
 
 fn screen_triangle(
     p: [(f32, f32, f32, Vec3); 3],
-    instance: u32,
+    instance: InstanceId,
     w: f32,
     h: f32,
 ) -> Option<ScreenTriangle> {
@@ -395,7 +395,7 @@ fn raster<const COLOUR: bool>(
     y1: i32,
     col: [&mut [f32]; 3],
     iz: &mut [f32],
-    inst: &mut [u32],
+    inst: &mut [InstanceId],
 ) {
     let [col_r, col_g, col_b] = col;
     let zero = f32x8::ZERO;

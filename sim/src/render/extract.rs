@@ -5,11 +5,11 @@ use std::collections::HashMap;
 
 use glam::{Mat3, Mat4, Quat, Vec3};
 
-use super::frame::{STRUCTURE_INSTANCE, entity_instance};
 use super::mesh::Mesh;
 use crate::catalogue::Shape;
-use crate::env::Metadata;
 use crate::scene::Scene;
+use crate::types::InstanceId;
+use hearth_api::Metadata;
 
 /// One mesh instance to draw.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -23,7 +23,7 @@ pub struct DrawItem {
     /// Base colour, linear RGB.
     pub albedo: Vec3,
     /// Instance id written to the instance buffer.
-    pub instance: u32,
+    pub instance: InstanceId,
     /// 1 when the object is switched on: its glowing parts light up.
     pub glow: f32,
 }
@@ -66,33 +66,12 @@ pub struct MeshLibrary {
     rooms: Vec<(u32, u32)>,
 }
 
-const ALL_SHAPES: [Shape; 18] = [
-    Shape::Box,
-    Shape::Sphere,
-    Shape::Cylinder,
-    Shape::Bottle,
-    Shape::Mug,
-    Shape::Bowl,
-    Shape::Plate,
-    Shape::Utensil,
-    Shape::Basin,
-    Shape::Table,
-    Shape::Chair,
-    Shape::Sofa,
-    Shape::Bed,
-    Shape::Cabinet,
-    Shape::Shelf,
-    Shape::Lamp,
-    Shape::Laptop,
-    Shape::Plant,
-];
-
 impl MeshLibrary {
     /// The meshes `scene` needs.
     pub fn new(scene: &Scene) -> MeshLibrary {
         let mut meshes = Vec::new();
         let mut shapes = HashMap::new();
-        for s in ALL_SHAPES {
+        for s in Shape::ALL {
             shapes.insert(s, meshes.len() as u32);
             meshes.push(Mesh::for_shape(s));
         }
@@ -154,7 +133,7 @@ pub fn linear(c: (u8, u8, u8)) -> Vec3 {
     Vec3::new(f(c.0), f(c.1), f(c.2))
 }
 
-fn item(mesh: u32, model: Mat4, albedo: Vec3, instance: u32, glow: f32) -> DrawItem {
+fn item(mesh: u32, model: Mat4, albedo: Vec3, instance: InstanceId, glow: f32) -> DrawItem {
     let normal = Mat3::from_mat4(model).inverse().transpose();
     DrawItem {
         mesh,
@@ -186,14 +165,14 @@ pub fn extract(
             floor,
             Mat4::IDENTITY,
             linear(room.floor_colour),
-            STRUCTURE_INSTANCE,
+            InstanceId::STRUCTURE,
             0.0,
         ));
         out.items.push(item(
             ceiling,
             Mat4::IDENTITY,
             linear(room.wall_colour) * 0.9,
-            STRUCTURE_INSTANCE,
+            InstanceId::STRUCTURE,
             0.0,
         ));
     }
@@ -208,7 +187,7 @@ pub fn extract(
             unit_box,
             model,
             linear(wall.colour),
-            STRUCTURE_INSTANCE + 1 + w as u32,
+            InstanceId::structure(1 + w as u32),
             0.0,
         ));
     }
@@ -232,7 +211,7 @@ pub fn extract(
             albedo = dirtied(albedo);
         }
         let glow = if o.state.is_on { 1.0 } else { 0.0 };
-        let id = entity_instance(i);
+        let id = InstanceId::entity(i);
         if e.model.is_some() {
             // Articulated furniture is drawn as its boxes, doors and drawers where the joints put them.
             let pose = crate::types::Pose {

@@ -10,9 +10,9 @@ use wgpu::util::DeviceExt;
 
 use super::camera::Camera;
 use super::extract::{FrameScene, MeshLibrary};
-use super::frame::Frame;
 use super::lighting::MAX_LIGHTS;
 use crate::error::SimError;
+use hearth_api::{Frame, InstanceId};
 
 const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
@@ -371,7 +371,7 @@ impl GpuRenderer {
                         n.z_axis.extend(0.0).to_array(),
                     ],
                     albedo_glow: item.albedo.extend(item.glow).to_array(),
-                    instance: [item.instance, 0, 0, 0],
+                    instance: [item.instance.raw(), 0, 0, 0],
                 }
             })
             .collect();
@@ -507,8 +507,12 @@ impl GpuRenderer {
                         frame.depth_m[i] =
                             f32::from_le_bytes([data[d], data[d + 1], data[d + 2], data[d + 3]]);
                         let s = 2 * plane as usize + o;
-                        frame.instance[i] =
-                            u32::from_le_bytes([data[s], data[s + 1], data[s + 2], data[s + 3]]);
+                        frame.instance[i] = InstanceId::from_raw(u32::from_le_bytes([
+                            data[s],
+                            data[s + 1],
+                            data[s + 2],
+                            data[s + 3],
+                        ]));
                     }
                 }
             }

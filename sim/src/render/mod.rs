@@ -4,7 +4,6 @@
 mod camera;
 mod cpu_renderer;
 mod extract;
-mod frame;
 #[cfg(feature = "gpu")]
 mod gpu_renderer;
 mod lighting;
@@ -14,6 +13,6 @@ mod renderer;
 pub use camera::{Camera, FAR_M, NEAR_M};
 pub use cpu_renderer::CpuRenderer;
 pub use extract::{DrawItem, FrameScene, MeshLibrary, PointLight, extract, linear};
-pub use frame::{Frame, NO_INSTANCE, STRUCTURE_INSTANCE, entity_instance, instance_entity};
+pub use hearth_api::{Frame, InstanceId};
 pub use mesh::{Mesh, Vertex};
 pub use renderer::{RenderConfig, Renderer, RendererKind};

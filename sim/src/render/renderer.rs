@@ -5,8 +5,8 @@ use serde::{Deserialize, Serialize};
 use super::camera::Camera;
 use super::cpu_renderer::CpuRenderer;
 use super::extract::{FrameScene, MeshLibrary};
-use super::frame::Frame;
 use crate::error::SimError;
+use hearth_api::Frame;
 
 /// Which backend draws.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]

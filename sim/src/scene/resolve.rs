@@ -6,11 +6,11 @@ use std::sync::Arc;
 
 use glam::{Vec2, Vec3};
 
-use super::diagnostic::Diagnostic;
 use super::scene::{Entity, EntityKind, Light, Room, Scene, WALL_THICKNESS_M, Wall};
 use super::scene_file::{ItemDesc, SceneFile};
 use crate::articulation::ArticulatedModel;
 use crate::catalogue::Catalogue;
+use crate::diagnostic::Diagnostic;
 use crate::geometry::{OrientedBox, distance_to_segment, is_self_intersecting, signed_area};
 use crate::state::ObjectState;
 use crate::types::{AgentPose, ObjectId, Pose, wrap_deg};

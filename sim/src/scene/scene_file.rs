@@ -2,14 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// The room types of ALFRED's floor plans.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-pub enum RoomType {
-    Kitchen,
-    LivingRoom,
-    Bedroom,
-    Bathroom,
-}
+pub use hearth_api::RoomType;
 
 /// A whole scene file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

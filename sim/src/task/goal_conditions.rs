@@ -9,8 +9,8 @@ use std::collections::HashMap;
 use serde::{Deserialize, Serialize};
 
 use super::{TaskParams, TaskType};
-use crate::env::{Metadata, ObjectMetadata};
 use crate::state::ObjectState;
+use hearth_api::{Metadata, ObjectMetadata};
 
 /// How far an episode's final state is from its goal.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -125,8 +125,8 @@ mod tests {
     use glam::Vec3;
 
     use super::*;
-    use crate::env::AgentMetadata;
     use crate::types::ObjectId;
+    use hearth_api::AgentMetadata;
 
     fn obj(id: &str, ty: &str, parents: &[&str]) -> ObjectMetadata {
         ObjectMetadata {

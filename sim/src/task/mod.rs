@@ -2,10 +2,7 @@
 
 mod goal_conditions;
 mod sampler;
-mod task_params;
-mod task_type;
 
 pub use goal_conditions::{GoalReport, evaluate};
+pub use hearth_api::{TaskParams, TaskType};
 pub use sampler::{TaskCandidate, candidates, sample_task};
-pub use task_params::TaskParams;
-pub use task_type::TaskType;

@@ -9,9 +9,9 @@ use std::collections::BTreeSet;
 
 use super::{TaskParams, TaskType, evaluate};
 use crate::catalogue::ObjectType;
-use crate::env::Metadata;
 use crate::rng::Rng;
 use crate::scene::Scene;
+use hearth_api::Metadata;
 
 /// A task the scene's contents allow.
 #[derive(Clone, Debug, PartialEq, Eq)]

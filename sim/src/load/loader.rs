@@ -6,14 +6,12 @@ use std::sync::Arc;
 
 use glam::{Vec2, Vec3};
 
-use super::diagnostic::Diagnostic;
-use super::resolve::{Report, resolve};
-use super::scene::{EntityKind, Scene};
-use super::scene_file::SceneFile;
 use crate::catalogue::{Catalogue, Placement};
+use crate::diagnostic::Diagnostic;
 use crate::error::SimError;
 use crate::navigation::{AgentConfig, Blocked, NavGraph, check_stand};
 use crate::physics::{BodyRef, PhysicsConfig, PhysicsWorld};
+use crate::scene::{EntityKind, Report, Scene, SceneFile, resolve};
 
 /// Largest scene file read, bytes.
 pub const MAX_SCENE_BYTES: u64 = 8 * 1024 * 1024;
@@ -165,14 +163,6 @@ fn parse_scene_file(text: &str, report: &mut Report) -> Option<SceneFile> {
     }
 }
 
-fn name_of(scene: &Scene, b: BodyRef) -> String {
-    match b {
-        BodyRef::Floor => "the floor".into(),
-        BodyRef::Wall(w) => format!("a wall of room {:?}", scene.rooms[scene.walls[w].room].name),
-        BodyRef::Entity(j) => scene.entities[j].id.to_string(),
-    }
-}
-
 fn physical_checks(scene: &mut Scene, options: &LoadOptions, report: &mut Report) {
     let mut physics = PhysicsWorld::build(scene, &options.physics, options.agent.shape());
     let n = scene.entities.len();
@@ -185,7 +175,7 @@ fn physical_checks(scene: &mut Scene, options: &LoadOptions, report: &mut Report
                 BodyRef::Wall(_) if placement_i != Placement::Wall => {
                     report.item(
                         &scene.entities[i].label,
-                        format!("is inside {}", name_of(scene, hit)),
+                        format!("is inside {}", hit.describe(scene, &scene.entities)),
                     );
                 }
                 BodyRef::Entity(j) if j > i => {
@@ -197,7 +187,7 @@ fn physical_checks(scene: &mut Scene, options: &LoadOptions, report: &mut Report
                     if !fixture_on_furniture {
                         report.item(
                             &scene.entities[i].label,
-                            format!("is inside {}", name_of(scene, hit)),
+                            format!("is inside {}", hit.describe(scene, &scene.entities)),
                         );
                     }
                 }
@@ -256,7 +246,7 @@ fn physical_checks(scene: &mut Scene, options: &LoadOptions, report: &mut Report
             "agent",
             format!(
                 "start is not free floor: the agent's body overlaps {}",
-                name_of(scene, b)
+                b.describe(scene, &scene.entities)
             ),
         ),
         Err(Blocked::NoFloor) => report.item("agent", "start is not on the floor"),

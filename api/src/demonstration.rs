@@ -2,10 +2,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::Subgoal;
 use crate::action::Action;
-use crate::task::TaskParams;
-use crate::types::{AgentPose, ObjectId};
+use crate::ids::ObjectId;
+use crate::pose::AgentPose;
+use crate::subgoal::Subgoal;
+use crate::task_params::TaskParams;
 
 /// One low-level action of a demonstration.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

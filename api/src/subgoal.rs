@@ -4,33 +4,57 @@ use serde::{Deserialize, Serialize};
 
 use glam::Vec3;
 
-use crate::types::{AgentPose, ObjectId};
+use crate::ids::ObjectId;
+use crate::pose::AgentPose;
 
-/// The eight subgoal types (ALFRED's NoOp/End is implicit at the end of every plan).
+/// The eight subgoal types (ALFRED's NoOp/End is implicit at the end of every plan), in the one
+/// order Hearth uses for them: the policy composition controller's classes (MCR-Agent's
+/// `action_high` order), the expert's plans and the metrics.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 pub enum SubgoalKind {
     GotoLocation,
     PickupObject,
     PutObject,
-    CleanObject,
-    HeatObject,
     CoolObject,
+    HeatObject,
+    CleanObject,
     SliceObject,
     ToggleObject,
 }
 
 impl SubgoalKind {
-    /// All eight, navigation first.
+    /// All eight, in index order: navigation first, then the seven interactions.
     pub const ALL: [SubgoalKind; 8] = [
         SubgoalKind::GotoLocation,
         SubgoalKind::PickupObject,
         SubgoalKind::PutObject,
-        SubgoalKind::CleanObject,
-        SubgoalKind::HeatObject,
         SubgoalKind::CoolObject,
+        SubgoalKind::HeatObject,
+        SubgoalKind::CleanObject,
         SubgoalKind::SliceObject,
         SubgoalKind::ToggleObject,
     ];
+
+    /// The seven interaction subgoals, one interaction policy each, in index order.
+    pub const INTERACTIONS: [SubgoalKind; 7] = [
+        SubgoalKind::PickupObject,
+        SubgoalKind::PutObject,
+        SubgoalKind::CoolObject,
+        SubgoalKind::HeatObject,
+        SubgoalKind::CleanObject,
+        SubgoalKind::SliceObject,
+        SubgoalKind::ToggleObject,
+    ];
+
+    /// The kind's place in [`SubgoalKind::ALL`] (the PCC's class index).
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The kind's place in [`SubgoalKind::INTERACTIONS`]; `None` for navigation.
+    pub fn interaction_index(self) -> Option<usize> {
+        self.index().checked_sub(1)
+    }
 
     /// ALFRED's name, e.g. `GotoLocation`.
     pub fn name(self) -> &'static str {
@@ -38,9 +62,9 @@ impl SubgoalKind {
             SubgoalKind::GotoLocation => "GotoLocation",
             SubgoalKind::PickupObject => "PickupObject",
             SubgoalKind::PutObject => "PutObject",
-            SubgoalKind::CleanObject => "CleanObject",
-            SubgoalKind::HeatObject => "HeatObject",
             SubgoalKind::CoolObject => "CoolObject",
+            SubgoalKind::HeatObject => "HeatObject",
+            SubgoalKind::CleanObject => "CleanObject",
             SubgoalKind::SliceObject => "SliceObject",
             SubgoalKind::ToggleObject => "ToggleObject",
         }
@@ -49,6 +73,12 @@ impl SubgoalKind {
     /// Parses ALFRED's name.
     pub fn from_name(name: &str) -> Option<SubgoalKind> {
         SubgoalKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+}
+
+impl std::fmt::Display for SubgoalKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 
@@ -84,4 +114,21 @@ pub struct SubgoalContext {
     pub landmark: Option<String>,
     /// How many instances of the target's type the scene holds.
     pub same_type: usize,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn indices_follow_the_one_order() {
+        for (k, s) in SubgoalKind::ALL.into_iter().enumerate() {
+            assert_eq!(s.index(), k);
+            assert_eq!(SubgoalKind::from_name(s.name()), Some(s));
+        }
+        for (k, s) in SubgoalKind::INTERACTIONS.into_iter().enumerate() {
+            assert_eq!(s.interaction_index(), Some(k));
+        }
+        assert_eq!(SubgoalKind::GotoLocation.interaction_index(), None);
+    }
 }

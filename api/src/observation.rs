@@ -1,9 +1,9 @@
-//! What an agent sees and does.
+//! What an agent is told: the episode when it begins, then one observation per step, with
+//! ground truth only for privileged agents.
 
-use crate::action::Action;
-use crate::env::Metadata;
-use crate::expert::Demonstration;
-use crate::render::Frame;
+use crate::demonstration::Demonstration;
+use crate::image::{Frame, RgbView};
+use crate::metadata::Metadata;
 
 /// What an agent is told when an episode begins.
 #[derive(Clone, Debug)]
@@ -19,27 +19,34 @@ pub struct EpisodeInfo<'a> {
     pub start_action: usize,
 }
 
-/// What an agent perceives at one step.
+/// What an agent perceives at one step. Everything outside `privileged` is what a robot's
+/// camera would give: colour images.
 #[derive(Clone, Copy, Debug)]
 pub struct Observation<'a> {
     /// Steps taken so far in the episode.
     pub step: usize,
     /// Whether the last action succeeded (true at the start).
     pub last_success: bool,
-    /// Egocentric RGB, `width × height × 3` bytes; empty when the agent did not ask for a frame.
-    pub rgb: &'a [u8],
-    pub width: u32,
-    pub height: u32,
-    /// The four surround views (left, right, up, down) without moving, when asked for.
-    pub surround: &'a [Frame],
+    /// The egocentric colour image; its `data` is empty when the agent did not ask for a frame
+    /// (its size is the frame size all the same).
+    pub rgb: RgbView<'a>,
+    /// The four surround views' colour images (left, right, up, down) without moving, when the
+    /// agent asked for them ([`Agent::wants_surround`]); empty otherwise.
+    pub surround: &'a [RgbView<'a>],
     /// Depth, instance masks and metadata, for privileged agents only.
     pub privileged: Option<Privileged<'a>>,
 }
 
-/// Ground truth a learned agent must not see.
+/// Ground truth a learned agent must not see: given only to agents whose
+/// [`Agent::privileged`] is true (the expert; oracle ablations).
 #[derive(Clone, Copy, Debug)]
 pub struct Privileged<'a> {
+    /// The egocentric frame with depth and instance ids.
     pub frame: &'a Frame,
+    /// The surround views' frames with depth and instance ids (same order as
+    /// [`Observation::surround`]).
+    pub surround: &'a [Frame],
+    /// The world's metadata.
     pub metadata: &'a Metadata,
 }
 
@@ -63,5 +70,15 @@ pub trait Agent {
     /// A new episode begins.
     fn reset(&mut self, episode: &EpisodeInfo<'_>);
     /// The next action.
-    fn act(&mut self, observation: &Observation<'_>) -> Action;
+    fn act(&mut self, observation: &Observation<'_>) -> crate::Action;
+}
+
+/// Makes agents: an evaluation makes one per worker and resets it for every episode, so an
+/// agent with a network loads its weights once (a factory shares them between the agents it
+/// makes, through `Arc`, say).
+pub trait AgentFactory: Send + Sync {
+    /// The name of the agents it makes, for results.
+    fn name(&self) -> &str;
+    /// A new agent.
+    fn make(&self) -> Box<dyn Agent>;
 }

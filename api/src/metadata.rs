@@ -1,11 +1,11 @@
-//! What a step returns: success, an error message, and the world's metadata.
+//! What a step returns: success, an error message, and the world's metadata (AI2-THOR's).
 
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
 use crate::action::Action;
+use crate::ids::ObjectId;
 use crate::state::ObjectState;
-use crate::types::ObjectId;
 
 /// The agent's part of the metadata.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -66,7 +66,7 @@ pub struct Metadata {
     pub objects: Vec<ObjectMetadata>,
 }
 
-/// The result of [`Env::step`](crate::Env::step).
+/// The result of one step of the environment (`sim::Env::step`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StepResult {
     /// The action taken.

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::TaskType;
+use crate::task_type::TaskType;
 
 /// What a task asks for. Type names are AI2-THOR's; empty strings mean "not used", as in ALFRED.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]

@@ -9,12 +9,16 @@
 use serde::{Deserialize, Serialize};
 
 use crate::action::{Action, Mask, Target};
-use crate::error::SimError;
-use crate::expert::{Demonstration, LowAction, Subgoal, SubgoalKind};
-use crate::language::Annotation;
-use crate::splits::SceneRef;
-use crate::task::{TaskParams, TaskType};
-use crate::types::{AgentPose, ObjectId};
+use crate::annotation::Annotation;
+use crate::demonstration::{Demonstration, LowAction};
+use crate::error::ApiError;
+use crate::ids::ObjectId;
+use crate::pose::AgentPose;
+use crate::scene_ref::SceneRef;
+use crate::subgoal::{Subgoal, SubgoalContext, SubgoalKind};
+use crate::task_params::TaskParams;
+use crate::task_type::TaskType;
+use crate::verb::Verb;
 
 /// One episode, as ALFRED writes it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -183,8 +187,8 @@ pub struct HearthInfo {
     /// Goal conditions of the task.
     pub goal_conditions: u32,
     /// What the subgoals' instructions refer to, one per subgoal.
-    pub subgoal_contexts: Vec<crate::expert::SubgoalContext>,
-    /// Digest of the world when the expert finished ([`state_digest`](super::state_digest)),
+    pub subgoal_contexts: Vec<SubgoalContext>,
+    /// Digest of the world when the expert finished (`sim::dataset::state_digest`),
     /// which `hearth replay` checks.
     #[serde(default)]
     pub final_state_digest: Option<String>,
@@ -285,24 +289,16 @@ impl TrajData {
         }
     }
 
-    /// Resets `env` to this episode's initial state: its scene and seed, then the agent at
-    /// `init_action` (without taking a step). Generation, evaluation and replay all start here.
-    pub fn start_in(
-        &self,
-        env: &mut crate::env::Env,
-        scene: std::sync::Arc<crate::scene::Scene>,
-    ) -> Result<(), SimError> {
-        env.reset(scene, self.scene.random_seed);
-        env.place_agent(self.start())
-            .map(|_| ())
-            .map_err(|message| SimError::Dataset {
-                path: self.task_id.clone(),
-                message: format!("start pose: {message}"),
-            })
+    /// A dataset error about this episode.
+    fn error(&self, message: String) -> ApiError {
+        ApiError::Dataset {
+            path: self.task_id.clone(),
+            message,
+        }
     }
 
     /// The subgoals, without the final NoOp.
-    pub fn subgoals(&self) -> Result<Vec<Subgoal>, String> {
+    pub fn subgoals(&self) -> Result<Vec<Subgoal>, ApiError> {
         self.plan
             .high_pddl
             .iter()
@@ -310,17 +306,19 @@ impl TrajData {
             .enumerate()
             .map(|(k, h)| {
                 let kind = SubgoalKind::from_name(&h.discrete_action.action).ok_or_else(|| {
-                    format!(
+                    self.error(format!(
                         "high_pddl[{k}]: unknown subgoal {:?}",
                         h.discrete_action.action
-                    )
+                    ))
                 })?;
                 let context = self
                     .hearth
                     .subgoal_contexts
                     .get(k)
                     .cloned()
-                    .ok_or_else(|| format!("high_pddl[{k}]: no hearth.subgoal_contexts entry"))?;
+                    .ok_or_else(|| {
+                        self.error(format!("high_pddl[{k}]: no hearth.subgoal_contexts entry"))
+                    })?;
                 Ok(Subgoal {
                     kind,
                     args: h.planner_action.types.clone(),
@@ -328,7 +326,7 @@ impl TrajData {
                         .planner_action
                         .object_id
                         .clone()
-                        .ok_or_else(|| format!("high_pddl[{k}]: no objectId"))?,
+                        .ok_or_else(|| self.error(format!("high_pddl[{k}]: no objectId")))?,
                     held_id: h.planner_action.held_object_id.clone(),
                     context,
                 })
@@ -337,7 +335,7 @@ impl TrajData {
     }
 
     /// The low-level actions as the agent sent them (interactions with their masks).
-    pub fn actions(&self) -> Result<Vec<LowAction>, String> {
+    pub fn actions(&self) -> Result<Vec<LowAction>, ApiError> {
         let (w, h) = (self.hearth.frame_width, self.hearth.frame_height);
         self.plan
             .low_actions
@@ -346,19 +344,21 @@ impl TrajData {
             .map(|(k, a)| {
                 let name = a.discrete_action.action.as_str();
                 let action = match &a.discrete_action.args.mask {
-                    Some(runs) => Action::interaction(
-                        name,
-                        Target::Mask(Mask {
-                            width: w,
-                            height: h,
-                            runs: runs.clone(),
-                        }),
-                    ),
+                    Some(runs) => Verb::from_name(name).map(|verb| {
+                        Action::interaction(
+                            verb,
+                            Target::Mask(Mask {
+                                width: w,
+                                height: h,
+                                runs: runs.clone(),
+                            }),
+                        )
+                    }),
                     None => Action::parse_list(name)
                         .ok()
                         .and_then(|mut v| (v.len() == 1).then(|| v.remove(0))),
                 }
-                .ok_or_else(|| format!("low_actions[{k}]: unknown action {name:?}"))?;
+                .ok_or_else(|| self.error(format!("low_actions[{k}]: unknown action {name:?}")))?;
                 Ok(LowAction {
                     high_idx: a.high_idx,
                     action,
@@ -369,7 +369,7 @@ impl TrajData {
     }
 
     /// The whole demonstration back.
-    pub fn demonstration(&self) -> Result<Demonstration, String> {
+    pub fn demonstration(&self) -> Result<Demonstration, ApiError> {
         Ok(Demonstration {
             task: self.task(),
             start: self.start(),
@@ -379,15 +379,17 @@ impl TrajData {
     }
 
     /// Reads a `traj_data.json`, checking that its plan parses.
-    pub fn load(path: &std::path::Path) -> Result<TrajData, SimError> {
-        let bad = |message: String| SimError::Dataset {
+    pub fn load(path: &std::path::Path) -> Result<TrajData, ApiError> {
+        let bad = |message: String| ApiError::Dataset {
             path: path.display().to_string(),
             message,
         };
         let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
         let t: TrajData = serde_json::from_str(&text)
             .map_err(|e| bad(format!("line {} column {}: {e}", e.line(), e.column())))?;
-        t.demonstration().map_err(bad)?;
+        if let Err(ApiError::Dataset { message, .. }) = t.demonstration() {
+            return Err(bad(message));
+        }
         Ok(t)
     }
 }

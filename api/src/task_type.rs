@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::scene::RoomType;
+use crate::room::RoomType;
 
 /// One of ALFRED's seven task types, named as ALFRED's `task_type` field spells them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]

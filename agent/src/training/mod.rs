@@ -1,0 +1,15 @@
+//! Training, evaluating, loading and compacting the language modules.
+
+mod batches;
+mod compact;
+mod config;
+mod evaluate;
+mod model;
+mod model_dir;
+mod train;
+
+pub use compact::compact;
+pub use config::{EpochStats, MAX_TOKENS, TrainConfig, TrainReport};
+pub use evaluate::{ClassStats, EvalReport, evaluate};
+pub use model::LanguageModel;
+pub use train::train;
