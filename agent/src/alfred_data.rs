@@ -5,7 +5,7 @@
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 
-use serde_json::Value;
+use serde::Deserialize;
 
 use crate::error::AgentError;
 
@@ -77,8 +77,9 @@ pub fn read_jsonl_gz(path: &Path) -> Result<Vec<Trajectory>, AgentError> {
         if line.trim().is_empty() {
             continue;
         }
-        let v: Value = serde_json::from_str(&line).map_err(|e| bad(format!("not JSON: {e}")))?;
-        out.push(from_value(&v).map_err(bad)?);
+        let raw: RawTrajectory =
+            serde_json::from_str(&line).map_err(|e| bad(format!("not JSON: {e}")))?;
+        out.push(raw.into_trajectory().map_err(bad)?);
     }
     Ok(out)
 }
@@ -102,12 +103,12 @@ pub fn read_tree(dir: &Path) -> Result<Vec<Trajectory>, AgentError> {
         .iter()
         .map(|f| {
             let text = std::fs::read_to_string(f).map_err(|e| AgentError::io(f, e))?;
-            let v: Value = serde_json::from_str(&text).map_err(|e| AgentError::Data {
+            let raw: RawTrajectory = serde_json::from_str(&text).map_err(|e| AgentError::Data {
                 path: f.display().to_string(),
                 line: Some(e.line()),
                 message: e.to_string(),
             })?;
-            from_value(&v).map_err(|message| AgentError::Data {
+            raw.into_trajectory().map_err(|message| AgentError::Data {
                 path: f.display().to_string(),
                 line: None,
                 message,
@@ -118,75 +119,115 @@ pub fn read_tree(dir: &Path) -> Result<Vec<Trajectory>, AgentError> {
 
 /// Either layout: compacted (`high_pddl`, `low_actions`, `anns` at the top) or the release's
 /// (`plan.high_pddl[].discrete_action`, `turk_annotations.anns`).
-fn from_value(v: &Value) -> Result<Trajectory, String> {
-    let str_of = |v: &Value| v.as_str().map(str::to_string);
-    let task_id = v.get("task_id").and_then(str_of).unwrap_or_default();
-    let plan = v.get("plan").unwrap_or(v);
-    let high_list = plan
-        .get("high_pddl")
-        .and_then(Value::as_array)
-        .ok_or("no high_pddl list")?;
-    let high = high_list
-        .iter()
-        .enumerate()
-        .map(|(k, h)| {
-            let action = h
-                .get("action")
-                .and_then(str_of)
-                .or_else(|| h.pointer("/discrete_action/action").and_then(str_of));
-            action
-                .map(|action| HighStep { action })
-                .ok_or(format!("high_pddl[{k}] has no action"))
-        })
-        .collect::<Result<Vec<_>, String>>()?;
-    let low_list = plan
-        .get("low_actions")
-        .and_then(Value::as_array)
-        .ok_or("no low_actions list")?;
-    let low = low_list
-        .iter()
-        .enumerate()
-        .map(|(k, a)| {
-            let high_idx =
-                a.get("high_idx")
-                    .and_then(Value::as_u64)
-                    .ok_or(format!("low_actions[{k}] has no high_idx"))? as usize;
-            let object_id = a.pointer("/api_action/objectId").and_then(str_of);
-            Ok(LowStep {
-                high_idx,
-                object_id,
+/// A trajectory as either form writes it: the release tree nests the subgoals and actions under
+/// `plan` and the annotations under `turk_annotations`, the compacted lines hold them at the top
+/// level. Only what the language modules read is typed; the rest is ignored.
+#[derive(Deserialize)]
+struct RawTrajectory {
+    #[serde(default)]
+    task_id: String,
+    plan: Option<RawPlan>,
+    high_pddl: Option<Vec<RawHigh>>,
+    low_actions: Option<Vec<RawLow>>,
+    anns: Option<Vec<RawAnnotation>>,
+    turk_annotations: Option<RawTurk>,
+}
+
+#[derive(Deserialize)]
+struct RawPlan {
+    high_pddl: Option<Vec<RawHigh>>,
+    low_actions: Option<Vec<RawLow>>,
+}
+
+/// A subgoal: `action` in the compacted form, `discrete_action.action` in the release tree.
+#[derive(Deserialize)]
+struct RawHigh {
+    action: Option<String>,
+    discrete_action: Option<RawDiscrete>,
+}
+
+#[derive(Deserialize)]
+struct RawDiscrete {
+    action: Option<String>,
+}
+
+#[derive(Deserialize)]
+struct RawLow {
+    high_idx: Option<usize>,
+    api_action: Option<RawApiAction>,
+}
+
+#[derive(Deserialize)]
+struct RawApiAction {
+    #[serde(rename = "objectId")]
+    object_id: Option<String>,
+}
+
+#[derive(Deserialize)]
+struct RawTurk {
+    anns: Option<Vec<RawAnnotation>>,
+}
+
+#[derive(Deserialize)]
+struct RawAnnotation {
+    #[serde(default)]
+    task_desc: String,
+    high_descs: Option<Vec<String>>,
+}
+
+impl RawTrajectory {
+    /// The parts the language modules use, or what is missing.
+    fn into_trajectory(self) -> Result<Trajectory, String> {
+        let (plan_high, plan_low) = match self.plan {
+            Some(p) => (p.high_pddl, p.low_actions),
+            None => (None, None),
+        };
+        let high = plan_high
+            .or(self.high_pddl)
+            .ok_or("no high_pddl list")?
+            .into_iter()
+            .enumerate()
+            .map(|(k, h)| {
+                h.action
+                    .or_else(|| h.discrete_action.and_then(|d| d.action))
+                    .map(|action| HighStep { action })
+                    .ok_or(format!("high_pddl[{k}] has no action"))
             })
-        })
-        .collect::<Result<Vec<_>, String>>()?;
-    let anns_list = v
-        .get("anns")
-        .or_else(|| v.pointer("/turk_annotations/anns"))
-        .and_then(Value::as_array)
-        .ok_or("no annotations (anns)")?;
-    let anns = anns_list
-        .iter()
-        .enumerate()
-        .map(|(k, a)| {
-            let task_desc = a.get("task_desc").and_then(str_of).unwrap_or_default();
-            let high_descs = a
-                .get("high_descs")
-                .and_then(Value::as_array)
-                .ok_or(format!("anns[{k}] has no high_descs"))?
-                .iter()
-                .map(|d| d.as_str().unwrap_or_default().to_string())
-                .collect();
-            Ok(Annotation {
-                task_desc,
-                high_descs,
+            .collect::<Result<Vec<_>, String>>()?;
+        let low = plan_low
+            .or(self.low_actions)
+            .ok_or("no low_actions list")?
+            .into_iter()
+            .enumerate()
+            .map(|(k, a)| {
+                Ok(LowStep {
+                    high_idx: a
+                        .high_idx
+                        .ok_or(format!("low_actions[{k}] has no high_idx"))?,
+                    object_id: a.api_action.and_then(|x| x.object_id),
+                })
             })
+            .collect::<Result<Vec<_>, String>>()?;
+        let anns = self
+            .anns
+            .or(self.turk_annotations.and_then(|t| t.anns))
+            .ok_or("no annotations (anns)")?
+            .into_iter()
+            .enumerate()
+            .map(|(k, a)| {
+                Ok(Annotation {
+                    task_desc: a.task_desc,
+                    high_descs: a.high_descs.ok_or(format!("anns[{k}] has no high_descs"))?,
+                })
+            })
+            .collect::<Result<Vec<_>, String>>()?;
+        Ok(Trajectory {
+            task_id: self.task_id,
+            high,
+            low,
+            anns,
         })
-        .collect::<Result<Vec<_>, String>>()?;
-    Ok(Trajectory {
-        task_id,
-        high,
-        low,
-        anns,
-    })
+    }
 }
 
 /// The class of an AI2-THOR object id: its type, or its part for ids with a fifth field
@@ -213,6 +254,12 @@ mod tests {
             object_class("Apple|+01|+02|+03|AppleSliced_3"),
             "AppleSliced"
         );
+    }
+
+    fn from_value(v: &serde_json::Value) -> Result<Trajectory, String> {
+        serde_json::from_value::<RawTrajectory>(v.clone())
+            .map_err(|e| e.to_string())?
+            .into_trajectory()
     }
 
     #[test]

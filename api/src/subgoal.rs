@@ -36,22 +36,16 @@ impl SubgoalKind {
     ];
 
     /// The seven interaction subgoals, one interaction policy each, in index order.
-    pub const INTERACTIONS: [SubgoalKind; 7] = [
-        SubgoalKind::PickupObject,
-        SubgoalKind::PutObject,
-        SubgoalKind::CoolObject,
-        SubgoalKind::HeatObject,
-        SubgoalKind::CleanObject,
-        SubgoalKind::SliceObject,
-        SubgoalKind::ToggleObject,
-    ];
+    pub fn interactions() -> &'static [SubgoalKind] {
+        &SubgoalKind::ALL[1..]
+    }
 
     /// The kind's place in [`SubgoalKind::ALL`] (the PCC's class index).
     pub fn index(self) -> usize {
         self as usize
     }
 
-    /// The kind's place in [`SubgoalKind::INTERACTIONS`]; `None` for navigation.
+    /// The kind's place in [`SubgoalKind::interactions`]; `None` for navigation.
     pub fn interaction_index(self) -> Option<usize> {
         self.index().checked_sub(1)
     }
@@ -126,7 +120,8 @@ mod tests {
             assert_eq!(s.index(), k);
             assert_eq!(SubgoalKind::from_name(s.name()), Some(s));
         }
-        for (k, s) in SubgoalKind::INTERACTIONS.into_iter().enumerate() {
+        assert_eq!(SubgoalKind::interactions().len(), 7);
+        for (k, &s) in SubgoalKind::interactions().iter().enumerate() {
             assert_eq!(s.interaction_index(), Some(k));
         }
         assert_eq!(SubgoalKind::GotoLocation.interaction_index(), None);

@@ -23,6 +23,12 @@ pub enum SimError {
     /// A configuration value is out of range.
     #[error("config: {0}")]
     Config(String),
+    /// An image, an animation or a scene file could not be encoded.
+    #[error("encode: {0}")]
+    Encode(String),
+    /// A URDF model is malformed or outside Hearth's limits (the reason).
+    #[error("{0}")]
+    Urdf(String),
     /// The renderer could not start or draw.
     #[error("render: {0}")]
     Render(String),

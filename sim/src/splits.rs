@@ -50,25 +50,31 @@ impl Splits {
             )));
         }
         splits.dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        splits.validate().map_err(bad)?;
+        splits.validate().map_err(|e| match e {
+            SimError::Config(message) => bad(message),
+            other => other,
+        })?;
         Ok(splits)
     }
 
     /// The rules: known split names, no layout in two splits, unseen floor plans never in train,
     /// valid_seen only on train's floor plans.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), SimError> {
         for name in self.splits.keys() {
             if !SPLIT_NAMES.contains(&name.as_str()) {
-                return Err(format!(
+                return Err(SimError::Config(format!(
                     "unknown split {name:?} (expected one of {SPLIT_NAMES:?})"
-                ));
+                )));
             }
         }
         let mut owner: HashMap<&SceneRef, &str> = HashMap::new();
         for (split, scenes) in &self.splits {
             for s in scenes {
                 if let Some(other) = owner.insert(s, split) {
-                    return Err(format!("{} is in both {other} and {split}", s.name()));
+                    return Err(SimError::Config(format!(
+                        "{} is in both {other} and {split}",
+                        s.name()
+                    )));
                 }
             }
         }
@@ -80,19 +86,19 @@ impl Splits {
         for split in ["valid_unseen", "test_unseen"] {
             for s in self.scenes(split) {
                 if train.contains(&s.floor_plan()) {
-                    return Err(format!(
+                    return Err(SimError::Config(format!(
                         "{split} scene {} uses a floor plan that train uses",
                         s.name()
-                    ));
+                    )));
                 }
             }
         }
         for s in self.scenes("valid_seen") {
             if !train.contains(&s.floor_plan()) {
-                return Err(format!(
+                return Err(SimError::Config(format!(
                     "valid_seen scene {} is not a layout of a train floor plan",
                     s.name()
-                ));
+                )));
             }
         }
         Ok(())
@@ -129,7 +135,7 @@ mod tests {
     fn manifest(body: &str) -> Result<(), String> {
         let splits: Splits = ron::from_str(&format!("Splits(version: 1, splits: {{{body}}})"))
             .map_err(|e| e.to_string())?;
-        splits.validate()
+        splits.validate().map_err(|e| e.to_string())
     }
 
     #[test]

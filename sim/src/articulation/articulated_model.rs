@@ -10,6 +10,8 @@ use std::path::Path;
 
 use glam::{Quat, Vec3};
 
+use crate::error::SimError;
+
 /// Largest URDF file read, bytes.
 pub const MAX_URDF_BYTES: u64 = 1024 * 1024;
 /// Most links in one model.
@@ -102,26 +104,27 @@ pub struct ArticulatedModel {
 
 impl ArticulatedModel {
     /// Reads and checks a URDF file.
-    pub fn load(path: &Path) -> Result<ArticulatedModel, String> {
-        let meta = std::fs::metadata(path).map_err(|e| e.to_string())?;
+    pub fn load(path: &Path) -> Result<ArticulatedModel, SimError> {
+        let meta = std::fs::metadata(path).map_err(|e| SimError::Urdf(e.to_string()))?;
         if meta.len() > MAX_URDF_BYTES {
-            return Err(format!(
+            return Err(SimError::Urdf(format!(
                 "{} bytes; URDF files are limited to {MAX_URDF_BYTES}",
                 meta.len()
-            ));
+            )));
         }
-        let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+        let text = std::fs::read_to_string(path).map_err(|e| SimError::Urdf(e.to_string()))?;
         ArticulatedModel::from_urdf(&text)
     }
 
     /// Parses and checks URDF text.
-    pub fn from_urdf(text: &str) -> Result<ArticulatedModel, String> {
-        let robot = urdf_rs::read_from_string(text).map_err(|e| format!("not valid URDF: {e}"))?;
+    pub fn from_urdf(text: &str) -> Result<ArticulatedModel, SimError> {
+        let robot = urdf_rs::read_from_string(text)
+            .map_err(|e| SimError::Urdf(format!("not valid URDF: {e}")))?;
         if robot.links.is_empty() || robot.links.len() > MAX_LINKS {
-            return Err(format!(
+            return Err(SimError::Urdf(format!(
                 "needs 1 to {MAX_LINKS} links, has {}",
                 robot.links.len()
-            ));
+            )));
         }
         let child_names: Vec<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
         let roots: Vec<&urdf_rs::Link> = robot
@@ -130,10 +133,10 @@ impl ArticulatedModel {
             .filter(|l| !child_names.contains(&l.name.as_str()))
             .collect();
         if roots.len() != 1 {
-            return Err(format!(
+            return Err(SimError::Urdf(format!(
                 "needs exactly one root link, found {}",
                 roots.len()
-            ));
+            )));
         }
         let mut order: Vec<&urdf_rs::Link> = vec![roots[0]];
         order.extend(robot.links.iter().filter(|l| l.name != roots[0].name));
@@ -144,16 +147,16 @@ impl ArticulatedModel {
             for (k, c) in l.collision.iter().enumerate() {
                 let name = c.name.clone().unwrap_or_else(|| format!("collision[{k}]"));
                 let urdf_rs::Geometry::Box { size } = &c.geometry else {
-                    return Err(format!(
+                    return Err(SimError::Urdf(format!(
                         "link {:?} {name}: only box geometry is supported",
                         l.name
-                    ));
+                    )));
                 };
                 if c.origin.rpy.0.iter().any(|v| v.abs() > 1e-9) {
-                    return Err(format!(
+                    return Err(SimError::Urdf(format!(
                         "link {:?} {name}: rotated boxes (rpy) are not supported",
                         l.name
-                    ));
+                    )));
                 }
                 let s = Vec3::new(size.0[0] as f32, size.0[1] as f32, size.0[2] as f32);
                 let o = Vec3::new(
@@ -167,10 +170,10 @@ impl ArticulatedModel {
                     || s.max_element() > 20.0
                     || o.abs().max_element() > 20.0
                 {
-                    return Err(format!(
+                    return Err(SimError::Urdf(format!(
                         "link {:?} {name}: box size must be in (0, 20] m and its origin within 20 m",
                         l.name
-                    ));
+                    )));
                 }
                 boxes.push(LinkBox {
                     centre: o,
@@ -184,17 +187,17 @@ impl ArticulatedModel {
             });
         }
         if total == 0 || total > MAX_BOXES {
-            return Err(format!(
+            return Err(SimError::Urdf(format!(
                 "needs 1 to {MAX_BOXES} collision boxes, has {total}"
-            ));
+            )));
         }
         let mut joints = Vec::new();
         for j in &robot.joints {
             if j.parent.link != roots[0].name {
-                return Err(format!(
+                return Err(SimError::Urdf(format!(
                     "joint {:?}: only joints from the root link {:?} are supported",
                     j.name, roots[0].name
-                ));
+                )));
             }
             let child = order
                 .iter()
@@ -211,10 +214,10 @@ impl ArticulatedModel {
                 j.axis.xyz.0[2] as f32,
             );
             if !origin.is_finite() || !axis.is_finite() || axis.length() < 1e-6 {
-                return Err(format!(
+                return Err(SimError::Urdf(format!(
                     "joint {:?}: origin and axis must be finite and the axis non-zero",
                     j.name
-                ));
+                )));
             }
             let axis = axis.normalize();
             let (lo, hi) = (j.limit.lower as f32, j.limit.upper as f32);
@@ -224,17 +227,17 @@ impl ArticulatedModel {
                 urdf_rs::JointType::Prismatic => JointKind::Prismatic,
                 urdf_rs::JointType::Fixed => continue,
                 other => {
-                    return Err(format!(
+                    return Err(SimError::Urdf(format!(
                         "joint {:?}: type {other:?} is not supported",
                         j.name
-                    ));
+                    )));
                 }
             };
             if !open.is_finite() || open.abs() > 10.0 {
-                return Err(format!(
+                return Err(SimError::Urdf(format!(
                     "joint {:?}: limits must be finite and within ±10",
                     j.name
-                ));
+                )));
             }
             joints.push(ModelJoint {
                 name: j.name.clone(),
@@ -339,6 +342,7 @@ mod tests {
         assert!(
             ArticulatedModel::from_urdf(sphere)
                 .unwrap_err()
+                .to_string()
                 .contains("ball")
         );
         assert!(ArticulatedModel::from_urdf("<robot").is_err());
@@ -351,6 +355,7 @@ mod tests {
         assert!(
             ArticulatedModel::from_urdf(chained)
                 .unwrap_err()
+                .to_string()
                 .contains("joint \"k\"")
         );
     }

@@ -67,7 +67,7 @@ pub fn solve(
             actions: Vec::new(),
         },
     };
-    run.plan(task).map_err(SimError::Expert)?;
+    run.plan(task)?;
     let report = evaluate(task, &run.env.observe());
     if !report.success {
         return Err(SimError::Expert(format!(
@@ -99,7 +99,12 @@ struct Run<'a> {
     demo: Demonstration,
 }
 
-type Step = Result<(), String>;
+type Step = Result<(), SimError>;
+
+/// Why the expert could not carry out a plan.
+fn failed(message: impl Into<String>) -> SimError {
+    SimError::Expert(message.into())
+}
 
 impl Run<'_> {
     /// The subgoals of `task`, carried out: slicing first when the task asks for slices, then
@@ -148,7 +153,7 @@ impl Run<'_> {
         );
         self.act(k, SLICE, target)?;
         if self.env.entities().len() == before {
-            return Err("slicing made no pieces".into());
+            return Err(failed("slicing made no pieces"));
         }
         self.put_down(knife)?;
 
@@ -240,7 +245,7 @@ impl Run<'_> {
         let basin = self.goto(options)?;
         let faucet = self
             .nearest_of_type("Faucet", basin)
-            .ok_or("no faucet by the sink")?;
+            .ok_or_else(|| failed("no faucet by the sink"))?;
         let k = self.subgoal(
             SubgoalKind::CleanObject,
             vec![goal.to_string()],
@@ -338,7 +343,7 @@ impl Run<'_> {
 
     /// Goes to and picks up the nearest instance of any of `types` (not in `exclude`), opening
     /// and closing the closed receptacle it is in. Returns the instance.
-    fn pickup_any(&mut self, types: &[&str], exclude: &[usize]) -> Result<usize, String> {
+    fn pickup_any(&mut self, types: &[&str], exclude: &[usize]) -> Result<usize, SimError> {
         let mut options = Vec::new();
         for t in types {
             for i in self.of_type(t) {
@@ -368,13 +373,16 @@ impl Run<'_> {
 
     /// Goes to the nearest receptacle of type `parent` that takes the held object and puts it
     /// there. Returns the receptacle.
-    fn place(&mut self, parent: &str) -> Result<usize, String> {
+    fn place(&mut self, parent: &str) -> Result<usize, SimError> {
         let rs = self.of_type(parent);
         self.place_in(rs)
     }
 
-    fn place_in(&mut self, receptacles: Vec<usize>) -> Result<usize, String> {
-        let held = self.env.held().ok_or("nothing in hand to put down")?;
+    fn place_in(&mut self, receptacles: Vec<usize>) -> Result<usize, SimError> {
+        let held = self
+            .env
+            .held()
+            .ok_or_else(|| failed("nothing in hand to put down"))?;
         let options = receptacles
             .iter()
             .map(|&r| Option_ {
@@ -421,9 +429,9 @@ impl Run<'_> {
 
     /// Walks to a pose from which the first interaction of one of `options` works (nearest
     /// instances first) and records the walk as a GotoLocation subgoal. Returns the instance.
-    fn goto(&mut self, mut options: Vec<Option_>) -> Result<usize, String> {
+    fn goto(&mut self, mut options: Vec<Option_>) -> Result<usize, SimError> {
         if options.is_empty() {
-            return Err("no instance to go to".into());
+            return Err(failed("no instance to go to"));
         }
         let here = self.env.agent().position;
         let pos = |env: &Env, i: usize| {
@@ -457,11 +465,11 @@ impl Run<'_> {
                 return Ok(o.instance);
             }
         }
-        Err(format!(
+        Err(failed(format!(
             "no pose from which to {} {}",
             options[0].first.0,
             self.env.entities()[options[0].first.1].id
-        ))
+        )))
     }
 
     // ----- low level -----
@@ -479,17 +487,21 @@ impl Run<'_> {
                 self.config.max_probes,
                 self.config.preferred_pixels,
             )
-            .ok_or(why)?;
+            .ok_or_else(|| failed(why))?;
             for a in view.actions {
                 self.step(k, a, None)?;
             }
         }
-        let mask = self.env.frame().ok_or("no frame")?.entity_mask(i);
+        let mask = self
+            .env
+            .frame()
+            .ok_or_else(|| failed("no frame"))?
+            .entity_mask(i);
         if mask.runs.is_empty() {
-            return Err(format!(
+            return Err(failed(format!(
                 "{} is not in the frame for {verb}",
                 self.env.entities()[i].id
-            ));
+            )));
         }
         let action = Action::interaction(verb, Target::Mask(mask));
         let id = self.env.entities()[i].id.clone();
@@ -499,11 +511,11 @@ impl Run<'_> {
         if let (PUT, Some(h)) = (verb, held)
             && !self.parents_of(h).contains(&i)
         {
-            return Err(format!(
+            return Err(failed(format!(
                 "{} did not come to rest in or on {}",
                 self.env.entities()[h].id,
                 self.env.entities()[i].id
-            ));
+            )));
         }
         Ok(())
     }
@@ -515,13 +527,17 @@ impl Run<'_> {
         object_id: Option<crate::types::ObjectId>,
     ) -> Step {
         if self.demo.actions.len() >= self.config.max_actions {
-            return Err(format!("more than {} actions", self.config.max_actions));
+            return Err(failed(format!(
+                "more than {} actions",
+                self.config.max_actions
+            )));
         }
         let r = self.env.step(&action);
         if !r.success {
-            return Err(r
-                .error
-                .unwrap_or_else(|| format!("{} failed", action.name())));
+            return Err(failed(
+                r.error
+                    .unwrap_or_else(|| format!("{} failed", action.name())),
+            ));
         }
         self.demo.actions.push(LowAction {
             high_idx: k,

@@ -27,9 +27,9 @@ pub fn encode_png(image: &RgbImage) -> Result<Vec<u8>, SimError> {
         enc.set_depth(png::BitDepth::Eight);
         let mut w = enc
             .write_header()
-            .map_err(|e| SimError::Render(e.to_string()))?;
+            .map_err(|e| SimError::Encode(e.to_string()))?;
         w.write_image_data(&image.pixels)
-            .map_err(|e| SimError::Render(e.to_string()))?;
+            .map_err(|e| SimError::Encode(e.to_string()))?;
     }
     Ok(out)
 }
@@ -76,19 +76,19 @@ pub fn read_png(path: &Path) -> Result<RgbImage, SimError> {
 pub fn encode_gif(frames: &[RgbImage], delay_cs: u16) -> Result<Vec<u8>, SimError> {
     let first = frames
         .first()
-        .ok_or_else(|| SimError::Render("a GIF needs at least one frame".into()))?;
+        .ok_or_else(|| SimError::Encode("a GIF needs at least one frame".into()))?;
     let mut out = Vec::new();
     {
         let (w, h) = (first.width as u16, first.height as u16);
         let mut enc =
-            gif::Encoder::new(&mut out, w, h, &[]).map_err(|e| SimError::Render(e.to_string()))?;
+            gif::Encoder::new(&mut out, w, h, &[]).map_err(|e| SimError::Encode(e.to_string()))?;
         enc.set_repeat(gif::Repeat::Infinite)
-            .map_err(|e| SimError::Render(e.to_string()))?;
+            .map_err(|e| SimError::Encode(e.to_string()))?;
         for f in frames {
             let mut frame = gif::Frame::from_rgb_speed(w, h, &f.pixels, 10);
             frame.delay = delay_cs;
             enc.write_frame(&frame)
-                .map_err(|e| SimError::Render(e.to_string()))?;
+                .map_err(|e| SimError::Encode(e.to_string()))?;
         }
     }
     Ok(out)

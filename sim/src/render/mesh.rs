@@ -463,26 +463,7 @@ mod tests {
 
     #[test]
     fn every_shape_has_a_mesh_inside_the_unit_box() {
-        for shape in [
-            Shape::Box,
-            Shape::Sphere,
-            Shape::Cylinder,
-            Shape::Bottle,
-            Shape::Mug,
-            Shape::Bowl,
-            Shape::Plate,
-            Shape::Utensil,
-            Shape::Basin,
-            Shape::Table,
-            Shape::Chair,
-            Shape::Sofa,
-            Shape::Bed,
-            Shape::Cabinet,
-            Shape::Shelf,
-            Shape::Lamp,
-            Shape::Laptop,
-            Shape::Plant,
-        ] {
+        for shape in Shape::ALL {
             let m = Mesh::for_shape(shape);
             assert!(m.triangles() >= 12, "{shape:?}");
             assert!(m.indices.iter().all(|&i| (i as usize) < m.vertices.len()));

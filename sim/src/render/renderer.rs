@@ -22,13 +22,15 @@ pub enum RendererKind {
 }
 
 impl std::str::FromStr for RendererKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = SimError;
+    fn from_str(s: &str) -> Result<Self, SimError> {
         match s {
             "auto" => Ok(RendererKind::Auto),
             "gpu" => Ok(RendererKind::Gpu),
             "cpu" => Ok(RendererKind::Cpu),
-            other => Err(format!("unknown renderer {other:?} (auto, gpu or cpu)")),
+            other => Err(SimError::Config(format!(
+                "unknown renderer {other:?} (auto, gpu or cpu)"
+            ))),
         }
     }
 }
@@ -79,15 +81,18 @@ impl Default for RenderConfig {
 
 impl RenderConfig {
     /// Checks the values, so that rendering never meets a nonsensical config.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), SimError> {
         if !(1..=4096).contains(&self.width) || !(1..=4096).contains(&self.height) {
-            return Err(format!(
+            return Err(SimError::Config(format!(
                 "render: frame size {}x{} outside 1..4096",
                 self.width, self.height
-            ));
+            )));
         }
         if !(self.fov_deg > 1.0 && self.fov_deg < 179.0) {
-            return Err(format!("render: fov_deg {} outside (1, 179)", self.fov_deg));
+            return Err(SimError::Config(format!(
+                "render: fov_deg {} outside (1, 179)",
+                self.fov_deg
+            )));
         }
         Ok(())
     }
@@ -104,7 +109,7 @@ impl Renderer {
     /// Opens the backend `config.renderer` asks for. `Gpu` fails when no adapter exists;
     /// `Auto` takes a real (hardware) GPU when there is one, else the CPU rasterizer.
     pub fn new(config: &RenderConfig) -> Result<Renderer, SimError> {
-        config.validate().map_err(SimError::Render)?;
+        config.validate()?;
         match config.renderer {
             RendererKind::Cpu => Ok(Renderer::Cpu(
                 CpuRenderer::new(config.threads).with_colour(config.colour),

@@ -1,6 +1,6 @@
 //! Scenes as data: the RON file format, its resolution against the catalogue (types, ids,
 //! sizes, walls from outlines) and the resolved scene the simulator runs. Loading a file with the
-//! checks that need physics is [`crate::load`].
+//! checks that need physics is the `load` module's.
 
 mod resolve;
 #[allow(clippy::module_inception)]
