@@ -57,15 +57,8 @@ pub struct EvalArgs {
     /// Seed of the random agent.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// The splits manifest the dataset was made from. Default: the bundled scenes/splits.ron.
-    #[arg(long)]
-    pub scenes: Option<PathBuf>,
-    /// Renderer backend: auto, gpu or cpu.
-    #[arg(long, default_value = "cpu")]
-    pub renderer: sim::render::RendererKind,
-    /// Environment configuration (agent, physics, render), RON or JSON.
-    #[arg(long)]
-    pub config: Option<PathBuf>,
+    #[command(flatten)]
+    pub env: super::EpisodeArgs,
     /// Exit with status 1 when the success rate (percent) is below this (for CI gates).
     #[arg(long)]
     pub min_sr: Option<f64>,
@@ -82,7 +75,7 @@ fn factory(args: &EvalArgs) -> Box<dyn AgentFactory> {
 pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
     let trajs = load_episodes(&args)?;
     let (jobs, pool) = super::worker_pool(args.jobs)?;
-    let splits = splits_manifest(args.scenes.as_deref())?;
+    let splits = splits_manifest(args.env.scenes.as_deref())?;
     let mut refs: Vec<_> = trajs.iter().map(|t| t.scene.hearth_scene.clone()).collect();
     refs.sort();
     refs.dedup();
@@ -90,8 +83,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
         .install(|| load_scenes(&splits, &refs))?
         .into_iter()
         .collect();
-    let config =
-        super::episode_worker_config(super::env_config(args.config.as_deref())?, args.renderer);
+    let config = args.env.worker_config()?;
     if let Some(dir) = &args.save_frames {
         std::fs::create_dir_all(dir).with_context(|| dir.display().to_string())?;
     }

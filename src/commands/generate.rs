@@ -46,15 +46,8 @@ pub struct GenArgs {
     /// Annotations per episode.
     #[arg(long, default_value_t = 3)]
     pub annotations: usize,
-    /// The splits manifest. Default: the bundled scenes/splits.ron.
-    #[arg(long)]
-    pub scenes: Option<PathBuf>,
-    /// Renderer backend: auto, gpu or cpu.
-    #[arg(long, default_value = "cpu")]
-    pub renderer: sim::render::RendererKind,
-    /// Environment configuration (agent, physics, render), RON or JSON.
-    #[arg(long)]
-    pub config: Option<PathBuf>,
+    #[command(flatten)]
+    pub env: super::EpisodeArgs,
 }
 
 /// `I/N`: this shard's index and the number of shards.
@@ -95,7 +88,7 @@ struct SplitSummary {
 }
 
 pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
-    let splits = splits_manifest(args.scenes.as_deref())?;
+    let splits = splits_manifest(args.env.scenes.as_deref())?;
     let refs = splits.scenes(&args.split).to_vec();
     if refs.is_empty() {
         anyhow::bail!(
@@ -104,8 +97,7 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
             splits.splits.keys().collect::<Vec<_>>()
         );
     }
-    let mut config =
-        super::episode_worker_config(super::env_config(args.config.as_deref())?, args.renderer);
+    let mut config = args.env.worker_config()?;
     // Without frames nobody looks at colour: masks need only instance ids.
     config.render.colour = args.frames;
     let (jobs, pool) = super::worker_pool(args.jobs)?;

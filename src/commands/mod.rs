@@ -98,6 +98,40 @@ pub fn worker_pool(jobs: Option<usize>) -> anyhow::Result<(usize, rayon::ThreadP
     Ok((jobs, pool))
 }
 
+/// How `gen` and `eval` set up the environment of each episode.
+#[derive(clap::Args, Clone, Debug)]
+pub struct EpisodeArgs {
+    /// The splits manifest the dataset is made from. Default: the bundled scenes/splits.ron.
+    #[arg(long)]
+    pub scenes: Option<std::path::PathBuf>,
+    /// Renderer backend: auto, gpu or cpu.
+    #[arg(long, default_value = "cpu")]
+    pub renderer: sim::render::RendererKind,
+    /// Environment configuration (agent, physics, render), RON or JSON.
+    #[arg(long)]
+    pub config: Option<std::path::PathBuf>,
+}
+
+impl Default for EpisodeArgs {
+    fn default() -> Self {
+        EpisodeArgs {
+            scenes: None,
+            renderer: sim::render::RendererKind::Cpu,
+            config: None,
+        }
+    }
+}
+
+impl EpisodeArgs {
+    /// The configuration each parallel episode runs with (see [`episode_worker_config`]).
+    pub fn worker_config(&self) -> anyhow::Result<sim::EnvConfig> {
+        Ok(episode_worker_config(
+            env_config(self.config.as_deref())?,
+            self.renderer,
+        ))
+    }
+}
+
 /// `config` set up for one of many episodes running in parallel (generation, evaluation): each renders with `renderer` on its own thread, and only when a frame is needed;
 /// episodes start where their data says, not at a random pose.
 pub fn episode_worker_config(

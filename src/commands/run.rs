@@ -54,9 +54,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         frames: false,
         seed: 0,
         annotations: 3,
-        scenes: None,
-        renderer: sim::render::RendererKind::Cpu,
-        config: None,
+        env: super::EpisodeArgs::default(),
     })?;
     // 3. The expert, closed-loop, under ALFRED's limits.
     let results = args.out.join("results.json");
@@ -70,9 +68,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         no_subgoals: false,
         jobs: args.jobs,
         seed: 0,
-        scenes: None,
-        renderer: sim::render::RendererKind::Cpu,
-        config: None,
+        env: super::EpisodeArgs::default(),
         min_sr: None,
     })?;
     // 4. One episode to look at.

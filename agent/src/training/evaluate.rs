@@ -57,13 +57,7 @@ pub fn evaluate(model: &LanguageModel, examples: &[Example], split: &str) -> Eva
         .zip(&predicted)
         .filter(|(e, p)| **p == e.label)
         .count();
-    let pct = |a: usize, b: usize| {
-        if b == 0 {
-            0.0
-        } else {
-            100.0 * a as f64 / b as f64
-        }
-    };
+    let pct = |a: usize, b: usize| hearth_api::percent(a as f64, b as f64);
     EvalReport {
         module: model.config.module,
         split: split.into(),

@@ -202,7 +202,7 @@ impl ArticulatedModel {
             let child = order
                 .iter()
                 .position(|l| l.name == j.child.link)
-                .ok_or_else(|| format!("joint {:?}: unknown child link", j.name))?;
+                .ok_or_else(|| SimError::Urdf(format!("joint {:?}: unknown child link", j.name)))?;
             let origin = Vec3::new(
                 j.origin.xyz.0[0] as f32,
                 j.origin.xyz.0[1] as f32,

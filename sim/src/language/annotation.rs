@@ -391,13 +391,7 @@ impl LanguageStats {
                 steps.insert(h.clone());
             }
         }
-        let pct = |a: usize, b: usize| {
-            if b == 0 {
-                0.0
-            } else {
-                100.0 * a as f64 / b as f64
-            }
-        };
+        let pct = |a: usize, b: usize| hearth_api::percent(a as f64, b as f64);
         LanguageStats {
             annotations: n,
             instructions,

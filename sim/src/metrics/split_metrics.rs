@@ -37,7 +37,7 @@ impl MetricSet {
             plwsr += f64::from(u8::from(o.success)) * w * l;
             plwgc += o.gc_ratio() * w * l;
         }
-        let pct = |a: f64, b: f64| if b > 0.0 { 100.0 * a / b } else { 0.0 };
+        let pct = hearth_api::percent;
         MetricSet {
             episodes: n,
             sr: pct(s as f64, n as f64),
