@@ -156,6 +156,17 @@ EXTRA_SLICED = {"EggCracked": "Egg"}
 # Articulated furniture: the URDF model under assets/ each type uses unless a scene names another.
 ASSETS = {"Fridge": "urdf/fridge.urdf", "Cabinet": "urdf/cabinet.urdf", "Microwave": "urdf/microwave.urdf", "Safe": "urdf/safe.urdf", "Drawer": "urdf/drawer.urdf", "Box": "urdf/box.urdf", "Laptop": "urdf/laptop.urdf"}
 # Receptacles whose contents are carried with them when picked up come from ALFRED's list.
+# ALFRED's state rules (../shared/reference/alfred-rules.md) as facts of the types that apply them.
+CONTENTS_RULES = {
+    "Microwave": "HeatWhenOnAndClosed",
+    "StoveBurner": "HeatWhenOn",
+    "Toaster": "HeatWhenOn",
+    "Fridge": "CoolWhenClosed",
+    "Faucet": 'WashWhenOn(basin: "SinkBasin")',
+}
+CUTS = set("Knife ButterKnife".split())
+SLICE_PIECES = {"Egg": 1, "Bread": 5}
+DRIVES = {"StoveKnob": "StoveBurner"}
 
 
 def ron_str_list(xs):
@@ -207,6 +218,7 @@ def main():
             ("heatable", t in heatable),
             ("coolable", t in coolable),
             ("movable_receptacle", t in movable),
+            ("cuts", t in CUTS),
         ]:
             if cond:
                 flags.append("%s: true" % name)
@@ -221,6 +233,12 @@ def main():
         freq = {room: f[t] for room, f in sorted(d["object_type_frequency_by_room"].items()) if t in f}
         if freq:
             out.append("            room_frequency: {%s}," % ", ".join('"%s": %g' % kv for kv in freq.items()))
+        if t in CONTENTS_RULES:
+            out.append("            contents_rule: Some(%s)," % CONTENTS_RULES[t])
+        if t in SLICE_PIECES:
+            out.append("            slice_pieces: %d," % SLICE_PIECES[t])
+        if t in DRIVES:
+            out.append('            drives: Some("%s"),' % DRIVES[t])
         out.append("        ),")
     out.append("    ],")
     out.append(")")

@@ -6,7 +6,7 @@ use std::sync::{Arc, OnceLock};
 
 use serde::Deserialize;
 
-use super::object_type::ObjectType;
+use super::object_type::{ContentsRule, ObjectType};
 use crate::error::SimError;
 
 /// The catalogue bundled with Hearth, compiled into the library.
@@ -89,7 +89,18 @@ impl Catalogue {
             }
         }
         for t in &file.types {
-            for name in t.accepts.iter().flatten().chain(t.sliced_from.iter()) {
+            let basin = match &t.contents_rule {
+                Some(ContentsRule::WashWhenOn { basin }) => Some(basin),
+                _ => None,
+            };
+            for name in t
+                .accepts
+                .iter()
+                .flatten()
+                .chain(t.sliced_from.iter())
+                .chain(t.drives.iter())
+                .chain(basin)
+            {
                 if !by_name.contains_key(name) {
                     return Err(bad(format!(
                         "type {:?} refers to unknown type {:?}",
@@ -191,6 +202,33 @@ mod tests {
         assert_eq!(c.suggest("Mugg"), Some("Mug"));
         assert_eq!(c.suggest("countertop"), Some("CounterTop"));
         assert_eq!(c.suggest("Spaceship"), None);
+    }
+
+    #[test]
+    fn state_rules_knives_and_pieces_come_from_the_data() {
+        let c = Catalogue::bundled();
+        let rule = |n: &str| c.by_name(n).unwrap().contents_rule.clone();
+        assert_eq!(rule("Microwave"), Some(ContentsRule::HeatWhenOnAndClosed));
+        assert_eq!(rule("Fridge"), Some(ContentsRule::CoolWhenClosed));
+        assert_eq!(
+            rule("Faucet"),
+            Some(ContentsRule::WashWhenOn {
+                basin: "SinkBasin".into()
+            })
+        );
+        let knives: Vec<&str> = c
+            .types()
+            .iter()
+            .filter(|t| t.cuts)
+            .map(|t| t.name.as_str())
+            .collect();
+        assert_eq!(knives, ["ButterKnife", "Knife"]);
+        assert_eq!(c.by_name("Egg").unwrap().slice_pieces, 1);
+        assert_eq!(c.by_name("Apple").unwrap().slice_pieces, 3);
+        assert_eq!(
+            c.by_name("StoveKnob").unwrap().drives.as_deref(),
+            Some("StoveBurner")
+        );
     }
 
     #[test]

@@ -4,4 +4,4 @@ mod catalogue;
 mod object_type;
 
 pub use catalogue::{Catalogue, TypeIndex, suggest};
-pub use object_type::{ObjectType, Placement, Shape, TypeSource};
+pub use object_type::{ContentsRule, ObjectType, Placement, Shape, TypeSource};

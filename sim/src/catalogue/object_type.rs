@@ -129,6 +129,38 @@ pub struct ObjectType {
     /// `"Bedroom"`, `"Bathroom"`) that contain this type. Default: empty.
     #[serde(default)]
     pub room_frequency: std::collections::BTreeMap<String, f32>,
+    /// What this type does to the objects resting in or on it (AI2-THOR's state rules: a
+    /// microwave heats, a fridge cools, a faucet washes a sink basin). Default: None.
+    #[serde(default)]
+    pub contents_rule: Option<ContentsRule>,
+    /// Slices a sliceable object when held (knives). Default: false.
+    #[serde(default)]
+    pub cuts: bool,
+    /// Pieces slicing an object of this type makes. Default: 3.
+    #[serde(default = "default_slice_pieces")]
+    pub slice_pieces: u32,
+    /// The type of the part this one switches together with it (a stove knob's burner; pairs
+    /// are made in file order). Default: None.
+    #[serde(default)]
+    pub drives: Option<String>,
+}
+
+fn default_slice_pieces() -> u32 {
+    3
+}
+
+/// A state rule of an appliance, applied to what rests in or on it after every step.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ContentsRule {
+    /// Heats its contents while on and closed (a microwave).
+    HeatWhenOnAndClosed,
+    /// Heats what is on it, and in a pan or pot on it, while on (a burner, a toaster).
+    HeatWhenOn,
+    /// Cools its contents while closed (a fridge).
+    CoolWhenClosed,
+    /// While on, cleans the contents of the nearest part of type `basin` within reach (a faucet
+    /// over a sink basin).
+    WashWhenOn { basin: String },
 }
 
 impl ObjectType {

@@ -205,8 +205,7 @@ impl World {
                 if self.states[i].is_sliced {
                     return Err(format!("SliceObject failed: {id} is already sliced"));
                 }
-                let knife = self.held.map(|h| self.object_type(h).name.as_str());
-                if !matches!(knife, Some("Knife") | Some("ButterKnife")) {
+                if !self.held.is_some_and(|h| self.object_type(h).cuts) {
                     return Err("SliceObject failed: no knife in hand".into());
                 }
                 if self
@@ -402,11 +401,7 @@ impl World {
         let original = self.entities[i].clone();
         let pose = self.pose(i);
         let name = catalogue.get(piece_type).name.clone();
-        let count = match catalogue.get(original.type_index).name.as_str() {
-            "Egg" => 1,
-            "Bread" => 5,
-            _ => 3,
-        };
+        let count = catalogue.get(original.type_index).slice_pieces.max(1) as usize;
         let along_x = original.size_m.x >= original.size_m.z;
         let length = if along_x {
             original.size_m.x

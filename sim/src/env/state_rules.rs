@@ -1,6 +1,7 @@
 //! The state rules ALFRED's tasks count on, applied after physics every step.
 
 use super::world::World;
+use crate::catalogue::ContentsRule;
 use crate::containment::contents;
 use crate::state::Temperature;
 
@@ -8,12 +9,11 @@ use crate::state::Temperature;
 const FAUCET_REACH_M: f32 = 1.0;
 
 impl World {
-    /// Microwave on and closed → contents hot; a lit burner (or toaster) → what is on it, and in
-    /// a pan or pot on it, hot; fridge closed → contents cold; faucet on → contents of its sink
-    /// basin clean.
+    /// Each type's catalogue `contents_rule`: a microwave on and closed → contents hot; a lit
+    /// burner (or toaster) → what is on it, and in a pan or pot on it, hot; a fridge closed →
+    /// contents cold; a faucet on → contents of its sink basin clean.
     pub(super) fn apply_state_rules(&mut self, parents: &[Option<usize>]) {
         let n = self.entities.len();
-        let name = |env: &World, i: usize| env.object_type(i).name.clone();
         let mut heat = Vec::new();
         let mut cool = Vec::new();
         let mut wash = Vec::new();
@@ -21,17 +21,19 @@ impl World {
             if self.removed[r] {
                 continue;
             }
-            let kind = name(self, r);
+            let Some(rule) = self.object_type(r).contents_rule.clone() else {
+                continue;
+            };
             let s = self.states[r];
             let inside = || contents(parents, r);
-            match kind.as_str() {
-                "Microwave" if s.is_on && !s.is_open => heat.extend(inside()),
-                "StoveBurner" | "Toaster" if s.is_on => heat.extend(inside()),
-                "Fridge" if !s.is_open => cool.extend(inside()),
-                "Faucet" if s.is_on => {
+            match rule {
+                ContentsRule::HeatWhenOnAndClosed if s.is_on && !s.is_open => heat.extend(inside()),
+                ContentsRule::HeatWhenOn if s.is_on => heat.extend(inside()),
+                ContentsRule::CoolWhenClosed if !s.is_open => cool.extend(inside()),
+                ContentsRule::WashWhenOn { basin } if s.is_on => {
                     let at = self.pose(r).position;
                     let basin = (0..n)
-                        .filter(|&b| name(self, b) == "SinkBasin")
+                        .filter(|&b| self.object_type(b).name == basin)
                         .map(|b| {
                             (
                                 glam::Vec2::new(

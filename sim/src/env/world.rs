@@ -370,12 +370,19 @@ impl World {
     }
 }
 
-/// Pairs each StoveKnob with a StoveBurner, in file order.
+/// Pairs each part that drives another (the catalogue's `drives`: a stove knob its burner) with
+/// one of the driven type, in file order.
 fn pair_knobs(scene: &Scene) -> Vec<(usize, usize)> {
     let of = |name: &str| -> Vec<usize> {
         (0..scene.entities.len())
             .filter(|&i| scene.object_type(i).name == name)
             .collect()
     };
-    of("StoveKnob").into_iter().zip(of("StoveBurner")).collect()
+    let mut pairs = Vec::new();
+    for t in scene.catalogue.types() {
+        if let Some(driven) = &t.drives {
+            pairs.extend(of(&t.name).into_iter().zip(of(driven)));
+        }
+    }
+    pairs
 }

@@ -134,7 +134,17 @@ impl Run<'_> {
 
     /// A sliced task begins by slicing: pick up a knife, slice the object, put the knife down.
     fn slice_first(&mut self, task: &TaskParams) -> Step {
-        let knife = self.pickup_any(&["Knife", "ButterKnife"], &[])?;
+        let knives: Vec<String> = self
+            .env
+            .scene()
+            .catalogue
+            .types()
+            .iter()
+            .filter(|t| t.cuts)
+            .map(|t| t.name.clone())
+            .collect();
+        let knives: Vec<&str> = knives.iter().map(String::as_str).collect();
+        let knife = self.pickup_any(&knives, &[])?;
         let whole = self.of_type(&task.object_target);
         let options = whole
             .iter()

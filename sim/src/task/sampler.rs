@@ -21,8 +21,6 @@ pub struct TaskCandidate {
 
 /// Types the look-at task's lamp can be.
 const LAMPS: [&str; 2] = ["DeskLamp", "FloorLamp"];
-/// Types that slice.
-const KNIVES: [&str; 2] = ["Knife", "ButterKnife"];
 
 /// Every candidate of `task_type` in `scene`, in a fixed order. Empty when the room type does
 /// not have the task (ALFRED's `task_types_by_room`) or the scene lacks what it needs.
@@ -50,7 +48,9 @@ pub fn candidates(scene: &Scene, task_type: TaskType) -> Vec<TaskCandidate> {
                 .is_some_and(|t| t.is_receptacle() && !t.movable_receptacle && !t.pickupable)
         })
         .collect();
-    let has_knife = KNIVES.iter().any(|k| present.contains(k));
+    let has_knife = present
+        .iter()
+        .any(|n| cat.by_name(n).is_some_and(|t| t.cuts));
     let accepts = |r: &str, o: &str| cat.by_name(r).is_some_and(|t| t.accepts(o));
     let ty = |n: &str| cat.by_name(n);
     let mut out = Vec::new();
