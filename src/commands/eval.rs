@@ -73,8 +73,8 @@ fn factory(args: &EvalArgs) -> Box<dyn AgentFactory> {
 }
 
 pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
-    let trajs = load_episodes(&args)?;
     let (jobs, pool) = super::worker_pool(args.jobs)?;
+    let trajs = load_episodes(&args, &pool)?;
     let splits = splits_manifest(args.env.scenes.as_deref())?;
     let mut refs: Vec<_> = trajs.iter().map(|t| t.scene.hearth_scene.clone()).collect();
     refs.sort();
@@ -144,7 +144,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
 }
 
 /// The split's episodes (the first `--limit`), read in parallel.
-fn load_episodes(args: &EvalArgs) -> anyhow::Result<Vec<TrajData>> {
+fn load_episodes(args: &EvalArgs, pool: &rayon::ThreadPool) -> anyhow::Result<Vec<TrajData>> {
     let mut paths = DatasetDir::new(&args.data).episodes(&args.split)?;
     if paths.is_empty() {
         anyhow::bail!(
@@ -158,7 +158,6 @@ fn load_episodes(args: &EvalArgs) -> anyhow::Result<Vec<TrajData>> {
     if let Some(n) = args.limit {
         paths.truncate(n);
     }
-    let (_, pool) = super::worker_pool(args.jobs)?;
     Ok(pool.install(|| {
         paths
             .par_iter()
