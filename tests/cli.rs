@@ -224,3 +224,47 @@ fn play_reads_an_env_config_and_refuses_unknown_fields() {
             .contains("typo.ron:1:10: Unexpected field named `stepm`")
     );
 }
+
+#[test]
+fn regression_a_copied_binary_looked_for_assets_only_in_its_build_tree() {
+    // An installed layout: PREFIX/bin/hearth with PREFIX/share/hearth/assets beside it, whose
+    // copy lacks the drawer model, so that using it (and not the build tree) shows.
+    let prefix = common::temp_dir("installed");
+    let bin = prefix.join("bin");
+    let assets = prefix.join("share/hearth/assets");
+    std::fs::create_dir_all(&bin).unwrap();
+    std::fs::create_dir_all(assets.join("urdf")).unwrap();
+    let exe = bin.join("hearth");
+    std::fs::copy(env!("CARGO_BIN_EXE_hearth"), &exe).unwrap();
+    for e in std::fs::read_dir(common::repo().join("assets/urdf")).unwrap() {
+        let p = e.unwrap().path();
+        if !p.ends_with("drawer.urdf") {
+            std::fs::copy(&p, assets.join("urdf").join(p.file_name().unwrap())).unwrap();
+        }
+    }
+    let kitchen = common::repo().join("scenes/kitchen_3.ron");
+    let run = |assets_env: Option<&std::path::Path>| {
+        let mut c = std::process::Command::new(&exe);
+        c.args(["scene", "check"])
+            .arg(&kitchen)
+            .env_remove("HEARTH_ASSETS");
+        if let Some(a) = assets_env {
+            c.env("HEARTH_ASSETS", a);
+        }
+        let out = c.output().unwrap();
+        (
+            out.status.success(),
+            String::from_utf8_lossy(&out.stdout).into_owned()
+                + &String::from_utf8_lossy(&out.stderr),
+        )
+    };
+    let (ok, text) = run(None);
+    assert!(!ok, "the installed copy lacks drawer.urdf:\n{text}");
+    assert!(
+        text.contains("share/hearth/assets") && text.contains("HEARTH_ASSETS"),
+        "the message names the folder used and the variable:\n{text}"
+    );
+    let (ok, text) = run(Some(&common::repo().join("assets")));
+    assert!(ok, "HEARTH_ASSETS overrides the search:\n{text}");
+    std::fs::remove_dir_all(&prefix).ok();
+}

@@ -516,6 +516,67 @@ fn a_closed_fridge_cools_its_contents_and_hides_them() {
 }
 
 #[test]
+fn regression_fridge_contents_turned_cold_only_after_the_first_action() {
+    let mut e = env();
+    // Step 0, as reset and an episode's start report it, before any action.
+    let reset = e.reset(e.scene().clone(), 0);
+    assert_eq!(
+        object(&reset, "Tomato_1").state.temperature,
+        Temperature::Cold
+    );
+    assert_eq!(
+        object(&e.metadata(), "Tomato_1").state.temperature,
+        Temperature::Cold
+    );
+    let observed = e.observe();
+    assert!(
+        observed.objects.iter().all(|o| o.visible.is_some()),
+        "every object's visibility is known at step 0"
+    );
+    assert_eq!(object(&observed, "Tomato_1").visible, Some(false));
+}
+
+#[test]
+fn regression_an_object_in_a_microwave_on_a_counter_listed_both_as_parents() {
+    let mut e = env();
+    at_table(&mut e);
+    must(
+        &mut e,
+        Action::PickupObject {
+            target: id("Apple_1"),
+        },
+    );
+    teleport(&mut e, 0.5, 1.75, 0.0, 30.0);
+    must(
+        &mut e,
+        Action::OpenObject {
+            target: id("Microwave_1"),
+        },
+    );
+    let m = must(
+        &mut e,
+        Action::PutObject {
+            target: id("Microwave_1"),
+        },
+    )
+    .metadata;
+    let names = |v: &[sim::ObjectId]| v.iter().map(|p| p.to_string()).collect::<Vec<_>>();
+    assert_eq!(
+        names(&object(&m, "Apple_1").parent_receptacles),
+        ["Microwave_1"]
+    );
+    assert_eq!(
+        names(&object(&m, "Microwave_1").parent_receptacles),
+        ["CounterTop_1"]
+    );
+    // A movable receptacle passes containment on: the potato in the bowl on the table is in both.
+    assert_eq!(
+        names(&object(&m, "Potato_1").parent_receptacles),
+        ["Bowl_1", "SideTable_1"]
+    );
+}
+
+#[test]
 fn an_open_fridge_door_blocks_the_way_and_must_not_hit_the_agent() {
     let mut e = env();
     // Right in front of the fridge the door would swing into the agent.

@@ -47,25 +47,50 @@ pub fn resting_on(
         .collect()
 }
 
-/// Everything resting in or on receptacle `r`, directly or through other receptacles.
-pub fn contents(parents: &[Option<usize>], r: usize) -> Vec<usize> {
-    (0..parents.len())
-        .filter(|&j| parent_chain(parents, j).contains(&r))
-        .collect()
+/// Which receptacle each entity rests on, and which receptacles pass containment on to what
+/// they rest on: a movable one (an apple in a bowl on a counter is in both), not furniture
+/// (an apple in a microwave on a counter is in the microwave only, as in AI2-THOR).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Containment {
+    /// The receptacle each entity rests directly in or on.
+    pub parents: Vec<Option<usize>>,
+    /// Whether entity `i`, as a receptacle, is itself contained in what it rests on.
+    pub passes_on: Vec<bool>,
 }
 
-/// The chain of receptacles under `i`, nearest first (a knife in a mug on a counter: mug, counter).
-pub fn parent_chain(parents: &[Option<usize>], i: usize) -> Vec<usize> {
-    let mut chain = Vec::new();
-    let mut cur = parents[i];
-    while let Some(p) = cur {
-        if chain.contains(&p) || p == i {
-            break;
+impl Containment {
+    /// The chain of receptacles holding `i`, nearest first (a knife in a mug on a counter: mug,
+    /// counter); it ends at the first receptacle that does not pass containment on.
+    pub fn chain(&self, i: usize) -> Vec<usize> {
+        let mut chain = Vec::new();
+        let mut cur = self.parents[i];
+        while let Some(p) = cur {
+            if chain.contains(&p) || p == i {
+                break;
+            }
+            chain.push(p);
+            if !self.passes_on[p] {
+                break;
+            }
+            cur = self.parents[p];
         }
-        chain.push(p);
-        cur = parents[p];
+        chain
     }
-    chain
+
+    /// Everything in or on receptacle `r`, directly or through receptacles that pass
+    /// containment on.
+    pub fn contents(&self, r: usize) -> Vec<usize> {
+        (0..self.parents.len())
+            .filter(|&j| self.chain(j).contains(&r))
+            .collect()
+    }
+
+    /// What rests directly in or on receptacle `r`.
+    pub fn direct(&self, r: usize) -> Vec<usize> {
+        (0..self.parents.len())
+            .filter(|&j| self.parents[j] == Some(r))
+            .collect()
+    }
 }
 
 #[cfg(test)]
@@ -90,6 +115,27 @@ mod tests {
         let surfaces = [(0, counter), (1, plate)];
         let parents = resting_on(&[counter, plate, apple, far], &surfaces);
         assert_eq!(parents, vec![None, Some(0), Some(1), None]);
-        assert_eq!(parent_chain(&parents, 2), vec![1, 0]);
+        let c = Containment {
+            parents,
+            passes_on: vec![false, true, false, false],
+        };
+        assert_eq!(c.chain(2), vec![1, 0]);
+        assert_eq!(c.contents(0), vec![1, 2]);
+    }
+
+    #[test]
+    fn regression_an_object_in_a_microwave_on_a_counter_listed_both_as_parents() {
+        let counter = bx(0.0, 0.0, Vec3::new(2.0, 0.9, 0.6));
+        let microwave = bx(0.1, 0.9, Vec3::new(0.5, 0.3, 0.4));
+        let inner = bx(0.1, 0.92, Vec3::new(0.4, 0.01, 0.3));
+        let mug = bx(0.1, 0.93, Vec3::new(0.08, 0.1, 0.08));
+        let surfaces = [(0, counter), (1, inner)];
+        let c = Containment {
+            parents: resting_on(&[counter, microwave, mug], &surfaces),
+            passes_on: vec![false, false, false],
+        };
+        assert_eq!(c.parents, vec![None, Some(0), Some(1)]);
+        assert_eq!(c.chain(2), vec![1]);
+        assert_eq!(c.contents(0), vec![1]);
     }
 }

@@ -46,9 +46,10 @@ fn is_scene_file(path: &Path) -> bool {
     !(body.starts_with("Splits(") || body.starts_with("Manifest("))
 }
 
-/// The bundled scenes folder of the source tree.
+/// The bundled scenes folder: `$HEARTH_SCENES`, next to the binary, an installed prefix, or the
+/// source tree (`sim::load::bundled_scenes_dir`).
 pub fn bundled_scenes_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
+    sim::load::bundled_scenes_dir()
 }
 
 /// Reads an environment configuration (RON, or JSON for `.json` files); the defaults otherwise.

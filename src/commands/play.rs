@@ -60,7 +60,7 @@ pub fn run(args: PlayArgs) -> anyhow::Result<ExitCode> {
         Ok(())
     };
     keep(&mut env, 0)?;
-    let initial = env.metadata();
+    let initial = env.observe();
     if args.json {
         println!("{}", serde_json::json!({"step": 0, "metadata": initial}));
     } else {

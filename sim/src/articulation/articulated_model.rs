@@ -103,6 +103,14 @@ pub struct ArticulatedModel {
 }
 
 impl ArticulatedModel {
+    /// Whether `link` hangs from a prismatic joint (a drawer's tray): what rests on it moves
+    /// with it.
+    pub fn slides(&self, link: usize) -> bool {
+        self.joints
+            .iter()
+            .any(|j| j.child == link && j.kind == JointKind::Prismatic)
+    }
+
     /// Reads and checks a URDF file.
     pub fn load(path: &Path) -> Result<ArticulatedModel, SimError> {
         let meta = std::fs::metadata(path).map_err(|e| SimError::Urdf(e.to_string()))?;

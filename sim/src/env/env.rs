@@ -9,7 +9,7 @@ use super::view::{Sight, View};
 use super::world::{GridChange, World};
 use crate::action::Action;
 use crate::catalogue::ObjectType;
-use crate::containment::parent_chain;
+use crate::containment::Containment;
 use crate::error::SimError;
 use crate::navigation::{NavGraph, random_pose};
 use crate::render::{Camera, Frame};
@@ -88,7 +88,7 @@ impl Env {
     }
 
     /// The episode's start: the grid dropped, the agent at the scene's start or (with
-    /// `random_start`) at a reachable pose drawn from `seed`.
+    /// `random_start`) at a reachable pose drawn from `seed`, the state rules applied.
     fn start(&mut self, seed: u64) -> Metadata {
         self.nav = None;
         if self.world.config.random_start {
@@ -103,7 +103,11 @@ impl Env {
                 self.world.agent = pose;
             }
         }
-        self.snapshot()
+        // The state rules hold from the first observation on: what starts in a closed fridge
+        // is cold at step 0, not after the first action.
+        let parents = self.world.parents();
+        self.world.apply_state_rules(&parents);
+        self.snapshot_with(&parents)
     }
 
     /// The scene being simulated.
@@ -199,7 +203,7 @@ impl Env {
         self.snapshot_with(&parents)
     }
 
-    fn snapshot_with(&mut self, parents: &[Option<usize>]) -> Metadata {
+    fn snapshot_with(&mut self, parents: &Containment) -> Metadata {
         let mut metadata = self.world.metadata_with(parents);
         self.view.mark_stale();
         if !self.world.config.render.on_demand {
@@ -284,16 +288,13 @@ impl Env {
     /// The receptacles entity `i` rests in or on, nearest first (by index; the metadata's
     /// `parent_receptacles` names the same by id).
     pub fn parent_receptacles_of(&self, i: usize) -> Vec<usize> {
-        parent_chain(&self.world.parents(), i)
+        self.world.parents().chain(i)
     }
 
     /// The entities resting directly in or on receptacle `r` (the metadata's
     /// `receptacle_object_ids`, by index).
     pub fn receptacle_contents_of(&self, r: usize) -> Vec<usize> {
-        let parents = self.world.parents();
-        (0..parents.len())
-            .filter(|&j| parents[j] == Some(r))
-            .collect()
+        self.world.parents().direct(r)
     }
 
     /// Whether entity `i` was taken out of the world (sliced into pieces).

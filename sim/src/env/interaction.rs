@@ -6,7 +6,6 @@ use glam::Vec3;
 use super::view::Sight;
 use super::world::{Effect, GridChange, World};
 use crate::action::{Action, Mask, Target};
-use crate::containment::{contents, parent_chain};
 use crate::physics::BodyRef;
 use crate::scene::{Entity, EntityKind};
 use crate::types::{ObjectId, Pose, sin_cos_deg};
@@ -82,7 +81,8 @@ impl World {
 
     /// The closed openable receptacle `i` is inside, if any.
     fn enclosed_by(&self, i: usize) -> Option<usize> {
-        parent_chain(&self.parents(), i)
+        self.parents()
+            .chain(i)
             .into_iter()
             .find(|&p| self.object_type(p).openable && !self.states[p].is_open)
     }
@@ -257,7 +257,7 @@ impl World {
             .collect();
         let camera = self.camera_position();
         let mut candidates: Vec<(f32, Pose)> = Vec::new();
-        for s in self.entities[r].surfaces_at(&rpose) {
+        for s in self.entities[r].surfaces_at(&rpose, self.openness(r)) {
             let room = (s.half_extents - Vec3::new(half.x.max(half.z), 0.0, half.x.max(half.z)))
                 .max(Vec3::ZERO);
             // At most 81 spots along each side: long counters get a coarser grid, not a shorter one.
@@ -328,7 +328,7 @@ impl World {
             Effect::Pickup(i) => {
                 let parents = self.parents();
                 let pose = self.pose(i);
-                let carried = contents(&parents, i);
+                let carried = parents.contents(i);
                 self.carried = carried
                     .into_iter()
                     .map(|j| {
@@ -351,7 +351,7 @@ impl World {
                 self.move_held();
                 // Taking an object can only free space; the reachable grid changes only when it
                 // stood on the floor itself (objects on furniture lie within its footprint).
-                if parents[i].is_none() {
+                if parents.parents[i].is_none() {
                     return GridChange::Changed;
                 }
             }
@@ -373,10 +373,7 @@ impl World {
                 // reachable grid stays as it was.
             }
             Effect::Open(i, open) => {
-                self.states[i].is_open = open;
-                let e = self.entities[i].clone();
-                self.physics
-                    .set_openness(i, &e, if open { 1.0 } else { 0.0 });
+                self.open(i, open);
                 return GridChange::Changed;
             }
             Effect::Toggle(i, on) => {
@@ -389,6 +386,32 @@ impl World {
             Effect::Agent(_) | Effect::Nothing => {}
         }
         GridChange::Unchanged
+    }
+
+    /// Opens (or closes) entity `i`; what lies in a drawer slides out (or in) with its tray.
+    fn open(&mut self, i: usize, open: bool) {
+        let parents = self.parents();
+        let from = self.openness(i);
+        self.states[i].is_open = open;
+        let to = self.openness(i);
+        let e = self.entities[i].clone();
+        let pose = self.pose(i);
+        let slides = e.slide_between(&pose, from, to);
+        self.physics.set_openness(i, &e, to);
+        if slides.is_empty() {
+            return;
+        }
+        // All the tray's links move together in Hearth's drawers; contents move by the largest.
+        let delta = slides
+            .iter()
+            .map(|(_, d)| *d)
+            .max_by(|a, b| a.length().total_cmp(&b.length()))
+            .unwrap_or(Vec3::ZERO);
+        for j in parents.contents(i) {
+            let mut p = self.pose(j);
+            p.position += delta;
+            self.physics.set_entity_pose(j, &p);
+        }
     }
 
     /// Replaces entity `i` by pieces of its sliced type laid side by side along its longest

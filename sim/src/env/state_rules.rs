@@ -2,7 +2,7 @@
 
 use super::world::World;
 use crate::catalogue::ContentsRule;
-use crate::containment::contents;
+use crate::containment::Containment;
 use crate::state::Temperature;
 
 /// How far a faucet reaches to the sink basin it fills, metres (horizontal).
@@ -12,7 +12,7 @@ impl World {
     /// Each type's catalogue `contents_rule`: a microwave on and closed → contents hot; a lit
     /// burner (or toaster) → what is on it, and in a pan or pot on it, hot; a fridge closed →
     /// contents cold; a faucet on → contents of its sink basin clean.
-    pub(super) fn apply_state_rules(&mut self, parents: &[Option<usize>]) {
+    pub(super) fn apply_state_rules(&mut self, parents: &Containment) {
         let n = self.entities.len();
         let mut heat = Vec::new();
         let mut cool = Vec::new();
@@ -25,7 +25,7 @@ impl World {
                 continue;
             };
             let s = self.states[r];
-            let inside = || contents(parents, r);
+            let inside = || parents.contents(r);
             match rule {
                 ContentsRule::HeatWhenOnAndClosed if s.is_on && !s.is_open => heat.extend(inside()),
                 ContentsRule::HeatWhenOn if s.is_on => heat.extend(inside()),
@@ -47,7 +47,7 @@ impl World {
                         .filter(|(d, _)| *d <= FAUCET_REACH_M)
                         .min_by(|a, b| a.0.total_cmp(&b.0));
                     if let Some((_, b)) = basin {
-                        wash.extend(contents(parents, b));
+                        wash.extend(parents.contents(b));
                     }
                 }
                 _ => {}

@@ -9,7 +9,7 @@ use super::env_config::EnvConfig;
 use super::view::Sight;
 use crate::action::Action;
 use crate::catalogue::ObjectType;
-use crate::containment::{parent_chain, resting_on};
+use crate::containment::{Containment, resting_on};
 use crate::navigation::{Blocked, check_move, check_stand};
 use crate::physics::PhysicsWorld;
 use crate::render::Camera;
@@ -274,8 +274,8 @@ impl World {
     }
 
     /// For every entity, the receptacle it rests in or on (held and sliced-away objects rest on
-    /// nothing; they are not surfaces either).
-    pub(super) fn parents(&self) -> Vec<Option<usize>> {
+    /// nothing; they are not surfaces either); movable receptacles pass containment on.
+    pub(super) fn parents(&self) -> Containment {
         let n = self.entities.len();
         let absent = |i: usize| {
             self.removed[i] || Some(i) == self.held || self.carried.iter().any(|c| c.0 == i)
@@ -289,7 +289,7 @@ impl World {
             if self.object_type(i).is_receptacle() && !absent(i) {
                 surfaces.extend(
                     self.entities[i]
-                        .surfaces_at(&poses[i])
+                        .surfaces_at(&poses[i], self.openness(i))
                         .into_iter()
                         .map(|b| (i, b)),
                 );
@@ -301,7 +301,15 @@ impl World {
                 *p = None;
             }
         }
-        parents
+        let passes_on = (0..n)
+            .map(|i| self.object_type(i).movable_receptacle)
+            .collect();
+        Containment { parents, passes_on }
+    }
+
+    /// How far entity `i`'s doors and drawers are open: 0 closed, 1 open.
+    pub(super) fn openness(&self, i: usize) -> f32 {
+        if self.states[i].is_open { 1.0 } else { 0.0 }
     }
 
     /// Current states of entity `i`, the hand included.
@@ -313,7 +321,7 @@ impl World {
 
     /// A snapshot: the agent and every object with its pose, states and containment (`visible`
     /// is left `None`; the view fills it in).
-    pub(super) fn metadata_with(&self, parents: &[Option<usize>]) -> Metadata {
+    pub(super) fn metadata_with(&self, parents: &Containment) -> Metadata {
         let n = self.entities.len();
         let poses: Vec<Pose> = (0..n).map(|i| self.pose(i)).collect();
         let camera = self.camera_position();
@@ -335,12 +343,14 @@ impl World {
                     toggleable: t.toggleable,
                     sliceable: t.sliceable,
                     state: self.object_state(i),
-                    parent_receptacles: parent_chain(parents, i)
+                    parent_receptacles: parents
+                        .chain(i)
                         .into_iter()
                         .map(|p| self.entities[p].id.clone())
                         .collect(),
-                    receptacle_object_ids: (0..n)
-                        .filter(|&j| parents[j] == Some(i))
+                    receptacle_object_ids: parents
+                        .direct(i)
+                        .into_iter()
                         .map(|j| self.entities[j].id.clone())
                         .collect(),
                 }

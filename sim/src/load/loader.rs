@@ -6,6 +6,7 @@ use std::sync::Arc;
 
 use glam::{Vec2, Vec3};
 
+use super::install_dirs::default_assets_dir;
 use crate::catalogue::{Catalogue, Placement};
 use crate::diagnostic::Diagnostic;
 use crate::error::SimError;
@@ -27,7 +28,8 @@ pub const SETTLE_DRIFT_M: f32 = 0.03;
 pub struct LoadOptions {
     /// Object types. Default: the bundled catalogue.
     pub catalogue: Arc<Catalogue>,
-    /// Folder that asset paths in scenes are relative to. Default: the repository's `assets/`.
+    /// Folder that asset paths in scenes are relative to. Default: [`default_assets_dir`]
+    /// (`$HEARTH_ASSETS`, next to the binary, an installed prefix, the source tree).
     pub assets_dir: PathBuf,
     /// Agent constants used by the start and reachability checks. Default: AI2-THOR's.
     pub agent: AgentConfig,
@@ -44,13 +46,6 @@ impl Default for LoadOptions {
             physics: PhysicsConfig::default(),
         }
     }
-}
-
-/// `$HEARTH_ASSETS` if set, else the `assets/` folder of the source tree Hearth was built from.
-pub fn default_assets_dir() -> PathBuf {
-    std::env::var_os("HEARTH_ASSETS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets"))
 }
 
 /// Reads, parses and validates the scene at `path`.

@@ -66,7 +66,9 @@ pub struct PhysicsWorld {
     bodies: Vec<rp::RigidBodyHandle>,
     /// Every collider of each entity (one for plain entities, one per box for articulated ones).
     colliders: Vec<Vec<rp::ColliderHandle>>,
-    /// For articulated entities, the kinematic body of each joint's moving link.
+    /// For articulated entities, the body of each joint's moving link: fixed, and moved
+    /// only by teleporting it to the joint's pose (a kinematic body let objects resting on a
+    /// closed drawer's tray fall through it while flagged asleep).
     joint_bodies: Vec<Vec<rp::RigidBodyHandle>>,
     /// Set by any pose change: the next settle steps at least once so scene queries see it.
     dirty: bool,
@@ -416,7 +418,7 @@ fn joint_frame(
 }
 
 /// Inserts entity `i`: a fixed body for furniture (with one collider per box of an articulated
-/// model's root link, and a kinematic body per joint), a dynamic one for objects.
+/// model's root link, and a fixed body per joint that only teleports), a dynamic one for objects.
 fn insert_entity(
     world: &mut rp::PhysicsWorld,
     i: usize,
@@ -468,7 +470,7 @@ fn insert_entity(
     let mut joints = Vec::new();
     for j in &model.joints {
         let frame = joint_frame(&e.pose, model, j, e.size_m, if open { 1.0 } else { 0.0 });
-        let jb = world.insert_body(rp::RigidBodyBuilder::kinematic_position_based().pose(frame));
+        let jb = world.insert_body(rp::RigidBodyBuilder::fixed().pose(frame));
         for b in &model.links[j.child].boxes {
             let local = rp::Pose::from_translation(b.centre * scale);
             cols.push(

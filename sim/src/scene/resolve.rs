@@ -636,8 +636,9 @@ pub(crate) fn check_asset_path(asset: &str, assets_dir: &Path) -> Result<(), Str
     }
     if !assets_dir.join(p).is_file() {
         return Err(format!(
-            "asset {asset:?} not found in {}",
-            assets_dir.display()
+            "asset {asset:?} not found in {} ({})",
+            assets_dir.display(),
+            crate::load::where_looked("assets", crate::load::ASSETS_ENV)
         ));
     }
     Ok(())

@@ -105,18 +105,47 @@ impl Entity {
             .collect()
     }
 
-    /// The surfaces objects can rest on in or on this entity at `pose`: for articulated
-    /// furniture its inner floors and shelves (closed), for others its top.
-    pub fn surfaces_at(&self, pose: &Pose) -> Vec<OrientedBox> {
+    /// The surfaces objects can rest on in or on this entity at `pose` with its joints at
+    /// `openness`: for articulated furniture its inner floors and shelves, those of the fixed
+    /// body and those that slide out with a drawer's tray; for others its top.
+    pub fn surfaces_at(&self, pose: &Pose, openness: f32) -> Vec<OrientedBox> {
         // Pickupable articulated objects are one solid box to physics: things rest on top.
-        if self.model.is_none() || self.kind == EntityKind::Object {
+        let Some(model) = self
+            .model
+            .as_ref()
+            .filter(|_| self.kind == EntityKind::Furniture)
+        else {
             return vec![self.bounds_at(pose)];
-        }
+        };
         let top = pose.position.y + self.size_m.y - 0.01;
-        self.parts_at(pose, 0.0)
+        let holds = |link: usize| link == 0 || model.slides(link);
+        self.parts_at(pose, openness)
             .into_iter()
-            .filter(|(link, b, _)| *link == 0 && b.top() < top && b.half_extents.y < 0.05)
+            .filter(|(link, b, _)| holds(*link) && b.top() < top && b.half_extents.y < 0.05)
             .map(|(_, b, _)| b)
+            .collect()
+    }
+
+    /// How far each link's floor moves between `from` and `to` openness, metres, for the
+    /// links that slide (a drawer's tray): what its contents move by.
+    pub fn slide_between(&self, pose: &Pose, from: f32, to: f32) -> Vec<(usize, Vec3)> {
+        let Some(model) = self
+            .model
+            .as_ref()
+            .filter(|_| self.kind == EntityKind::Furniture)
+        else {
+            return Vec::new();
+        };
+        let scale = model.scale_for(self.size_m);
+        model
+            .joints
+            .iter()
+            .filter(|j| j.kind == crate::articulation::JointKind::Prismatic)
+            .map(|j| {
+                let (a, _) = j.frame(scale, from);
+                let (b, _) = j.frame(scale, to);
+                (j.child, pose.transform_point(b) - pose.transform_point(a))
+            })
             .collect()
     }
 }
