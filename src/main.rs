@@ -29,6 +29,9 @@ enum Command {
     Gen(commands::generate::GenArgs),
     /// Run an agent closed-loop on a dataset split and score it (SR, GC, PLWSR, PLWGC).
     Eval(commands::eval::EvalArgs),
+    /// Questions about a generated dataset as a whole (coverage of ALFRED's task distribution).
+    #[command(subcommand)]
+    Dataset(commands::dataset::DatasetCommand),
     /// Re-execute an episode from its traj_data.json and verify its final state and goal.
     Replay(commands::replay::ReplayArgs),
     /// Train and evaluate MCR-Agent's language modules (PCC, OEM) on ALFRED's instructions.
@@ -52,6 +55,7 @@ fn main() -> ExitCode {
         Command::Bench(args) => commands::bench::run(args),
         Command::Gen(args) => commands::generate::run(args),
         Command::Eval(args) => commands::eval::run(args),
+        Command::Dataset(cmd) => commands::dataset::run(cmd),
         Command::Replay(args) => commands::replay::run(args),
         Command::Lang(cmd) => commands::lang::run(cmd),
     };

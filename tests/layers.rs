@@ -11,6 +11,7 @@ const ORDER: [&str; 26] = [
     "geometry",
     "rng",
     "diagnostic",
+    "install_dirs",
     "error",
     "state",
     "action",

@@ -5,7 +5,8 @@
 //! Data flows one way, and modules import only from the layers below their own (the test
 //! `tests/layers.rs` holds every `crate::` import to this order):
 //!
-//! 1. plain types: [`types`], [`geometry`], [`rng`], [`diagnostic`], [`error`], [`state`],
+//! 1. plain types: [`types`], [`geometry`], [`rng`], [`diagnostic`], [`install_dirs`] (where
+//!    the bundled assets and scenes are), [`error`], [`state`],
 //!    [`action`];
 //! 2. data: the [`catalogue`], URDF [`articulation`], [`scene`]s (file format, resolution);
 //! 3. the world's machinery: [`physics`] (the only module that names rapier), [`navigation`],
@@ -35,6 +36,7 @@ pub mod evaluation;
 pub mod expert;
 pub mod generate;
 pub mod geometry;
+pub mod install_dirs;
 pub mod language;
 pub mod load;
 pub mod metrics;

@@ -25,6 +25,25 @@ impl Rng {
     pub fn below(&mut self, n: usize) -> usize {
         ((self.next_u64() as u128 * n as u128) >> 64) as usize
     }
+
+    /// An index in `0..weights.len()` drawn with probability proportional to its weight
+    /// (weights finite and ≥ 0, not all 0; else uniform).
+    pub fn weighted(&mut self, weights: &[f64]) -> usize {
+        let total: f64 = weights.iter().sum();
+        if !(total.is_finite() && total > 0.0) {
+            return self.below(weights.len());
+        }
+        // 53 random bits: a uniform number in [0, total).
+        let u = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * total;
+        let mut acc = 0.0;
+        for (i, w) in weights.iter().enumerate() {
+            acc += w;
+            if u < acc {
+                return i;
+            }
+        }
+        weights.iter().rposition(|w| *w > 0.0).unwrap_or(0)
+    }
 }
 
 #[cfg(test)]
@@ -42,5 +61,16 @@ mod tests {
         assert_eq!(a, b);
         let mut r = Rng::new(1);
         assert!((0..1000).all(|_| r.below(5) < 5));
+    }
+
+    #[test]
+    fn weighted_draws_follow_the_weights() {
+        let mut r = Rng::new(3);
+        let mut hits = [0u32; 3];
+        for _ in 0..10_000 {
+            hits[r.weighted(&[1.0, 0.0, 3.0])] += 1;
+        }
+        assert_eq!(hits[1], 0);
+        assert!((7_200..7_800).contains(&hits[2]), "{hits:?}");
     }
 }

@@ -46,6 +46,9 @@ pub struct GenArgs {
     /// Annotations per episode.
     #[arg(long, default_value_t = 3)]
     pub annotations: usize,
+    /// Exit 0 even when some indices had no solvable task (they are listed either way).
+    #[arg(long)]
+    pub allow_fewer: bool,
     #[command(flatten)]
     pub env: super::EpisodeArgs,
 }
@@ -124,6 +127,7 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
     let expert = ExpertConfig::default();
     let bar = progress(todo.len() as u64, "episodes");
     let failures = AtomicUsize::new(0);
+    let failed = std::sync::Mutex::new(Vec::<u64>::new());
     let started = Instant::now();
     let written: anyhow::Result<Vec<()>> = pool.install(|| {
         todo.par_iter()
@@ -144,6 +148,7 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
                         Ok(rec) => write_episode(&args.out, &args.split, rec)?,
                         Err(e) => {
                             failures.fetch_add(1, Ordering::Relaxed);
+                            failed.lock().expect("not poisoned").push(index);
                             bar.suspend(|| eprintln!("warning: {e}"));
                             Marker {
                                 index,
@@ -184,7 +189,30 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
         }
     );
     write_manifest(&args.out, args.seed)?;
-    Ok(ExitCode::SUCCESS)
+    let mut failed = failed.into_inner().expect("not poisoned");
+    if failed.is_empty() {
+        return Ok(ExitCode::SUCCESS);
+    }
+    failed.sort_unstable();
+    let list: Vec<String> = failed.iter().map(u64::to_string).collect();
+    eprintln!(
+        "{} of {} episodes made; no solvable task for indices {} (each one's reason is printed \
+         above and kept in {}/<index>.json){}",
+        made,
+        todo.len(),
+        list.join(", "),
+        dataset.index_dir(&args.split).display(),
+        if args.allow_fewer {
+            ""
+        } else {
+            "; pass --allow-fewer to accept fewer episodes"
+        }
+    );
+    Ok(if args.allow_fewer {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
 }
 
 /// Writes an episode's files (frames first, `traj_data.json` last) and returns its marker.

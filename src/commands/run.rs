@@ -45,7 +45,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     );
     // 2. Expert demonstrations of an unseen split.
     let data = args.out.join("data");
-    super::generate::run(super::generate::GenArgs {
+    let made = super::generate::run(super::generate::GenArgs {
         split: args.split.clone(),
         episodes: args.episodes,
         out: data.clone(),
@@ -54,8 +54,12 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         frames: false,
         seed: 0,
         annotations: 3,
+        allow_fewer: false,
         env: super::EpisodeArgs::default(),
     })?;
+    if made != ExitCode::SUCCESS {
+        return Ok(made);
+    }
     // 3. The expert, closed-loop, under ALFRED's limits.
     let results = args.out.join("results.json");
     super::eval::run(super::eval::EvalArgs {

@@ -10,8 +10,8 @@ use crate::language::annotate;
 use crate::navigation::random_pose;
 use crate::render::Frame;
 use crate::rng::Rng;
-use crate::scene::Scene;
-use crate::task::{TaskType, sample_task};
+use crate::scene::{RoomType, Scene};
+use crate::task::{AlfredTasks, Inventory, TaskType, sample_task};
 use crate::types::AgentPose;
 use hearth_api::SceneRef;
 use hearth_api::dataset::{
@@ -52,6 +52,41 @@ pub fn task_type_of(index: u64) -> TaskType {
     TaskType::ALL[(index % TaskType::ALL.len() as u64) as usize]
 }
 
+/// Which of the scenes that fit its task type (their room types `rooms`, in split order) episode
+/// `index` uses on attempt `attempt`. A room type is chosen by its share of ALFRED's training
+/// tasks of that type (among the room types the split has scenes of), then one of its scenes;
+/// both are read off one low-discrepancy sequence (the golden ratio's) over the episodes' rounds
+/// of the seven task types, so that a split follows ALFRED's room shares and spreads its
+/// episodes evenly over each room type's scenes. A retry moves along the sequence.
+pub fn scene_slot(task_type: TaskType, index: u64, attempt: u64, rooms: &[RoomType]) -> usize {
+    const GOLDEN: f64 = 0.618_033_988_749_894_8;
+    let alfred = AlfredTasks::bundled();
+    let present: Vec<RoomType> = RoomType::ALL
+        .into_iter()
+        .filter(|r| rooms.contains(r))
+        .collect();
+    // One task more in every room type: a split's room type ALFRED lacks still gets a few.
+    let weights: Vec<f64> = present
+        .iter()
+        .map(|&r| alfred.room_count(task_type, r) as f64 + 1.0)
+        .collect();
+    let total: f64 = weights.iter().sum();
+    let round = index / TaskType::ALL.len() as u64 + attempt * 7_919;
+    let offset = task_type as u64 as f64 / TaskType::ALL.len() as f64;
+    let u = (round as f64 * GOLDEN + offset).fract();
+    let mut from = 0.0;
+    for (&room, w) in present.iter().zip(&weights) {
+        let share = w / total;
+        if u < from + share || room == *present.last().expect("a room type fits") {
+            let within = ((u - from) / share).clamp(0.0, 1.0 - 1e-12);
+            let scenes: Vec<usize> = (0..rooms.len()).filter(|&i| rooms[i] == room).collect();
+            return scenes[(within * scenes.len() as f64) as usize];
+        }
+        from += share;
+    }
+    0
+}
+
 /// The seed of attempt `attempt` of episode `index` of `split`.
 pub fn episode_seed(seed: u64, split: &str, index: u64, attempt: u64) -> u64 {
     let mut h = seed ^ 0xA076_1D64_78BD_642F;
@@ -65,8 +100,9 @@ pub fn episode_seed(seed: u64, split: &str, index: u64, attempt: u64) -> u64 {
     Rng::new(h).next_u64()
 }
 
-/// Makes episode `req.index`: the task type comes from the index (the seven in turn, so
-/// splits are balanced), the rest from the episode's seed. `env` must be configured with
+/// Makes episode `req.index`: the task type and the scene come from the index (the seven types
+/// in turn, and the scenes fitting the type in turn, so splits are balanced), the rest from the
+/// episode's seed. `env` must be configured with
 /// rendering on; it is reset to the chosen scenes.
 pub fn record_episode(
     env: &mut Option<Env>,
@@ -85,24 +121,33 @@ pub fn record_episode(
             req.split
         )));
     }
+    let rooms: Vec<RoomType> = fitting.iter().map(|(_, s)| s.room_type).collect();
+    let inventory = Inventory::of(fitting.iter().map(|(_, s)| s.as_ref()));
     let mut last_error = String::new();
     for attempt in 0..req.max_attempts as u64 {
         let seed = episode_seed(req.seed, req.split, req.index, attempt);
         let mut rng = Rng::new(seed);
-        let (scene_ref, scene) = fitting[rng.below(fitting.len())];
+        let (scene_ref, scene) = fitting[scene_slot(task_type, req.index, attempt, &rooms)];
         let env = start(env, config, scene.clone(), seed)?;
         let Some(pose) = draw_start(env, &mut rng) else {
             last_error = format!("{}: nowhere to start", scene.name);
             continue;
         };
         let start_metadata = env.metadata();
-        let Some(task) = sample_task(scene, &start_metadata, task_type, &mut rng) else {
+        let Some(task) = sample_task(scene, &inventory, &start_metadata, task_type, &mut rng)
+        else {
             last_error = format!("{}: no {task_type} task", scene.name);
             continue;
         };
         let demo = match solve(env, &task, req.expert) {
             Ok(d) => d,
             Err(e) => {
+                if std::env::var_os("DBG_GEN").is_some() {
+                    eprintln!(
+                        "FAIL\t{}\t{}\t{}\t{}\t{e}",
+                        scene.name, task.task_type, task.object_target, task.parent_target
+                    );
+                }
                 last_error = format!("{}: {e}", scene.name);
                 continue;
             }
@@ -228,4 +273,38 @@ pub fn replay_frames(
     }
     frames.extend(env.frame().cloned());
     Ok(frames)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn regression_episodes_were_spread_unevenly_over_a_splits_scenes() {
+        // Three kitchens and two bathrooms: pick-and-place goes to each room type by ALFRED's
+        // share (141 kitchen, 350 bathroom training tasks), and evenly over each type's scenes.
+        use RoomType::{Bathroom, Kitchen};
+        let rooms = [Kitchen, Bathroom, Kitchen, Bathroom, Kitchen];
+        let mut per_scene = [0usize; 5];
+        let rounds = 700u64;
+        for round in 0..rounds {
+            let index = round * TaskType::ALL.len() as u64;
+            per_scene[scene_slot(TaskType::PickAndPlaceSimple, index, 0, &rooms)] += 1;
+        }
+        let kitchens = per_scene[0] + per_scene[2] + per_scene[4];
+        let share = kitchens as f64 / rounds as f64;
+        assert!(
+            (share - 142.0 / 493.0).abs() < 0.01,
+            "kitchen share {share}"
+        );
+        for (a, b) in [(0, 2), (2, 4), (1, 3)] {
+            assert!(per_scene[a].abs_diff(per_scene[b]) <= 2, "{per_scene:?}");
+        }
+        // A room type ALFRED never has for a task type gets next to none.
+        let heat = (0..rounds)
+            .map(|r| scene_slot(TaskType::PickHeatThenPlaceInRecep, r * 7, 0, &rooms))
+            .filter(|&s| rooms[s] == Bathroom)
+            .count();
+        assert!(heat < 5, "{heat}");
+    }
 }

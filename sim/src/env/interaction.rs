@@ -258,29 +258,43 @@ impl World {
         let camera = self.camera_position();
         let mut candidates: Vec<(f32, Pose)> = Vec::new();
         for s in self.entities[r].surfaces_at(&rpose, self.openness(r)) {
-            let room = (s.half_extents - Vec3::new(half.x.max(half.z), 0.0, half.x.max(half.z)))
-                .max(Vec3::ZERO);
-            // At most 81 spots along each side: long counters get a coarser grid, not a shorter one.
-            let spacing = |extent: f32| PUT_SPACING_M.max(extent / 40.0);
-            let (sx, sz) = (spacing(room.x), spacing(room.z));
-            let (nx, nz) = ((room.x / sx).floor() as i32, (room.z / sz).floor() as i32);
-            for ix in -nx..=nx {
-                for iz in -nz..=nz {
-                    let local = Vec3::new(ix as f32 * sx, s.half_extents.y, iz as f32 * sz);
-                    let on = Pose {
-                        position: s.center,
-                        yaw_deg: s.yaw_deg,
-                    }
-                    .transform_point(local)
-                        + Vec3::new(0.0, 0.001, 0.0);
-                    let d = (on + Vec3::new(0.0, half.y, 0.0)).distance(camera);
-                    candidates.push((
-                        d,
-                        Pose {
-                            position: on,
+            // Along the surface's axes, then turned a quarter: a long spatula fits a narrow
+            // shelf lengthwise.
+            let turns = [
+                (0.0, Vec3::new(half.x, 0.0, half.z)),
+                (90.0, Vec3::new(half.z, 0.0, half.x)),
+            ];
+            let fits = |foot: Vec3| foot.x <= s.half_extents.x && foot.z <= s.half_extents.z;
+            let any_fits = turns.iter().any(|(_, f)| fits(*f));
+            for (k, &(turn_deg, foot)) in turns.iter().enumerate() {
+                // A square footprint needs no turn; one that fits neither way gets the centre.
+                if (k == 1 && (half.x - half.z).abs() < 1e-4) || (any_fits && !fits(foot)) {
+                    continue;
+                }
+                let room = (s.half_extents - foot).max(Vec3::ZERO);
+                // At most 81 spots along each side: long counters get a coarser grid, not a
+                // shorter one.
+                let spacing = |extent: f32| PUT_SPACING_M.max(extent / 40.0);
+                let (sx, sz) = (spacing(room.x), spacing(room.z));
+                let (nx, nz) = ((room.x / sx).floor() as i32, (room.z / sz).floor() as i32);
+                for ix in -nx..=nx {
+                    for iz in -nz..=nz {
+                        let local = Vec3::new(ix as f32 * sx, s.half_extents.y, iz as f32 * sz);
+                        let on = Pose {
+                            position: s.center,
                             yaw_deg: s.yaw_deg,
-                        },
-                    ));
+                        }
+                        .transform_point(local)
+                            + Vec3::new(0.0, 0.001, 0.0);
+                        let d = (on + Vec3::new(0.0, half.y, 0.0)).distance(camera);
+                        candidates.push((
+                            d + turn_deg * 1e-4,
+                            Pose {
+                                position: on,
+                                yaw_deg: s.yaw_deg + turn_deg,
+                            },
+                        ));
+                    }
                 }
             }
         }

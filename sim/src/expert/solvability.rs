@@ -32,7 +32,13 @@ pub fn solve_some(
     (0..tries).find_map(|k| {
         let mut rng = Rng::new(k * 131 + task_type as u64);
         env.reset(scene.clone(), k);
-        let task = sample_task(scene, &env.metadata(), task_type, &mut rng)?;
+        let task = sample_task(
+            scene,
+            &crate::task::Inventory::of([scene.as_ref()]),
+            &env.metadata(),
+            task_type,
+            &mut rng,
+        )?;
         solve(env, &task, &ExpertConfig::default()).ok()
     })
 }

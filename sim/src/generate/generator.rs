@@ -106,11 +106,40 @@ fn required_objects(room: RoomType) -> &'static [&'static str] {
     }
 }
 
+/// The tray floor of `assets/urdf/drawer.urdf`: its top over the drawer's bottom, and its width
+/// and depth, as fractions of the model's height, width and depth.
+const DRAWER_FLOOR: (f32, f32, f32) = (0.02 / 0.18, 0.46 / 0.5, 0.455 / 0.5);
+/// The inner floor of `assets/urdf/safe.urdf`, likewise.
+const SAFE_FLOOR: (f32, f32, f32) = (0.04 / 0.45, 0.37 / 0.45, 0.36 / 0.45);
+/// A drawer's size (width, height, depth) in kitchens' counter runs and on side tables, metres.
+const DRAWER_SIZE_M: (f32, f32, f32) = (0.6, 0.2, 0.55);
+const SMALL_DRAWER_SIZE_M: (f32, f32, f32) = (0.45, 0.18, 0.4);
+/// Least chance of each receptacle ALFRED's tasks use that rooms rarely have (carts, ottomans,
+/// safes, shelves): frequent enough that every split's scenes have some, while the task sampler
+/// keeps their share of tasks near ALFRED's.
+const MIN_RARE_CHANCE: f32 = 0.35;
+
+/// The height free over the inner floor of what encloses its contents (drawers, safes), metres:
+/// what is stocked there must fit under the lid.
+fn headroom_m(owner: &str) -> f32 {
+    match owner {
+        // The smaller drawer: 0.145 m between the tray floor and the top, less a margin.
+        "Drawer" => 0.13,
+        "Safe" => 0.33,
+        _ => f32::INFINITY,
+    }
+}
+
 struct Gen<'a> {
     cat: &'a Catalogue,
     rng: Rng,
+    /// A stream of its own for the receptacles added to the original layouts (drawers, shelves,
+    /// safes, carts, ottomans), so that those layouts keep their draws.
+    extra: Rng,
     room: RoomType,
     l: Layout,
+    /// Objects to stock besides the room's usual ones (toilet paper kept off its hanger).
+    wanted: Vec<String>,
 }
 
 impl Gen<'_> {
@@ -129,12 +158,155 @@ impl Gen<'_> {
         (self.rng.below(10_000) as f32) < p * 10_000.0
     }
 
+    /// A draw from the extra stream.
+    fn extra_chance(&mut self, p: f32) -> bool {
+        (self.extra.below(10_000) as f32) < p * 10_000.0
+    }
+
+    /// An inner floor objects can be stocked on: of a piece at (x, y, z) turned `yaw`, of size
+    /// `size`, whose floor is `floor` (top, width, depth as fractions of the size).
+    fn inner_floor(
+        &mut self,
+        owner: &str,
+        (x, y, z, yaw): (f32, f32, f32, f32),
+        size: (f32, f32, f32),
+        floor: (f32, f32, f32),
+    ) {
+        let (hw, hd) = (size.0 * floor.1 / 2.0 - 0.02, size.2 * floor.2 / 2.0 - 0.02);
+        let turned = (yaw / 90.0).round() as i32 % 2 != 0;
+        let rect = if turned {
+            Rect::around(x, z, hd, hw)
+        } else {
+            Rect::around(x, z, hw, hd)
+        };
+        self.l.surfaces.push(Surface {
+            rect,
+            yaw: crate::types::wrap_deg(yaw),
+            top_m: y + size.1 * floor.0,
+            owner: owner.into(),
+            taken: Vec::new(),
+        });
+    }
+
+    /// A drawer of `size` standing at (x, y, z) turned `yaw` (on a cabinet, a side table).
+    fn drawer_at(&mut self, x: f32, y: f32, z: f32, yaw: f32, size: (f32, f32, f32)) {
+        self.l
+            .furniture
+            .push(item("Drawer", x, y, z, yaw, Some(size)));
+        let turned = (yaw / 90.0).round() as i32 % 2 != 0;
+        let rect = if turned {
+            Rect::around(x, z, size.2 / 2.0, size.0 / 2.0)
+        } else {
+            Rect::around(x, z, size.0 / 2.0, size.2 / 2.0)
+        };
+        self.l.furniture_tops.push((rect, y + size.1));
+        self.inner_floor("Drawer", (x, y, z, yaw), size, DRAWER_FLOOR);
+    }
+
+    /// A chest against a wall: a drawer standing on a `base` (a side table, a low cabinet) of
+    /// its footprint, whose top it covers.
+    fn chest(&mut self, base: &str, base_height_m: f32) -> bool {
+        let (w, h, d) = SMALL_DRAWER_SIZE_M;
+        let Some((x, z, yaw)) = self.extra_wall_piece(base, Some((w, base_height_m, d))) else {
+            return false;
+        };
+        // The drawer covers the base's top: nothing is stocked there.
+        if let Some(top) = self.l.surfaces.last_mut().filter(|s| s.owner == base) {
+            top.taken.push(top.rect);
+        }
+        self.drawer_at(x, base_height_m, z, yaw, (w, h, d));
+        true
+    }
+
+    /// A shelf on a wall at a reachable height, with its top as a surface.
+    fn wall_shelf(&mut self) {
+        let (w, h, d) = self.size("Shelf");
+        let y = 1.0 + 0.05 * self.extra.below(5) as f32;
+        if let Some((x, z, yaw)) = self.l.hang(&mut self.extra, w, h, d, y, 40) {
+            self.l.furniture.push(item("Shelf", x, y, z, yaw, None));
+            let turned = (yaw / 90.0).round() as i32 % 2 != 0;
+            let (hw, hd) = (w / 2.0 - 0.03, d / 2.0 - 0.03);
+            let rect = if turned {
+                Rect::around(x, z, hd, hw)
+            } else {
+                Rect::around(x, z, hw, hd)
+            };
+            self.l.surfaces.push(Surface {
+                rect,
+                yaw,
+                top_m: y + h,
+                owner: "Shelf".into(),
+                taken: Vec::new(),
+            });
+        }
+    }
+
+    /// A safe against a wall, its inner floor a surface.
+    fn safe(&mut self) {
+        let size = self.size("Safe");
+        if let Some((x, z, yaw)) = self.extra_wall_piece("Safe", None) {
+            self.inner_floor("Safe", (x, 0.0, z, yaw), size, SAFE_FLOOR);
+        }
+    }
+
+    /// The receptacles ALFRED's tasks use that the original layouts lacked or rarely had:
+    /// drawers, shelves, safes, carts, ottomans, side tables in kitchens, each with a chance
+    /// from its room type's frequency.
+    fn extra_receptacles(&mut self) {
+        let rare = |f: f32| f.max(MIN_RARE_CHANCE);
+        match self.room {
+            RoomType::Kitchen => {
+                if self.extra_chance(rare(self.freq("SideTable"))) {
+                    self.extra_wall_piece("SideTable", None);
+                }
+            }
+            RoomType::LivingRoom | RoomType::Bedroom => {
+                if self.extra_chance(self.freq("Drawer")) {
+                    self.chest("SideTable", 0.5);
+                }
+                if self.extra_chance(rare(self.freq("Safe"))) {
+                    self.safe();
+                }
+                if self.room == RoomType::LivingRoom
+                    && self.extra_chance(rare(self.freq("Ottoman")))
+                {
+                    self.extra_wall_piece("Ottoman", None);
+                }
+            }
+            RoomType::Bathroom => {
+                if self.extra_chance(self.freq("Drawer")) {
+                    self.chest("Cabinet", 0.6);
+                }
+                if self.extra_chance(rare(self.freq("Cart"))) {
+                    self.extra_wall_piece("Cart", None);
+                }
+            }
+        }
+        if self.extra_chance(rare(self.freq("Shelf"))) {
+            self.wall_shelf();
+        }
+    }
+
     /// A floor piece against a wall; adds its top as a surface when it is a receptacle.
     fn wall_piece(&mut self, kind: &str, size: Option<(f32, f32, f32)>) -> Option<(f32, f32, f32)> {
         let (w, h, d) = size.unwrap_or_else(|| self.size(kind));
         let (x, z, yaw, rect) = self
             .l
             .place_on_wall(&mut self.rng, &[0, 1, 2, 3], w, d, 60)?;
+        self.add_furniture(kind, x, 0.0, z, yaw, size, rect, h);
+        Some((x, z, yaw))
+    }
+
+    /// [`Gen::wall_piece`] drawn from the extra stream.
+    fn extra_wall_piece(
+        &mut self,
+        kind: &str,
+        size: Option<(f32, f32, f32)>,
+    ) -> Option<(f32, f32, f32)> {
+        let (w, h, d) = size.unwrap_or_else(|| self.size(kind));
+        let (x, z, yaw, rect) = self
+            .l
+            .place_on_wall(&mut self.extra, &[0, 1, 2, 3], w, d, 60)?;
         self.add_furniture(kind, x, 0.0, z, yaw, size, rect, h);
         Some((x, z, yaw))
     }
@@ -236,19 +408,30 @@ impl Gen<'_> {
             let t = t0 + 0.3 + u as f32 * 0.6;
             let (x, z, yaw, _) = self.l.against(wall, t, 0.6, 0.55);
             let kind = if u == sink { "Sink" } else { "Cabinet" };
-            self.l
-                .furniture
-                .push(item(kind, x, 0.0, z, yaw, Some((0.6, 0.85, 0.55))));
+            // Some cabinets are a drawer over a lower cabinet.
+            let with_drawer =
+                u != sink && u != stove && self.extra_chance(self.freq("Drawer") * 0.5);
+            if with_drawer {
+                let (_, dh, _) = DRAWER_SIZE_M;
+                self.l
+                    .furniture
+                    .push(item(kind, x, 0.0, z, yaw, Some((0.6, 0.85 - dh, 0.55))));
+                self.drawer_at(x, 0.85 - dh, z, yaw, DRAWER_SIZE_M);
+            } else {
+                self.l
+                    .furniture
+                    .push(item(kind, x, 0.0, z, yaw, Some((0.6, 0.85, 0.55))));
+            }
             let (sx, sz, _, _) = self.l.against(wall, t, 0.6, 0.65);
             if u == sink {
-                let (_, _, _, brect) = self.l.against(wall, t, 0.45, 0.7);
+                let (_, _, _, brect) = self.l.against(wall, t, 0.54, 0.7);
                 self.l.furniture.push(item(
                     "SinkBasin",
                     sx,
                     0.87,
                     sz,
                     yaw,
-                    Some((0.45, 0.04, 0.38)),
+                    Some((0.54, 0.04, 0.40)),
                 ));
                 let (fx, fz, _, _) = self.l.against(wall, t, 0.06, 0.1);
                 self.l
@@ -257,8 +440,8 @@ impl Gen<'_> {
                 let basin = Rect::around(
                     sx,
                     sz,
-                    if wall.is_multiple_of(2) { 0.225 } else { 0.19 },
-                    if wall.is_multiple_of(2) { 0.19 } else { 0.225 },
+                    if wall.is_multiple_of(2) { 0.27 } else { 0.2 },
+                    if wall.is_multiple_of(2) { 0.2 } else { 0.27 },
                 );
                 self.l.surfaces.push(Surface {
                     rect: basin,
@@ -317,6 +500,7 @@ impl Gen<'_> {
             RoomType::Bathroom => self.furnish_bathroom(),
         };
         if placed {
+            self.extra_receptacles();
             self.hang_wall_pieces();
         }
         placed
@@ -535,7 +719,13 @@ impl Gen<'_> {
                 let (s, c) = crate::types::sin_cos_deg(hyaw);
                 let (px, pz) = (hx + s * 0.05, hz + c * 0.05);
                 self.l.furniture.push(item(holder, px, y, pz, hyaw, None));
-                self.l.objects.push(item(held, px, y + h, pz, hyaw, None));
+                // Half the toilet paper hangers start empty, the paper elsewhere: putting it
+                // on the hanger is one of ALFRED's tasks.
+                if holder == "ToiletPaperHanger" && self.extra_chance(0.5) {
+                    self.wanted.push(held.to_string());
+                } else {
+                    self.l.objects.push(item(held, px, y + h, pz, hyaw, None));
+                }
             }
         }
     }
@@ -562,7 +752,9 @@ impl Gen<'_> {
         let mut kinds: Vec<String> = required_objects(self.room)
             .iter()
             .map(|s| s.to_string())
+            .chain(self.wanted.iter().cloned())
             .collect();
+        let required = required + self.wanted.len();
         let optional: Vec<(String, f32)> = self
             .cat
             .types()
@@ -574,7 +766,7 @@ impl Gen<'_> {
             if self.chance(*f) {
                 kinds.push(name.clone());
             }
-            if *f >= 0.9 && self.chance(0.4) {
+            if *f >= 0.5 && self.chance(0.4) {
                 kinds.push(name.clone());
             }
         }
@@ -652,7 +844,11 @@ impl Gen<'_> {
                 }
                 continue;
             }
-            let accepts = |owner: &str| self.cat.by_name(owner).is_some_and(|o| o.accepts(&kind));
+            let tall = t.size_m.1;
+            let accepts = |owner: &str| {
+                self.cat.by_name(owner).is_some_and(|o| o.accepts(&kind))
+                    && tall <= headroom_m(owner)
+            };
             let placed = self.l.place_on_surface(
                 &mut self.rng,
                 w / 2.0,
@@ -753,6 +949,8 @@ fn attempt(
     let mut g = Gen {
         cat,
         rng,
+        extra: Rng::new(seed ^ 0x4558_5452_4152_4543 ^ (room as u64 + 1).wrapping_mul(0x9E37_79B9)),
+        wanted: Vec::new(),
         room,
         l: Layout {
             width_m: width,

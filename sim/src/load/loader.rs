@@ -6,10 +6,10 @@ use std::sync::Arc;
 
 use glam::{Vec2, Vec3};
 
-use super::install_dirs::default_assets_dir;
 use crate::catalogue::{Catalogue, Placement};
 use crate::diagnostic::Diagnostic;
 use crate::error::SimError;
+use crate::install_dirs::default_assets_dir;
 use crate::navigation::{AgentConfig, Blocked, NavGraph, check_stand};
 use crate::physics::{BodyRef, PhysicsConfig, PhysicsWorld};
 use crate::scene::{EntityKind, Report, Scene, SceneFile, resolve};

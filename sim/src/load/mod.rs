@@ -1,10 +1,9 @@
 //! Loading a scene file: parse and resolve it ([`crate::scene`]), then the checks that need
 //! physics and the reachable grid (overlaps, settling, a free start, reachable receptacles).
 
-mod install_dirs;
 mod loader;
 
-pub use install_dirs::{
+pub use crate::install_dirs::{
     ASSETS_ENV, SCENES_ENV, bundled_scenes_dir, default_assets_dir, search_path, where_looked,
 };
 

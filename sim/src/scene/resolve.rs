@@ -638,7 +638,7 @@ pub(crate) fn check_asset_path(asset: &str, assets_dir: &Path) -> Result<(), Str
         return Err(format!(
             "asset {asset:?} not found in {} ({})",
             assets_dir.display(),
-            crate::load::where_looked("assets", crate::load::ASSETS_ENV)
+            crate::install_dirs::where_looked("assets", crate::install_dirs::ASSETS_ENV)
         ));
     }
     Ok(())

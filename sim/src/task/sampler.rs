@@ -7,7 +7,7 @@
 
 use std::collections::BTreeSet;
 
-use super::{TaskParams, TaskType, evaluate};
+use super::{AlfredTasks, TaskParams, TaskType, evaluate};
 use crate::catalogue::ObjectType;
 use crate::rng::Rng;
 use crate::scene::Scene;
@@ -149,15 +149,66 @@ pub fn candidates(scene: &Scene, task_type: TaskType) -> Vec<TaskCandidate> {
     out
 }
 
-/// Draws a task of `task_type` from `scene`'s candidates with `rng`: first an object type, then
-/// the rest, so that scenes with many receptacles do not favour their objects. Tasks whose goal
-/// the world `start` describes already meets are left out.
+/// Which types the scenes of a split have, per room type: how a draw in one scene makes up for
+/// what the split's other scenes lack.
+#[derive(Clone, Debug, Default)]
+pub struct Inventory {
+    /// Per room type: how many scenes, and in how many of them each type is.
+    rooms: std::collections::HashMap<
+        crate::scene::RoomType,
+        (usize, std::collections::HashMap<String, usize>),
+    >,
+}
+
+impl Inventory {
+    /// The inventory of `scenes`.
+    pub fn of<'a>(scenes: impl IntoIterator<Item = &'a Scene>) -> Inventory {
+        let mut inv = Inventory::default();
+        for scene in scenes {
+            let (n, types) = inv.rooms.entry(scene.room_type).or_default();
+            *n += 1;
+            let present: BTreeSet<&str> = (0..scene.entities.len())
+                .map(|i| scene.object_type(i).name.as_str())
+                .collect();
+            for t in present {
+                *types.entry(t.to_string()).or_insert(0) += 1;
+            }
+        }
+        inv
+    }
+
+    /// The share of the room type's scenes that have type `name` (1 where it is not known).
+    pub fn share(&self, room: crate::scene::RoomType, name: &str) -> f64 {
+        match self.rooms.get(&room) {
+            Some((n, types)) if *n > 0 => {
+                (types.get(name).copied().unwrap_or(0).max(1) as f64 / *n as f64).min(1.0)
+            }
+            _ => 1.0,
+        }
+    }
+}
+
+/// Weight of a candidate ALFRED's training tasks never have (each that they have weighs its
+/// number of tasks): such tasks stay possible, in scenes that allow nothing else, but rare.
+pub const UNSEEN_WEIGHT: f64 = 0.5;
+
+/// Draws a task of `task_type` from `scene`'s candidates with `rng`, towards ALFRED's training
+/// distribution: first an object (sliced or not) weighted by how many of ALFRED's tasks of the
+/// type in the scene's room type are about it, then the rest weighted by how many have exactly those parameters (each
+/// plus [`UNSEEN_WEIGHT`]). Each weight is divided by the share of the split's scenes of this
+/// room type that have the object (the receptacle): what only a few scenes have is drawn more
+/// often where it is, so that the split as a whole comes near ALFRED's shares. Drawing the
+/// object first keeps scenes with many receptacles from favouring their objects. Tasks whose
+/// goal the world `start` describes already meets are left out.
 pub fn sample_task(
     scene: &Scene,
+    inventory: &Inventory,
     start: &Metadata,
     task_type: TaskType,
     rng: &mut Rng,
 ) -> Option<TaskParams> {
+    let alfred = AlfredTasks::bundled();
+    let room = scene.room_type;
     let all: Vec<TaskCandidate> = candidates(scene, task_type)
         .into_iter()
         .filter(|c| !evaluate(&c.params, start).success)
@@ -170,10 +221,24 @@ pub fn sample_task(
     if objects.is_empty() {
         return None;
     }
-    let pick = objects[rng.below(objects.len())];
+    let weights: Vec<f64> = objects
+        .iter()
+        .map(|&(o, sliced)| {
+            (alfred.object_count(room, task_type, o, sliced) as f64 + UNSEEN_WEIGHT)
+                / inventory.share(room, o)
+        })
+        .collect();
+    let pick = objects[rng.weighted(&weights)];
     let with: Vec<&TaskCandidate> = all
         .iter()
         .filter(|c| (c.params.object_target.as_str(), c.params.object_sliced) == pick)
         .collect();
-    Some(with[rng.below(with.len())].params.clone())
+    let weights: Vec<f64> = with
+        .iter()
+        .map(|c| {
+            (alfred.count(room, &c.params) as f64 + UNSEEN_WEIGHT)
+                / inventory.share(room, &c.params.parent_target)
+        })
+        .collect();
+    Some(with[rng.weighted(&weights)].params.clone())
 }
