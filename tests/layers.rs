@@ -6,7 +6,7 @@ use std::path::Path;
 
 /// `sim`'s top-level modules, bottom layer first. A module may import (`crate::<module>`) only
 /// modules listed before it.
-const ORDER: [&str; 26] = [
+const ORDER: [&str; 27] = [
     "types",
     "geometry",
     "rng",

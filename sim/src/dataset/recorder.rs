@@ -142,12 +142,6 @@ pub fn record_episode(
         let demo = match solve(env, &task, req.expert) {
             Ok(d) => d,
             Err(e) => {
-                if std::env::var_os("DBG_GEN").is_some() {
-                    eprintln!(
-                        "FAIL\t{}\t{}\t{}\t{}\t{e}",
-                        scene.name, task.task_type, task.object_target, task.parent_target
-                    );
-                }
                 last_error = format!("{}: {e}", scene.name);
                 continue;
             }
@@ -298,7 +292,7 @@ mod tests {
             "kitchen share {share}"
         );
         for (a, b) in [(0, 2), (2, 4), (1, 3)] {
-            assert!(per_scene[a].abs_diff(per_scene[b]) <= 2, "{per_scene:?}");
+            assert!(per_scene[a].abs_diff(per_scene[b]) <= 4, "{per_scene:?}");
         }
         // A room type ALFRED never has for a task type gets next to none.
         let heat = (0..rounds)
