@@ -122,8 +122,13 @@ fn scene_check_tasks_fails_a_bathroom_without_a_pair_for_the_two_object_task() {
     assert_eq!(code, Some(0), "{stdout}");
     let (code, stdout) = check(true, &file);
     assert_eq!(code, Some(1), "{stdout}");
+    // The file, and why: what the scene lacks for the task type.
     assert!(
-        stdout.contains("no solvable pick_two_obj_and_place task in 12 draws"),
+        stdout.contains("FAIL") && stdout.contains("bathroom_single.ron"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("no solvable pick_two_obj_and_place task: the scene lacks what it needs: two objects of one pickupable type"),
         "{stdout}"
     );
     assert!(!stdout.contains("pick_clean_then_place"), "{stdout}");

@@ -171,6 +171,8 @@ fn unreachable_receptacles_are_refused() {
         p.contains(r#"furniture[0] "SideTable_1": receptacle cannot be reached"#),
         "{p}"
     );
+    // Enough digits to see how far beyond the limit it is.
+    assert!(p.contains("m away (limit 1.500 m)"), "{p}");
     // The same two rooms with a doorway between them pass.
     let open = text.replace(
         "furniture:",
@@ -303,4 +305,59 @@ fn random_byte_mutations_never_panic() {
             let _ = load(&text);
         }
     }
+}
+
+#[test]
+fn regression_an_object_sunk_into_a_counter_was_reported_backwards_without_the_depth() {
+    let p = problems(&room(
+        r#"(type: "CounterTop", position: (1.5, 0.85, 2.6), size_m: (1.2, 0.05, 0.6))"#,
+        r#"(type: "Candle", position: (1.5, 0.885, 2.6))"#,
+    ));
+    assert!(
+        p.contains(r#"objects[0] "Candle_1": sinks 1.5 cm into CounterTop_1"#)
+            && p.contains("set its y to 0.900"),
+        "{p}"
+    );
+}
+
+#[test]
+fn regression_an_angle_out_of_range_was_called_a_coordinate() {
+    let p = problems(&room(
+        r#"(type: "SideTable", position: (0.5, 0.0, 0.5), rotation_deg: 900.0)"#,
+        "",
+    ));
+    assert!(
+        p.contains("rotation_deg 900° is outside [-360°, 360°]") && !p.contains("coordinates"),
+        "{p}"
+    );
+}
+
+#[test]
+fn regression_a_truncated_file_was_reported_as_an_unknown_field() {
+    let text = room("", r#"(type: "Apple", position: (1.0, 0.0, 1.0))"#);
+    let cut = &text[..text.find("agent").unwrap() + 1];
+    let p = problems(cut);
+    assert!(
+        p.contains("the file ends before the scene does") && p.contains("truncated"),
+        "{p}"
+    );
+}
+
+#[test]
+fn regression_a_quoted_room_type_said_only_expected_identifier() {
+    let p = problems(&room("", "").replace("room_type: Kitchen", r#"room_type: "Bathroom""#));
+    assert!(
+        p.contains("room_type must be one of Kitchen, LivingRoom, Bedroom, Bathroom"),
+        "{p}"
+    );
+}
+
+#[test]
+fn regression_a_missing_field_named_a_rust_struct_instead_of_the_item() {
+    let p = problems(&room(
+        "",
+        r#"(type: "Apple", position: (1.0, 0.0, 1.0)), (type: "Mug")"#,
+    ));
+    assert!(p.contains("objects[1]: missing field `position`"), "{p}");
+    assert!(!p.contains("ItemDesc"), "{p}");
 }

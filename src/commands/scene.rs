@@ -93,12 +93,7 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
                     failed += 1;
                     let problems: Vec<String> = unsolvable
                         .iter()
-                        .map(|t| {
-                            format!(
-                                "no solvable {t} task in {} draws",
-                                sim::expert::SOLVABILITY_TRIES
-                            )
-                        })
+                        .map(|(t, why)| format!("no solvable {t} task: {why}"))
                         .collect();
                     print_failure(file, &problems, args.json);
                 } else if args.json {
@@ -193,10 +188,10 @@ fn print_failure(file: &std::path::Path, problems: &[String], json: bool) {
 }
 
 /// The task types `scene`'s room type allows that the sampler and expert could not solve in it.
-fn unsolvable_tasks(scene: sim::Scene) -> anyhow::Result<Vec<sim::task::TaskType>> {
+fn unsolvable_tasks(scene: sim::Scene) -> anyhow::Result<Vec<(sim::task::TaskType, String)>> {
     let scene = std::sync::Arc::new(scene);
     let mut env = sim::Env::new(sim::expert::solvability_config(), scene.clone(), 0)?;
-    Ok(sim::expert::unsolvable_task_types(&mut env, &scene))
+    Ok(sim::expert::unsolvable_tasks_and_why(&mut env, &scene))
 }
 
 /// Parses `x,z,rotation_deg,horizon_deg`.

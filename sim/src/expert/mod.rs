@@ -6,5 +6,8 @@ mod viewpoint;
 
 pub use expert::{ExpertConfig, solve};
 pub use hearth_api::{Demonstration, LowAction, Subgoal, SubgoalContext, SubgoalKind};
-pub use solvability::{SOLVABILITY_TRIES, solvability_config, solve_some, unsolvable_task_types};
+pub use solvability::{
+    SOLVABILITY_TRIES, solvability_config, solve_some, solve_some_or_why, unsolvable_task_types,
+    unsolvable_tasks_and_why,
+};
 pub use viewpoint::{View, find_view};

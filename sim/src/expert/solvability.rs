@@ -6,7 +6,7 @@ use crate::env::{Env, EnvConfig};
 use crate::expert::{Demonstration, ExpertConfig, solve};
 use crate::rng::Rng;
 use crate::scene::Scene;
-use crate::task::{TaskType, sample_task};
+use crate::task::{Inventory, TaskType, candidates, sample_task};
 
 /// Draws of one task type tried before it counts as unsolvable in a scene.
 pub const SOLVABILITY_TRIES: u64 = 12;
@@ -21,7 +21,7 @@ pub fn solvability_config() -> EnvConfig {
     config
 }
 
-/// One solved task of `task_type` in `scene`, trying up to `tries` seeded draws (reset seed,
+/// Up to `tries` draws of a `task_type` task in `scene`, each solved by the expert (draw k uses
 /// sampler seed): the first demonstration the expert completes, or `None`.
 pub fn solve_some(
     env: &mut Env,
@@ -29,26 +29,94 @@ pub fn solve_some(
     task_type: TaskType,
     tries: u64,
 ) -> Option<Demonstration> {
-    (0..tries).find_map(|k| {
+    solve_some_or_why(env, scene, task_type, tries).ok()
+}
+
+/// [`solve_some`], or why not: what the scene lacks for the task type, or why the expert
+/// failed on the last draw.
+pub fn solve_some_or_why(
+    env: &mut Env,
+    scene: &Arc<Scene>,
+    task_type: TaskType,
+    tries: u64,
+) -> Result<Demonstration, String> {
+    if candidates(scene, task_type).is_empty() {
+        return Err(format!(
+            "the scene lacks what it needs: {}",
+            needs(task_type)
+        ));
+    }
+    let inventory = Inventory::of([scene.as_ref()]);
+    let mut last = String::from("every task it allows is already done at the start");
+    for k in 0..tries {
         let mut rng = Rng::new(k * 131 + task_type as u64);
         env.reset(scene.clone(), k);
-        let task = sample_task(
-            scene,
-            &crate::task::Inventory::of([scene.as_ref()]),
-            &env.metadata(),
-            task_type,
-            &mut rng,
-        )?;
-        solve(env, &task, &ExpertConfig::default()).ok()
-    })
+        let Some(task) = sample_task(scene, &inventory, &env.metadata(), task_type, &mut rng)
+        else {
+            continue;
+        };
+        match solve(env, &task, &ExpertConfig::default()) {
+            Ok(demo) => return Ok(demo),
+            Err(e) => {
+                last = format!(
+                    "{} {} → {}: {e}",
+                    task.task_type, task.object_target, task.parent_target
+                )
+            }
+        }
+    }
+    Err(format!(
+        "the expert solved none of {tries} draws (last: {last})"
+    ))
+}
+
+/// What a scene must hold for a task type, in words.
+fn needs(task_type: TaskType) -> &'static str {
+    match task_type {
+        TaskType::PickAndPlaceSimple => {
+            "a pickupable object and a fixed receptacle that accepts it"
+        }
+        TaskType::PickTwoObjAndPlace => {
+            "two objects of one pickupable type (or a sliceable one and a knife) and a fixed \
+             receptacle that accepts them"
+        }
+        TaskType::LookAtObjInLight => {
+            "a pickupable object and a DeskLamp or FloorLamp that starts off"
+        }
+        TaskType::PickCleanThenPlaceInRecep => {
+            "a SinkBasin, a Faucet, a cleanable object and another receptacle that accepts it"
+        }
+        TaskType::PickHeatThenPlaceInRecep => {
+            "a Microwave, a heatable object and another receptacle that accepts it"
+        }
+        TaskType::PickCoolThenPlaceInRecep => {
+            "a Fridge, a coolable object and another receptacle that accepts it"
+        }
+        TaskType::PickAndPlaceWithMovableRecep => {
+            "a pickupable object, a movable receptacle that holds it (bowl, plate, mug, ...) and a \
+             fixed receptacle that accepts that"
+        }
+    }
 }
 
 /// The task types `scene`'s room type allows that no draw of [`SOLVABILITY_TRIES`] could solve;
 /// empty when the scene supports every task its room type should.
 pub fn unsolvable_task_types(env: &mut Env, scene: &Arc<Scene>) -> Vec<TaskType> {
+    unsolvable_tasks_and_why(env, scene)
+        .into_iter()
+        .map(|(t, _)| t)
+        .collect()
+}
+
+/// [`unsolvable_task_types`], each with why.
+pub fn unsolvable_tasks_and_why(env: &mut Env, scene: &Arc<Scene>) -> Vec<(TaskType, String)> {
     TaskType::ALL
         .into_iter()
         .filter(|t| t.rooms().contains(&scene.room_type))
-        .filter(|&t| solve_some(env, scene, t, SOLVABILITY_TRIES).is_none())
+        .filter_map(|t| {
+            solve_some_or_why(env, scene, t, SOLVABILITY_TRIES)
+                .err()
+                .map(|why| (t, why))
+        })
         .collect()
 }

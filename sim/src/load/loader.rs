@@ -152,9 +152,52 @@ fn parse_scene_file(text: &str, report: &mut Report) -> Option<SceneFile> {
         Ok(f) => Some(f),
         Err(e) => {
             let pos = e.span.start;
-            report.at(Some((pos.line, pos.col)), e.code.to_string());
+            let message = super::parse_hints::explain(text, &e.code, (pos.line, pos.col));
+            report.at(Some((pos.line, pos.col)), message);
             None
         }
+    }
+}
+
+/// Which of two overlapping entities to blame and what to say: an object sunk into furniture
+/// is named first, with how deep it sinks and the height it should stand at; otherwise the
+/// first is inside the second.
+fn overlap_message(scene: &Scene, i: usize, j: usize) -> (String, String) {
+    let (a, b) = (&scene.entities[i], &scene.entities[j]);
+    let (object, furniture) = match (a.kind, b.kind) {
+        (EntityKind::Object, EntityKind::Furniture) => (a, b),
+        (EntityKind::Furniture, EntityKind::Object) => (b, a),
+        _ => return (a.label.clone(), format!("is inside {}", b.id)),
+    };
+    let ob = object.bounds();
+    let centre = Vec2::new(ob.center.x, ob.center.z);
+    let openness = if furniture.initial_state.is_open {
+        1.0
+    } else {
+        0.0
+    };
+    // The surface the object reaches into: the highest top of the furniture's boxes under its
+    // centre that lies between its bottom and its top.
+    let top = furniture
+        .parts_at(&furniture.pose, openness)
+        .into_iter()
+        .map(|(_, part, _)| part)
+        .filter(|p| p.footprint_contains(centre) && p.top() > ob.bottom() && p.top() <= ob.top())
+        .map(|p| p.top())
+        .fold(f32::NEG_INFINITY, f32::max);
+    if top.is_finite() {
+        let depth_cm = (top - ob.bottom()) * 100.0;
+        (
+            object.label.clone(),
+            format!(
+                "sinks {depth_cm:.1} cm into {}: its bottom is at y = {:.3} m, the surface it \
+                 should rest on at {top:.3} m; set its y to {top:.3}",
+                furniture.id,
+                ob.bottom()
+            ),
+        )
+    } else {
+        (object.label.clone(), format!("is inside {}", furniture.id))
     }
 }
 
@@ -180,10 +223,8 @@ fn physical_checks(scene: &mut Scene, options: &LoadOptions, report: &mut Report
                         || (pj == Placement::Fixture
                             && scene.entities[i].kind == EntityKind::Furniture);
                     if !fixture_on_furniture {
-                        report.item(
-                            &scene.entities[i].label,
-                            format!("is inside {}", hit.describe(scene, &scene.entities)),
-                        );
+                        let (label, message) = overlap_message(scene, i, j);
+                        report.item(label, message);
                     }
                 }
                 _ => {}
@@ -262,7 +303,7 @@ fn physical_checks(scene: &mut Scene, options: &LoadOptions, report: &mut Report
                 if nearest > reach {
                     report.item(
                         &e.label,
-                        format!("receptacle cannot be reached: the nearest reachable camera position is {nearest:.2} m away (limit {reach} m)"),
+                        format!("receptacle cannot be reached: the nearest reachable camera position is {nearest:.3} m away (limit {reach:.3} m)"),
                     );
                 }
             }

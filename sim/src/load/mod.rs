@@ -2,6 +2,7 @@
 //! physics and the reachable grid (overlaps, settling, a free start, reachable receptacles).
 
 mod loader;
+mod parse_hints;
 
 pub use crate::install_dirs::{
     ASSETS_ENV, SCENES_ENV, bundled_scenes_dir, default_assets_dir, search_path, where_looked,

@@ -67,6 +67,26 @@ fn finite_in_range(values: &[f32]) -> bool {
         .all(|v| v.is_finite() && v.abs() <= MAX_COORD_M)
 }
 
+/// Largest rotation accepted, degrees (either way).
+pub const MAX_ROTATION_DEG: f32 = 360.0;
+
+/// What is wrong with an angle `name` of `deg` degrees, if anything.
+fn angle_problem(name: &str, deg: f32) -> Option<String> {
+    if !deg.is_finite() {
+        Some(format!(
+            "{name} must be a finite number of degrees, got {deg}"
+        ))
+    } else if deg.abs() > MAX_ROTATION_DEG {
+        Some(format!(
+            "{name} {deg}° is outside [-{MAX_ROTATION_DEG}°, {MAX_ROTATION_DEG}°]: give the angle \
+             in degrees, 0–360 ({deg}° turns as {}°)",
+            crate::types::wrap_deg(deg).rem_euclid(360.0)
+        ))
+    } else {
+        None
+    }
+}
+
 fn coord_problem(values: &[f32]) -> Option<String> {
     if values.iter().any(|v| !v.is_finite()) {
         Some(format!(
@@ -110,8 +130,9 @@ pub(crate) fn resolve(
 
     let a = &file.agent;
     let mut agent_start = None;
-    if let Some(problem) =
-        coord_problem(&[a.position.0, a.position.1, a.rotation_deg, a.horizon_deg])
+    if let Some(problem) = coord_problem(&[a.position.0, a.position.1])
+        .or_else(|| angle_problem("rotation_deg", a.rotation_deg))
+        .or_else(|| angle_problem("horizon_deg", a.horizon_deg))
     {
         report.item("agent", problem);
     } else if a.horizon_deg < HORIZON_RANGE_DEG.0 || a.horizon_deg > HORIZON_RANGE_DEG.1 {
@@ -544,7 +565,9 @@ fn resolve_item(
         _ => {}
     }
     let (x, y, z) = item.position;
-    if let Some(problem) = coord_problem(&[x, y, z, item.rotation_deg]) {
+    if let Some(problem) =
+        coord_problem(&[x, y, z]).or_else(|| angle_problem("rotation_deg", item.rotation_deg))
+    {
         report.item(&label, problem);
         return None;
     }

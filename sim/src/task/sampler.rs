@@ -5,12 +5,12 @@
 //! the expert can actually carry it out is decided by running it: the dataset generator emits
 //! a task only when the expert solves it.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeSet, HashMap};
 
 use super::{AlfredTasks, TaskParams, TaskType, evaluate};
 use crate::catalogue::ObjectType;
 use crate::rng::Rng;
-use crate::scene::Scene;
+use crate::scene::{RoomType, Scene};
 use hearth_api::Metadata;
 
 /// A task the scene's contents allow.
@@ -154,10 +154,7 @@ pub fn candidates(scene: &Scene, task_type: TaskType) -> Vec<TaskCandidate> {
 #[derive(Clone, Debug, Default)]
 pub struct Inventory {
     /// Per room type: how many scenes, and in how many of them each type is.
-    rooms: std::collections::HashMap<
-        crate::scene::RoomType,
-        (usize, std::collections::HashMap<String, usize>),
-    >,
+    rooms: HashMap<RoomType, (usize, HashMap<String, usize>)>,
 }
 
 impl Inventory {
@@ -178,7 +175,7 @@ impl Inventory {
     }
 
     /// The share of the room type's scenes that have type `name` (1 where it is not known).
-    pub fn share(&self, room: crate::scene::RoomType, name: &str) -> f64 {
+    pub fn share(&self, room: RoomType, name: &str) -> f64 {
         match self.rooms.get(&room) {
             Some((n, types)) if *n > 0 => {
                 (types.get(name).copied().unwrap_or(0).max(1) as f64 / *n as f64).min(1.0)
@@ -194,8 +191,8 @@ pub const UNSEEN_WEIGHT: f64 = 0.5;
 
 /// Draws a task of `task_type` from `scene`'s candidates with `rng`, towards ALFRED's training
 /// distribution: first an object (sliced or not) weighted by how many of ALFRED's tasks of the
-/// type in the scene's room type are about it, then the rest weighted by how many have exactly those parameters (each
-/// plus [`UNSEEN_WEIGHT`]). Each weight is divided by the share of the split's scenes of this
+/// type in the scene's room type are about it, then the rest weighted by how many have exactly
+/// those parameters (each plus [`UNSEEN_WEIGHT`]). Each weight is divided by the share of the split's scenes of this
 /// room type that have the object (the receptacle): what only a few scenes have is drawn more
 /// often where it is, so that the split as a whole comes near ALFRED's shares. Drawing the
 /// object first keeps scenes with many receptacles from favouring their objects. Tasks whose
