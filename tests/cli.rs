@@ -273,3 +273,75 @@ fn regression_a_copied_binary_looked_for_assets_only_in_its_build_tree() {
     assert!(ok, "HEARTH_ASSETS overrides the search:\n{text}");
     std::fs::remove_dir_all(&prefix).ok();
 }
+
+#[test]
+fn benchmarking_a_folder_of_ones_own_scenes_with_splits_of_ones_own() {
+    let dir = common::temp_dir("own-scenes");
+    let scenes = dir.join("scenes");
+    std::fs::create_dir_all(&scenes).unwrap();
+    for f in ["kitchen_1.ron", "bathroom_1.ron"] {
+        std::fs::copy(common::repo().join("scenes").join(f), scenes.join(f)).unwrap();
+    }
+    // A manifest file of one split with a name of the user's, checked as a file.
+    let manifest = dir.join("mine.ron");
+    std::fs::write(
+        &manifest,
+        r#"Splits(version: 1, splits: {"galley": [File("scenes/kitchen_1.ron")]})"#,
+    )
+    .unwrap();
+    let (stdout, _) = common::hearth_ok(&["scene", "check", manifest.to_str().unwrap()]);
+    assert!(
+        stdout.contains("(1 scenes in 1 split: galley 1)"),
+        "{stdout}"
+    );
+
+    // A folder of scene files is one split, `all`. Neither room has a lamp, so the look-at
+    // index has no task: gen says which and fails, unless fewer are allowed.
+    let data = dir.join("data");
+    let generate = |extra: &[&str]| {
+        let mut c = hearth();
+        c.args(["gen", "--split", "all", "--episodes", "7", "--scenes"])
+            .arg(&scenes)
+            .arg("--out")
+            .arg(&data)
+            .args(extra);
+        let out = c.output().unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let (code, stderr) = generate(&[]);
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(
+        stderr.contains("no solvable task for indices 2"),
+        "{stderr}"
+    );
+    let (code, stderr) = generate(&["--allow-fewer"]);
+    assert_eq!(code, Some(0), "{stderr}");
+
+    let results = dir.join("results.json");
+    common::hearth_ok(&[
+        "eval",
+        "--agent",
+        "expert",
+        "--data",
+        data.to_str().unwrap(),
+        "--split",
+        "all",
+        "--scenes",
+        scenes.to_str().unwrap(),
+        "--no-subgoals",
+        "--out",
+        results.to_str().unwrap(),
+    ]);
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&results).unwrap()).unwrap();
+    let by_scene = r["by_scene"].as_object().unwrap();
+    assert_eq!(
+        by_scene.keys().map(String::as_str).collect::<Vec<_>>(),
+        ["bathroom_1", "kitchen_1"]
+    );
+    assert_eq!(r["sr"], 100.0);
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -32,7 +32,48 @@ pub struct Splits {
 /// The split names Hearth knows, seen ones first.
 pub const SPLIT_NAMES: [&str; 4] = ["train", "valid_seen", "valid_unseen", "test_unseen"];
 
+/// Whether `name` can name a split (and a dataset folder): `[a-z][a-z0-9_]*`, at most 64
+/// characters.
+pub fn is_split_name(name: &str) -> bool {
+    let mut chars = name.chars();
+    name.len() <= 64
+        && chars.next().is_some_and(|c| c.is_ascii_lowercase())
+        && chars.all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+}
+
+/// The split a folder of scene files without a `splits.ron` makes: all of them.
+pub const FOLDER_SPLIT: &str = "all";
+
 impl Splits {
+    /// A manifest of the scene files `files` of folder `dir`, all in the split [`FOLDER_SPLIT`].
+    pub fn of_files(dir: &Path, files: &[PathBuf]) -> Splits {
+        let refs = files
+            .iter()
+            .map(|f| {
+                SceneRef::File(
+                    f.strip_prefix(dir)
+                        .unwrap_or(f)
+                        .to_string_lossy()
+                        .into_owned(),
+                )
+            })
+            .collect();
+        Splits {
+            version: 1,
+            splits: BTreeMap::from([(FOLDER_SPLIT.to_string(), refs)]),
+            dir: dir.to_path_buf(),
+        }
+    }
+
+    /// The names of the splits that hold scenes, in order.
+    pub fn names(&self) -> Vec<&str> {
+        self.splits
+            .iter()
+            .filter(|(_, v)| !v.is_empty())
+            .map(|(k, _)| k.as_str())
+            .collect()
+    }
+
     /// Reads and checks a manifest.
     pub fn load(path: &Path) -> Result<Splits, SimError> {
         let text = std::fs::read_to_string(path).map_err(|e| SimError::Io {
@@ -60,10 +101,12 @@ impl Splits {
     /// The rules: known split names, no layout in two splits, unseen floor plans never in train,
     /// valid_seen only on train's floor plans.
     pub fn validate(&self) -> Result<(), SimError> {
+        // Split names are the user's to choose; the benchmark's four keep their rules below.
         for name in self.splits.keys() {
-            if !SPLIT_NAMES.contains(&name.as_str()) {
+            if !is_split_name(name) {
                 return Err(SimError::Config(format!(
-                    "unknown split {name:?} (expected one of {SPLIT_NAMES:?})"
+                    "split name {name:?} must be lower-case letters, digits and '_', starting \
+                     with a letter (the benchmark's are {SPLIT_NAMES:?})"
                 )));
             }
         }
@@ -161,8 +204,10 @@ mod tests {
         assert!(e.contains("in both"), "{e}");
         let e = manifest(r#""train": [File("a.ron")], "valid_seen": [Generated(room: Bedroom, seed: 4, variant: 1)]"#).unwrap_err();
         assert!(e.contains("not a layout of a train floor plan"), "{e}");
-        let e = manifest(r#""training": []"#).unwrap_err();
-        assert!(e.contains("unknown split"), "{e}");
+        let e = manifest(r#""Training Set": []"#).unwrap_err();
+        assert!(e.contains("must be lower-case letters"), "{e}");
+        // Names of the user's choosing pass, without the benchmark's rules.
+        manifest(r#""galley": [File("a.ron")], "islands_2": [File("b.ron")]"#).unwrap();
     }
 
     #[test]

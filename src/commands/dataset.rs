@@ -78,11 +78,7 @@ fn print_types(what: &str, c: &TypeCoverage) {
 fn run_coverage(args: CoverageArgs) -> anyhow::Result<ExitCode> {
     let data = DatasetDir::new(&args.data);
     let splits: Vec<String> = if args.split.is_empty() {
-        sim::splits::SPLIT_NAMES
-            .iter()
-            .filter(|s| data.index_dir(s).is_dir())
-            .map(|s| s.to_string())
-            .collect()
+        super::dataset_dir::dataset_splits(&args.data)
     } else {
         args.split.clone()
     };

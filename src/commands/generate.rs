@@ -21,7 +21,8 @@ use super::dataset_dir::{load_scenes, progress, splits_manifest};
 
 #[derive(Args)]
 pub struct GenArgs {
-    /// The split: train, valid_seen, valid_unseen or test_unseen.
+    /// The split: train, valid_seen, valid_unseen, test_unseen, or one that `--scenes` names
+    /// (`all` for a folder of scene files without a splits.ron).
     #[arg(long)]
     pub split: String,
     /// Episodes in the split (indices 0..N; a shard makes its share of them).
@@ -271,7 +272,8 @@ fn write_episode(out: &Path, split: &str, rec: Recording) -> anyhow::Result<Mark
 pub fn write_manifest(out: &Path, seed: u64) -> anyhow::Result<()> {
     let mut splits = serde_json::Map::new();
     let mut summaries = serde_json::Map::new();
-    for split in sim::splits::SPLIT_NAMES {
+    for split in super::dataset_dir::dataset_splits(out) {
+        let split = split.as_str();
         let m = DatasetDir::new(out).markers(split)?;
         if m.is_empty() {
             continue;

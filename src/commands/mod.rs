@@ -13,8 +13,8 @@ pub mod scene;
 
 use std::path::{Path, PathBuf};
 
-/// Scene files named by `paths`: files as given, folders searched (not recursively) for `*.ron`
-/// files that hold a scene, sorted by name.
+/// Scene files named by `paths`: files as given (split manifests left out), folders searched
+/// (not recursively) for `*.ron` files that hold a scene, sorted by name.
 pub fn scene_files(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     for p in paths {
@@ -26,11 +26,17 @@ pub fn scene_files(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
                 .collect();
             found.sort();
             out.extend(found);
-        } else {
+        } else if !is_manifest_file(p) {
+            // A missing file is kept, for loading to report it.
             out.push(p.clone());
         }
     }
     Ok(out)
+}
+
+/// Whether `path` is a split manifest (its top-level item is `Splits(`), not a scene.
+pub fn is_manifest_file(path: &Path) -> bool {
+    path.is_file() && !is_scene_file(path)
 }
 
 /// Manifests such as `splits.ron` live beside scenes; a scene file's top-level item is `Scene(` or `(`.
@@ -103,7 +109,8 @@ pub fn worker_pool(jobs: Option<usize>) -> anyhow::Result<(usize, rayon::ThreadP
 /// How `gen` and `eval` set up the environment of each episode.
 #[derive(clap::Args, Clone, Debug)]
 pub struct EpisodeArgs {
-    /// The splits manifest the dataset is made from. Default: the bundled scenes/splits.ron.
+    /// The scenes the dataset is made from: a splits manifest, a folder with a splits.ron, or a
+    /// folder of scene files (one split, `all`). Default: the bundled scenes/splits.ron.
     #[arg(long)]
     pub scenes: Option<std::path::PathBuf>,
     /// Renderer backend: auto, gpu or cpu.

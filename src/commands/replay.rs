@@ -24,7 +24,8 @@ pub struct ReplayArgs {
     /// Renderer backend: auto, gpu or cpu.
     #[arg(long, default_value = "cpu")]
     pub renderer: sim::render::RendererKind,
-    /// The splits manifest the dataset was made from. Default: the bundled scenes/splits.ron.
+    /// The scenes the dataset was made from: a splits manifest, a folder with a splits.ron, or a
+    /// folder of scene files (one split, `all`). Default: the bundled scenes/splits.ron.
     #[arg(long)]
     pub scenes: Option<PathBuf>,
     /// Print the report as JSON.

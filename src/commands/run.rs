@@ -31,18 +31,28 @@ pub struct RunArgs {
     /// Worker threads. Default: one per core.
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// Your own scenes: a splits manifest, a folder with a splits.ron, or a folder of scene
+    /// files (one split, `all`: pass `--split all`). Default: the bundled scenes.
+    #[arg(long)]
+    pub scenes: Option<PathBuf>,
 }
 
 pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
-    // 1. The bundled scenes load and pass every check.
-    let files = super::scene_files(&[super::bundled_scenes_dir()])?;
+    // 1. The scenes load and pass every check.
+    let splits = splits_manifest(args.scenes.as_deref())?;
+    let files = super::scene_files(&[splits.dir.clone()])?;
     for f in &files {
         load_scene(f, &LoadOptions::default())?;
     }
     println!(
-        "checked {} bundled scenes and the splits manifest",
-        files.len()
+        "checked {} scene files in {} and the splits manifest",
+        files.len(),
+        splits.dir.display()
     );
+    let episode_args = || super::EpisodeArgs {
+        scenes: args.scenes.clone(),
+        ..super::EpisodeArgs::default()
+    };
     // 2. Expert demonstrations of an unseen split.
     let data = args.out.join("data");
     let made = super::generate::run(super::generate::GenArgs {
@@ -55,7 +65,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         seed: 0,
         annotations: 3,
         allow_fewer: false,
-        env: super::EpisodeArgs::default(),
+        env: episode_args(),
     })?;
     if made != ExitCode::SUCCESS {
         return Ok(made);
@@ -72,7 +82,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         no_subgoals: false,
         jobs: args.jobs,
         seed: 0,
-        env: super::EpisodeArgs::default(),
+        env: episode_args(),
         min_sr: None,
     })?;
     // 4. One episode to look at.
@@ -83,7 +93,6 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         .next()
         .context("no episode was generated")?;
     let traj = TrajData::load(&first)?;
-    let splits = splits_manifest(None)?;
     let (_, scene) =
         load_scenes(&splits, std::slice::from_ref(&traj.scene.hearth_scene))?.remove(0);
     let mut config = sim::EnvConfig::default();

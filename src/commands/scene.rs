@@ -74,7 +74,7 @@ pub fn run(cmd: SceneCommand) -> anyhow::Result<ExitCode> {
 
 fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
     let files = super::scene_files(&args.paths)?;
-    if files.is_empty() {
+    if files.is_empty() && !args.paths.iter().any(|p| super::is_manifest_file(p)) {
         anyhow::bail!("no scene files found in {:?}", args.paths);
     }
     let options = LoadOptions::default();
@@ -118,32 +118,53 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
             Err(e) => return Err(e.into()),
         }
     }
-    // A folder's split manifest is checked too: its rules and that each scene it names loads.
+    // Split manifests are checked too, a folder's splits.ron and manifest files named
+    // directly: their rules and that each scene they name loads.
     let mut manifests_failed = 0;
-    for dir in args.paths.iter().filter(|p| p.is_dir()) {
-        let manifest = dir.join("splits.ron");
-        if !manifest.is_file() {
-            continue;
-        }
+    let manifests: Vec<std::path::PathBuf> = args
+        .paths
+        .iter()
+        .filter_map(|p| {
+            if p.is_dir() {
+                Some(p.join("splits.ron")).filter(|m| m.is_file())
+            } else {
+                Some(p.clone()).filter(|m| super::is_manifest_file(m))
+            }
+        })
+        .collect();
+    for manifest in manifests {
         let outcome = sim::splits::Splits::load(&manifest).and_then(|splits| {
-            let mut count = 0;
-            for name in sim::splits::SPLIT_NAMES {
+            let mut sizes = Vec::new();
+            for name in splits.names() {
                 for r in splits.scenes(name) {
                     splits
                         .load_scene(r, &options)
                         .map_err(|e| sim::SimError::Config(format!("{name}: {}: {e}", r.name())))?;
-                    count += 1;
                 }
+                sizes.push((name.to_string(), splits.scenes(name).len()));
             }
-            Ok(count)
+            Ok(sizes)
         });
         match outcome {
-            Ok(count) if !args.json => {
-                println!("ok    {}  ({count} scenes in 4 splits)", manifest.display())
+            Ok(sizes) if !args.json => {
+                let count: usize = sizes.iter().map(|(_, n)| n).sum();
+                let each: Vec<String> = sizes.iter().map(|(s, n)| format!("{s} {n}")).collect();
+                println!(
+                    "ok    {}  ({count} scenes in {} split{}: {})",
+                    manifest.display(),
+                    sizes.len(),
+                    if sizes.len() == 1 { "" } else { "s" },
+                    each.join(", ")
+                )
             }
-            Ok(count) => println!(
+            Ok(sizes) => println!(
                 "{}",
-                serde_json::json!({"file": manifest.display().to_string(), "ok": true, "scenes": count})
+                serde_json::json!({
+                    "file": manifest.display().to_string(),
+                    "ok": true,
+                    "scenes": sizes.iter().map(|(_, n)| n).sum::<usize>(),
+                    "splits": sizes.iter().cloned().collect::<std::collections::BTreeMap<_, _>>(),
+                })
             ),
             Err(e) => {
                 manifests_failed += 1;
@@ -158,7 +179,7 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
             }
         }
     }
-    if !args.json {
+    if !args.json && !files.is_empty() {
         println!(
             "{} of {} scene files passed",
             files.len() - failed,

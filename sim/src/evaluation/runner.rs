@@ -164,6 +164,7 @@ pub fn run_episode(
     Ok(EpisodeOutcome {
         task_id: traj.task_id.clone(),
         task_type: traj.task_type,
+        scene: traj.scene.floor_plan.clone(),
         success: report.success,
         gc_met: report.met,
         gc_total: report.total,

@@ -21,6 +21,9 @@ pub enum StopReason {
 pub struct EpisodeOutcome {
     pub task_id: String,
     pub task_type: TaskType,
+    /// The scene it ran in (the dataset's floor plan name).
+    #[serde(default)]
+    pub scene: String,
     /// All goal conditions met at the end.
     pub success: bool,
     /// Goal conditions met.

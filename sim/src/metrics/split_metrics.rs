@@ -68,6 +68,9 @@ pub struct SplitMetrics {
     pub plwsr: f64,
     pub plwgc: f64,
     pub by_task_type: BTreeMap<String, MetricSet>,
+    /// Per scene (the dataset's floor plan names).
+    #[serde(default)]
+    pub by_scene: BTreeMap<String, MetricSet>,
     pub by_subgoal: BTreeMap<String, SubgoalRate>,
     /// Episodes ending with every openable receptacle closed, percent (ALFRED's unchecked rule).
     pub all_closed: f64,
@@ -92,6 +95,14 @@ impl SplitMetrics {
                 by_task_type.insert(t.name().to_string(), MetricSet::of(of_type));
             }
         }
+        let mut by_scene = BTreeMap::new();
+        let scenes: std::collections::BTreeSet<&str> =
+            outcomes.iter().map(|o| o.scene.as_str()).collect();
+        for scene in scenes {
+            let of_scene: Vec<&EpisodeOutcome> =
+                outcomes.iter().filter(|o| o.scene == scene).collect();
+            by_scene.insert(scene.to_string(), MetricSet::of(of_scene));
+        }
         let mut by_subgoal: BTreeMap<String, SubgoalRate> = BTreeMap::new();
         for (kind, ok) in subgoals {
             let r = by_subgoal.entry(kind.clone()).or_default();
@@ -111,6 +122,7 @@ impl SplitMetrics {
             plwsr: all.plwsr,
             plwgc: all.plwgc,
             by_task_type,
+            by_scene,
             by_subgoal,
             all_closed: if outcomes.is_empty() {
                 0.0
@@ -148,6 +160,15 @@ impl SplitMetrics {
             plwgc: self.plwgc,
         };
         s += &row("all", &all);
+        if !self.by_scene.is_empty() {
+            s += &format!(
+                "\n{:<36} {:>8} {:>7} {:>7} {:>7} {:>7}\n",
+                "scene", "episodes", "SR", "GC", "PLWSR", "PLWGC"
+            );
+            for (name, m) in &self.by_scene {
+                s += &row(name, m);
+            }
+        }
         if !self.by_subgoal.is_empty() {
             s += &format!(
                 "\n{:<36} {:>8} {:>7}\n",
@@ -175,6 +196,7 @@ mod tests {
         EpisodeOutcome {
             task_id: "t".into(),
             task_type: TaskType::PickAndPlaceSimple,
+            scene: if success { "a".into() } else { "b".into() },
             success,
             gc_met: met,
             gc_total: total,
@@ -184,6 +206,16 @@ mod tests {
             stop: StopReason::Stop,
             all_closed: true,
         }
+    }
+
+    #[test]
+    fn results_are_reported_per_scene() {
+        let o = vec![outcome(true, 3, 3, 10, 20), outcome(false, 1, 2, 30, 1000)];
+        let m = SplitMetrics::new("train", "expert", o, &[]);
+        assert_eq!(m.by_scene["a"].sr, 100.0);
+        assert_eq!(m.by_scene["b"].sr, 0.0);
+        assert_eq!(m.by_scene["b"].episodes, 1);
+        assert!(m.table().contains("scene "), "{}", m.table());
     }
 
     #[test]
