@@ -119,6 +119,16 @@ const SMALL_DRAWER_SIZE_M: (f32, f32, f32) = (0.45, 0.18, 0.4);
 /// keeps their share of tasks near ALFRED's.
 const MIN_RARE_CHANCE: f32 = 0.35;
 
+/// The floor rectangle of a piece at (x, z) with half width `hw` and half depth `hd` along its
+/// own axes, turned `yaw` (a multiple of 90°).
+fn footprint(x: f32, z: f32, hw: f32, hd: f32, yaw: f32) -> Rect {
+    if (yaw / 90.0).round() as i32 % 2 != 0 {
+        Rect::around(x, z, hd, hw)
+    } else {
+        Rect::around(x, z, hw, hd)
+    }
+}
+
 /// The height free over the inner floor of what encloses its contents (drawers, safes), metres:
 /// what is stocked there must fit under the lid.
 fn headroom_m(owner: &str) -> f32 {
@@ -173,12 +183,7 @@ impl Gen<'_> {
         floor: (f32, f32, f32),
     ) {
         let (hw, hd) = (size.0 * floor.1 / 2.0 - 0.02, size.2 * floor.2 / 2.0 - 0.02);
-        let turned = (yaw / 90.0).round() as i32 % 2 != 0;
-        let rect = if turned {
-            Rect::around(x, z, hd, hw)
-        } else {
-            Rect::around(x, z, hw, hd)
-        };
+        let rect = footprint(x, z, hw, hd, yaw);
         self.l.surfaces.push(Surface {
             rect,
             yaw: crate::types::wrap_deg(yaw),
@@ -193,12 +198,7 @@ impl Gen<'_> {
         self.l
             .furniture
             .push(item("Drawer", x, y, z, yaw, Some(size)));
-        let turned = (yaw / 90.0).round() as i32 % 2 != 0;
-        let rect = if turned {
-            Rect::around(x, z, size.2 / 2.0, size.0 / 2.0)
-        } else {
-            Rect::around(x, z, size.0 / 2.0, size.2 / 2.0)
-        };
+        let rect = footprint(x, z, size.0 / 2.0, size.2 / 2.0, yaw);
         self.l.furniture_tops.push((rect, y + size.1));
         self.inner_floor("Drawer", (x, y, z, yaw), size, DRAWER_FLOOR);
     }
@@ -224,13 +224,7 @@ impl Gen<'_> {
         let y = 1.0 + 0.05 * self.extra.below(5) as f32;
         if let Some((x, z, yaw)) = self.l.hang(&mut self.extra, w, h, d, y, 40) {
             self.l.furniture.push(item("Shelf", x, y, z, yaw, None));
-            let turned = (yaw / 90.0).round() as i32 % 2 != 0;
-            let (hw, hd) = (w / 2.0 - 0.03, d / 2.0 - 0.03);
-            let rect = if turned {
-                Rect::around(x, z, hd, hw)
-            } else {
-                Rect::around(x, z, hw, hd)
-            };
+            let rect = footprint(x, z, w / 2.0 - 0.03, d / 2.0 - 0.03, yaw);
             self.l.surfaces.push(Surface {
                 rect,
                 yaw,
