@@ -43,17 +43,7 @@ pub fn run(cmd: DatasetCommand) -> anyhow::Result<ExitCode> {
 fn split_tasks(data: &DatasetDir, split: &str) -> anyhow::Result<Vec<TaskParams>> {
     data.episodes(split)?
         .iter()
-        .map(|e| {
-            let t = TrajData::load(e)?;
-            Ok(TaskParams {
-                task_type: t.task_type,
-                object_target: t.pddl_params.object_target,
-                parent_target: t.pddl_params.parent_target,
-                mrecep_target: t.pddl_params.mrecep_target,
-                toggle_target: t.pddl_params.toggle_target,
-                object_sliced: t.pddl_params.object_sliced,
-            })
-        })
+        .map(|e| Ok(TrajData::load(e)?.task()))
         .collect()
 }
 
