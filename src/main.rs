@@ -47,6 +47,13 @@ fn main() -> ExitCode {
         // SAFETY: single-threaded here; nothing else reads or writes the environment yet.
         unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
     }
+    // Output piped into `head` and the like ends when the reader stops reading: die of SIGPIPE
+    // quietly, as Unix tools do, instead of panicking on the next print.
+    #[cfg(unix)]
+    // SAFETY: restores the default disposition of one signal before any thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => commands::run::run(args),

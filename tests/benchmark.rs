@@ -337,3 +337,57 @@ fn instructions_vary_between_annotators_and_describe_the_walk() {
         "{stats:?}"
     );
 }
+
+#[test]
+fn regression_gen_could_fail_an_index_in_a_scene_that_scene_check_tasks_passed() {
+    // gen draws its own starts and tasks; when none of its attempts is solved it now makes the
+    // draws `scene check --tasks` makes, so a scene that passes the check gives every index of
+    // every task type its room allows, even with no attempt of gen's own.
+    let scene_ref = sim::splits::SceneRef::File("bathroom_2.ron".into());
+    let splits = Splits::load(&common::repo().join("scenes/splits.ron")).unwrap();
+    let scene = Arc::new(
+        splits
+            .load_scene(&scene_ref, &LoadOptions::default())
+            .unwrap(),
+    );
+    let mut env = Env::new(config(), scene.clone(), 0).unwrap();
+    assert!(unsolvable_task_types(&mut env, &scene).is_empty());
+    let scenes = vec![(scene_ref, scene.clone())];
+    let expert = sim::expert::ExpertConfig::default();
+    let mut env = Some(env);
+    for index in 0..TaskType::ALL.len() as u64 {
+        let task_type = sim::dataset::task_type_of(index);
+        if !task_type.rooms().contains(&scene.room_type) {
+            continue;
+        }
+        let req = sim::dataset::EpisodeRequest {
+            split: "mine",
+            index,
+            seed: 0,
+            scenes: &scenes,
+            frames: false,
+            annotations: 1,
+            expert: &expert,
+            max_attempts: 0,
+        };
+        let rec = sim::dataset::record_episode(&mut env, &config(), &req)
+            .unwrap_or_else(|e| panic!("{task_type}: {e}"));
+        assert_eq!(rec.traj.task_type, task_type);
+        let mut replay = Env::new(config(), scene.clone(), 0).unwrap();
+        let demo = rec.traj.demonstration().unwrap();
+        let outcome = run_episode(
+            &mut replay,
+            scene.clone(),
+            &rec.traj,
+            &demo,
+            &mut ExpertAgent::default(),
+            &EvalLimits::default(),
+            None,
+        )
+        .unwrap();
+        assert!(
+            outcome.success,
+            "{task_type}: the check's draw replays to success"
+        );
+    }
+}

@@ -279,14 +279,14 @@ fn benchmarking_a_folder_of_ones_own_scenes_with_splits_of_ones_own() {
     let dir = common::temp_dir("own-scenes");
     let scenes = dir.join("scenes");
     std::fs::create_dir_all(&scenes).unwrap();
-    for f in ["kitchen_1.ron", "bathroom_1.ron"] {
-        std::fs::copy(common::repo().join("scenes").join(f), scenes.join(f)).unwrap();
+    for (f, mine) in [("kitchen_1.ron", "galley.ron"), ("bathroom_1.ron", "washroom.ron")] {
+        std::fs::copy(common::repo().join("scenes").join(f), scenes.join(mine)).unwrap();
     }
     // A manifest file of one split with a name of the user's, checked as a file.
     let manifest = dir.join("mine.ron");
     std::fs::write(
         &manifest,
-        r#"Splits(version: 1, splits: {"galley": [File("scenes/kitchen_1.ron")]})"#,
+        r#"Splits(version: 1, splits: {"galley": [File("scenes/galley.ron")]})"#,
     )
     .unwrap();
     let (stdout, _) = common::hearth_ok(&["scene", "check", manifest.to_str().unwrap()]);
@@ -320,6 +320,26 @@ fn benchmarking_a_folder_of_ones_own_scenes_with_splits_of_ones_own() {
     let (code, stderr) = generate(&["--allow-fewer"]);
     assert_eq!(code, Some(0), "{stderr}");
 
+    // The dataset records its scenes: forgetting --scenes says which to pass.
+    let forgot = hearth()
+        .args(["eval", "--agent", "expert", "--split", "all", "--data"])
+        .arg(&data)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&forgot.stderr);
+    assert_eq!(forgot.status.code(), Some(2), "{stderr}");
+    let wanted = format!("pass --scenes {}", std::path::absolute(&scenes).unwrap().display());
+    assert!(stderr.contains(&wanted), "{stderr}");
+    let some_traj = data.join(
+        common::files(&data)
+            .into_keys()
+            .find(|p| p.ends_with("traj_data.json"))
+            .unwrap(),
+    );
+    let replay = hearth().arg("replay").arg(&some_traj).output().unwrap();
+    let stderr = String::from_utf8_lossy(&replay.stderr);
+    assert!(stderr.contains(&wanted), "{stderr}");
+
     let results = dir.join("results.json");
     common::hearth_ok(&[
         "eval",
@@ -344,4 +364,22 @@ fn benchmarking_a_folder_of_ones_own_scenes_with_splits_of_ones_own() {
     );
     assert_eq!(r["sr"], 100.0);
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn regression_output_piped_into_head_panicked_with_broken_pipe() {
+    let mut child = hearth()
+        .args(["scene", "check", "--json"])
+        .arg(common::repo().join("scenes"))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The reader is gone before the first line (loading a scene takes milliseconds), as when
+    // `head` has read what it wanted: every line goes nowhere.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.code(), None, "ended by SIGPIPE, as Unix tools are");
 }

@@ -42,6 +42,74 @@ pub fn dataset_splits(root: &Path) -> Vec<String> {
     names
 }
 
+/// How a dataset's `manifest.json` names the scenes a split was made from: `--scenes` as an
+/// absolute path, or `null` for the bundled scenes.
+pub fn scenes_source(scenes: Option<&Path>) -> serde_json::Value {
+    match scenes {
+        Some(p) => std::path::absolute(p)
+            .unwrap_or_else(|_| p.to_path_buf())
+            .display()
+            .to_string()
+            .into(),
+        None => serde_json::Value::Null,
+    }
+}
+
+/// The dataset folder holding `file` (a `traj_data.json`): the nearest folder above it with a
+/// `manifest.json`.
+pub fn dataset_root_of(file: &Path) -> Option<std::path::PathBuf> {
+    let file = std::path::absolute(file).ok()?;
+    file.ancestors()
+        .skip(1)
+        .take(6)
+        .find(|d| sim::dataset::DatasetDir::new(*d).manifest().is_file())
+        .map(Path::to_path_buf)
+}
+
+/// [`load_scenes`] for a split of the dataset at `root`; when a scene does not load and the
+/// dataset records that the split was made from other scenes than `scenes`, the error says so
+/// and which `--scenes` to pass.
+pub fn load_dataset_scenes(
+    root: Option<&Path>,
+    split: &str,
+    scenes: Option<&Path>,
+    refs: &[SceneRef],
+) -> anyhow::Result<Vec<(SceneRef, Arc<Scene>)>> {
+    let splits = splits_manifest(scenes)
+        .map_err(|e| anyhow::anyhow!("{e:#}{}", hint(root, split, scenes)))?;
+    load_scenes(&splits, refs).map_err(|e| anyhow::anyhow!("{e:#}{}", hint(root, split, scenes)))
+}
+
+/// What the dataset at `root` says about the scenes of `split`, when they are not `scenes`.
+fn hint(root: Option<&Path>, split: &str, scenes: Option<&Path>) -> String {
+    let Some(root) = root else {
+        return String::new();
+    };
+    let manifest = sim::dataset::DatasetDir::new(root).manifest();
+    let Some(recorded) = std::fs::read_to_string(&manifest)
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|m| m.get("scenes")?.get(split).cloned())
+    else {
+        return String::new();
+    };
+    if recorded == scenes_source(scenes) {
+        return String::new();
+    }
+    match recorded.as_str() {
+        Some(path) => format!(
+            "\n  the dataset's split {split:?} was made from the scenes in {path} ({}); pass \
+             --scenes {path}",
+            manifest.display()
+        ),
+        None => format!(
+            "\n  the dataset's split {split:?} was made from the bundled scenes ({}); leave out \
+             --scenes",
+            manifest.display()
+        ),
+    }
+}
+
 /// Loads (or generates) scenes, in parallel.
 pub fn load_scenes(
     splits: &Splits,

@@ -17,7 +17,7 @@ use sim::output::{encode_gif, rgb_image, write_atomic, write_png};
 use sim::render::Frame;
 use sim::{Scene, SimError};
 
-use super::dataset_dir::{load_scenes, progress, splits_manifest};
+use super::dataset_dir::{load_dataset_scenes, progress};
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum AgentKind {
@@ -75,12 +75,18 @@ fn factory(args: &EvalArgs) -> Box<dyn AgentFactory> {
 pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
     let (jobs, pool) = super::worker_pool(args.jobs)?;
     let trajs = load_episodes(&args, &pool)?;
-    let splits = splits_manifest(args.env.scenes.as_deref())?;
     let mut refs: Vec<_> = trajs.iter().map(|t| t.scene.hearth_scene.clone()).collect();
     refs.sort();
     refs.dedup();
     let scenes: HashMap<_, Arc<Scene>> = pool
-        .install(|| load_scenes(&splits, &refs))?
+        .install(|| {
+            load_dataset_scenes(
+                Some(&args.data),
+                &args.split,
+                args.env.scenes.as_deref(),
+                &refs,
+            )
+        })?
         .into_iter()
         .collect();
     let config = args.env.worker_config()?;

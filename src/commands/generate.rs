@@ -189,7 +189,12 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
             String::new()
         }
     );
-    write_manifest(&args.out, args.seed)?;
+    write_manifest(
+        &args.out,
+        args.seed,
+        &args.split,
+        super::dataset_dir::scenes_source(args.env.scenes.as_deref()),
+    )?;
     let mut failed = failed.into_inner().expect("not poisoned");
     if failed.is_empty() {
         return Ok(ExitCode::SUCCESS);
@@ -268,8 +273,20 @@ fn write_episode(out: &Path, split: &str, rec: Recording) -> anyhow::Result<Mark
     })
 }
 
-/// Rewrites `manifest.json` from every split's markers: what shards made, merged.
-pub fn write_manifest(out: &Path, seed: u64) -> anyhow::Result<()> {
+/// Rewrites `manifest.json` from every split's markers: what shards made, merged; `scenes`
+/// records where `split`'s scenes came from (other splits keep what they recorded).
+pub fn write_manifest(
+    out: &Path,
+    seed: u64,
+    split: &str,
+    scenes: serde_json::Value,
+) -> anyhow::Result<()> {
+    let mut sources = std::fs::read_to_string(DatasetDir::new(out).manifest())
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|m| m.get("scenes")?.as_object().cloned())
+        .unwrap_or_default();
+    sources.insert(split.into(), scenes);
     let mut splits = serde_json::Map::new();
     let mut summaries = serde_json::Map::new();
     for split in super::dataset_dir::dataset_splits(out) {
@@ -297,7 +314,13 @@ pub fn write_manifest(out: &Path, seed: u64) -> anyhow::Result<()> {
         );
         summaries.insert(split.into(), serde_json::to_value(summary)?);
     }
-    let manifest = serde_json::json!({ "format": "hearth-alfred-1", "seed": seed, "splits": splits, "summary": summaries });
+    let manifest = serde_json::json!({
+        "format": "hearth-alfred-1",
+        "seed": seed,
+        "scenes": sources,
+        "splits": splits,
+        "summary": summaries,
+    });
     write_atomic(
         &DatasetDir::new(out).manifest(),
         serde_json::to_string_pretty(&manifest)?.as_bytes(),

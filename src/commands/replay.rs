@@ -9,7 +9,7 @@ use clap::Args;
 use sim::Env;
 use sim::dataset::{TrajData, replay};
 
-use super::dataset_dir::{load_scenes, splits_manifest};
+use super::dataset_dir::{dataset_root_of, load_dataset_scenes};
 
 #[derive(Args)]
 pub struct ReplayArgs {
@@ -35,9 +35,13 @@ pub struct ReplayArgs {
 
 pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
     let traj = TrajData::load(&args.traj_data)?;
-    let splits = splits_manifest(args.scenes.as_deref())?;
-    let (_, scene) =
-        load_scenes(&splits, std::slice::from_ref(&traj.scene.hearth_scene))?.remove(0);
+    let (_, scene) = load_dataset_scenes(
+        dataset_root_of(&args.traj_data).as_deref(),
+        &traj.hearth.split,
+        args.scenes.as_deref(),
+        std::slice::from_ref(&traj.scene.hearth_scene),
+    )?
+    .remove(0);
     let mut config = sim::EnvConfig::default();
     config.render.renderer = args.renderer;
     config.render.threads = args.threads;

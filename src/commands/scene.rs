@@ -59,7 +59,8 @@ pub struct CheckArgs {
     #[arg(long)]
     pub json: bool,
     /// Also check that every task type the scene's room type allows can be sampled and solved
-    /// by the expert (up to 12 draws each); slower, a few seconds per scene.
+    /// by the expert (up to 12 draws each); slower, a few seconds per scene. `gen` falls back on
+    /// these same draws, so a split whose scenes pass never leaves an index without an episode.
     #[arg(long)]
     pub tasks: bool,
 }

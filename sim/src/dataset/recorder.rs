@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use crate::env::{Env, EnvConfig};
 use crate::error::SimError;
-use crate::expert::{ExpertConfig, solve};
+use crate::expert::{ExpertConfig, SOLVABILITY_TRIES, solvability_draws, solve};
 use crate::language::annotate;
 use crate::navigation::random_pose;
 use crate::render::Frame;
@@ -139,81 +139,150 @@ pub fn record_episode(
             last_error = format!("{}: no {task_type} task", scene.name);
             continue;
         };
-        let demo = match solve(env, &task, req.expert) {
-            Ok(d) => d,
-            Err(e) => {
-                last_error = format!("{}: {e}", scene.name);
-                continue;
+        match solve(env, &task, req.expert) {
+            Ok(demo) => {
+                let solved = Solved {
+                    scene_ref,
+                    scene,
+                    seed,
+                    pose,
+                    start_metadata,
+                    task,
+                    demo,
+                    attempts: attempt as usize + 1,
+                };
+                return finish(env, config, req, solved);
             }
-        };
-        let scene_info = TrajScene {
-            floor_plan: scene.name.clone(),
-            random_seed: seed,
-            init_action: InitAction {
-                action: "TeleportFull".into(),
-                x: pose.position.x,
-                y: config.agent.body_y_m,
-                z: pose.position.y,
-                rotation: pose.rotation_deg,
-                horizon: pose.horizon_deg,
-            },
-            object_poses: start_metadata
-                .objects
-                .iter()
-                .filter(|o| o.pickupable)
-                .map(|o| ObjectPose {
-                    object_name: o.id.to_string(),
-                    position: Xyz {
-                        x: o.position.x,
-                        y: o.position.y,
-                        z: o.position.z,
-                    },
-                    rotation: Xyz {
-                        x: 0.0,
-                        y: o.rotation_deg,
-                        z: 0.0,
-                    },
-                })
-                .collect(),
-            object_toggles: start_metadata
-                .objects
-                .iter()
-                .filter(|o| o.toggleable && o.state.is_on)
-                .map(|o| ObjectToggle {
-                    object_type: o.object_type.clone(),
-                    is_on: true,
-                })
-                .collect(),
-            dirty_and_empty: false,
-            hearth_scene: scene_ref.clone(),
-        };
-        let info = HearthInfo {
-            version: env!("CARGO_PKG_VERSION").into(),
-            split: req.split.into(),
-            index: req.index,
-            frame_width: config.render.width,
-            frame_height: config.render.height,
-            goal_conditions: task.conditions(),
-            subgoal_contexts: demo.subgoals.iter().map(|s| s.context.clone()).collect(),
-            final_state_digest: Some(super::state_digest(&env.metadata())),
-        };
-        let annotations = annotate(&demo, seed, req.annotations);
-        let traj = TrajData::from_demonstration(&demo, info, scene_info, annotations);
-        let frames = if req.frames {
-            replay_frames(env, scene.clone(), &traj)?
-        } else {
-            Vec::new()
-        };
-        return Ok(Recording {
-            traj,
-            frames,
-            attempts: attempt as usize + 1,
-        });
+            Err(e) => last_error = format!("{}: {e}", scene.name),
+        }
+    }
+    // `scene check --tasks`'s draws last, scene by scene from the first attempt's: a split
+    // whose scenes pass that check never fails an index, and when this fails too, the reason
+    // is the one the check gives.
+    let first = scene_slot(task_type, req.index, 0, &rooms);
+    let mut reasons = Vec::new();
+    for k in 0..fitting.len() {
+        let (scene_ref, scene) = fitting[(first + k) % fitting.len()];
+        let env = start(env, config, scene.clone(), 0)?;
+        match solvability_draws(env, scene, task_type, SOLVABILITY_TRIES) {
+            Ok(draw) => {
+                let solved = Solved {
+                    scene_ref,
+                    scene,
+                    seed: draw.seed,
+                    pose: draw.start,
+                    start_metadata: draw.start_metadata,
+                    task: draw.task,
+                    demo: draw.demo,
+                    attempts: req.max_attempts + draw.tries,
+                };
+                return finish(env, config, req, solved);
+            }
+            Err(why) => reasons.push(format!("{}: {why}", scene.name)),
+        }
     }
     Err(SimError::Expert(format!(
-        "episode {} of {}: no solvable {task_type} task in {} attempts (last: {last_error})",
-        req.index, req.split, req.max_attempts
+        "episode {} of {}: no solvable {task_type} task in {} attempts (last: {last_error}), nor \
+         in scene check --tasks's draws of each scene ({})",
+        req.index,
+        req.split,
+        req.max_attempts,
+        reasons.join("; ")
     )))
+}
+
+/// A task drawn in a scene and the expert's demonstration of it, from the start it was drawn at.
+struct Solved<'a> {
+    scene_ref: &'a SceneRef,
+    scene: &'a Arc<Scene>,
+    seed: u64,
+    pose: AgentPose,
+    start_metadata: hearth_api::Metadata,
+    task: hearth_api::TaskParams,
+    demo: crate::expert::Demonstration,
+    attempts: usize,
+}
+
+/// The episode of a solved draw: its `traj_data.json`, instructions and (when asked) frames.
+fn finish(
+    env: &mut Env,
+    config: &EnvConfig,
+    req: &EpisodeRequest<'_>,
+    solved: Solved<'_>,
+) -> Result<Recording, SimError> {
+    let Solved {
+        scene_ref,
+        scene,
+        seed,
+        pose,
+        start_metadata,
+        task,
+        demo,
+        attempts,
+    } = solved;
+    let scene_info = TrajScene {
+        floor_plan: scene.name.clone(),
+        random_seed: seed,
+        init_action: InitAction {
+            action: "TeleportFull".into(),
+            x: pose.position.x,
+            y: config.agent.body_y_m,
+            z: pose.position.y,
+            rotation: pose.rotation_deg,
+            horizon: pose.horizon_deg,
+        },
+        object_poses: start_metadata
+            .objects
+            .iter()
+            .filter(|o| o.pickupable)
+            .map(|o| ObjectPose {
+                object_name: o.id.to_string(),
+                position: Xyz {
+                    x: o.position.x,
+                    y: o.position.y,
+                    z: o.position.z,
+                },
+                rotation: Xyz {
+                    x: 0.0,
+                    y: o.rotation_deg,
+                    z: 0.0,
+                },
+            })
+            .collect(),
+        object_toggles: start_metadata
+            .objects
+            .iter()
+            .filter(|o| o.toggleable && o.state.is_on)
+            .map(|o| ObjectToggle {
+                object_type: o.object_type.clone(),
+                is_on: true,
+            })
+            .collect(),
+        dirty_and_empty: false,
+        hearth_scene: scene_ref.clone(),
+    };
+    let info = HearthInfo {
+        version: env!("CARGO_PKG_VERSION").into(),
+        split: req.split.into(),
+        index: req.index,
+        frame_width: config.render.width,
+        frame_height: config.render.height,
+        goal_conditions: task.conditions(),
+        subgoal_contexts: demo.subgoals.iter().map(|s| s.context.clone()).collect(),
+        final_state_digest: Some(super::state_digest(&env.metadata())),
+    };
+    let annotations = annotate(&demo, seed, req.annotations);
+    let traj = TrajData::from_demonstration(&demo, info, scene_info, annotations);
+    let frames = if req.frames {
+        replay_frames(env, scene.clone(), &traj)?
+    } else {
+        Vec::new()
+    };
+    Ok(Recording {
+        traj,
+        frames,
+        attempts,
+    })
 }
 
 /// Resets (or makes) the environment on `scene`.

@@ -7,6 +7,9 @@ use crate::expert::{Demonstration, ExpertConfig, solve};
 use crate::rng::Rng;
 use crate::scene::Scene;
 use crate::task::{Inventory, TaskType, candidates, sample_task};
+use crate::types::AgentPose;
+use hearth_api::Metadata;
+use hearth_api::TaskParams;
 
 /// Draws of one task type tried before it counts as unsolvable in a scene.
 pub const SOLVABILITY_TRIES: u64 = 12;
@@ -46,17 +49,59 @@ pub fn solve_some_or_why(
             needs(task_type)
         ));
     }
+    solvability_draws(env, scene, task_type, tries).map(|d| d.demo)
+}
+
+/// A draw of [`solvability_draws`] the expert solved.
+pub struct SolvedDraw {
+    /// The environment's seed at reset (the draw's index).
+    pub seed: u64,
+    /// The scene's authored start, where the draw began.
+    pub start: AgentPose,
+    /// The world at the start.
+    pub start_metadata: Metadata,
+    pub task: TaskParams,
+    pub demo: Demonstration,
+    /// Draws made, this one included.
+    pub tries: usize,
+}
+
+/// The draws `scene check --tasks` makes: draw k resets `env` to `scene` with seed k at the
+/// scene's start and samples with seed `k * 131 + task type`, weighted by this scene's inventory;
+/// the first the expert solves, or why none was.
+pub fn solvability_draws(
+    env: &mut Env,
+    scene: &Arc<Scene>,
+    task_type: TaskType,
+    tries: u64,
+) -> Result<SolvedDraw, String> {
+    if candidates(scene, task_type).is_empty() {
+        return Err(format!(
+            "the scene lacks what it needs: {}",
+            needs(task_type)
+        ));
+    }
     let inventory = Inventory::of([scene.as_ref()]);
     let mut last = String::from("every task it allows is already done at the start");
     for k in 0..tries {
         let mut rng = Rng::new(k * 131 + task_type as u64);
-        env.reset(scene.clone(), k);
-        let Some(task) = sample_task(scene, &inventory, &env.metadata(), task_type, &mut rng)
+        let start_metadata = env.reset(scene.clone(), k);
+        let env_start = env.agent();
+        let Some(task) = sample_task(scene, &inventory, &start_metadata, task_type, &mut rng)
         else {
             continue;
         };
         match solve(env, &task, &ExpertConfig::default()) {
-            Ok(demo) => return Ok(demo),
+            Ok(demo) => {
+                return Ok(SolvedDraw {
+                    seed: k,
+                    start: env_start,
+                    start_metadata,
+                    task,
+                    demo,
+                    tries: k as usize + 1,
+                });
+            }
             Err(e) => {
                 last = format!(
                     "{} {} → {}: {e}",
