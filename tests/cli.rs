@@ -279,7 +279,10 @@ fn benchmarking_a_folder_of_ones_own_scenes_with_splits_of_ones_own() {
     let dir = common::temp_dir("own-scenes");
     let scenes = dir.join("scenes");
     std::fs::create_dir_all(&scenes).unwrap();
-    for (f, mine) in [("kitchen_1.ron", "galley.ron"), ("bathroom_1.ron", "washroom.ron")] {
+    for (f, mine) in [
+        ("kitchen_1.ron", "galley.ron"),
+        ("bathroom_1.ron", "washroom.ron"),
+    ] {
         std::fs::copy(common::repo().join("scenes").join(f), scenes.join(mine)).unwrap();
     }
     // A manifest file of one split with a name of the user's, checked as a file.
@@ -328,7 +331,10 @@ fn benchmarking_a_folder_of_ones_own_scenes_with_splits_of_ones_own() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&forgot.stderr);
     assert_eq!(forgot.status.code(), Some(2), "{stderr}");
-    let wanted = format!("pass --scenes {}", std::path::absolute(&scenes).unwrap().display());
+    let wanted = format!(
+        "pass --scenes {}",
+        std::path::absolute(&scenes).unwrap().display()
+    );
     assert!(stderr.contains(&wanted), "{stderr}");
     let some_traj = data.join(
         common::files(&data)
@@ -381,5 +387,75 @@ fn regression_output_piped_into_head_panicked_with_broken_pipe() {
     let out = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!stderr.contains("panicked"), "{stderr}");
-    assert_eq!(out.status.code(), None, "ended by SIGPIPE, as Unix tools are");
+    assert_eq!(
+        out.status.code(),
+        None,
+        "ended by SIGPIPE, as Unix tools are"
+    );
+}
+
+#[test]
+fn regression_an_object_on_a_fridge_floor_no_pose_can_reach_passed_scene_check_silently() {
+    // The camera stands 1.5 m up and reaches 1.5 m: a potato on the fridge's floor is out of
+    // reach from every reachable pose. The scene is valid; the check warns, naming the object.
+    let dir = common::temp_dir("fridge-floor");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(common::repo().join("scenes/kitchen_1.ron")).unwrap();
+    let text = text.replacen(
+        "    ],\n    agent:",
+        "        (type: \"Potato\", position: (4.6, 0.04, 3.5)),\n    ],\n    agent:",
+        1,
+    );
+    let file = dir.join("low_fridge.ron");
+    std::fs::write(&file, text).unwrap();
+    let (stdout, _) = common::hearth_ok(&["scene", "check", file.to_str().unwrap()]);
+    assert!(
+        stdout.contains("warning: objects[")
+            && stdout.contains("\"Potato_2\": the agent can never pick it up"),
+        "{stdout}"
+    );
+    let (bundled, _) = common::hearth_ok(&[
+        "scene",
+        "check",
+        common::repo().join("scenes").to_str().unwrap(),
+    ]);
+    assert!(
+        !bundled.contains("warning"),
+        "bundled scenes are all reachable: {bundled}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn regression_scene_render_map_refused_the_invalid_scene_whose_problem_it_would_show() {
+    let dir = common::temp_dir("invalid-map");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(common::repo().join("scenes/kitchen_1.ron")).unwrap();
+    let sunk = text.replacen(
+        "(type: \"Potato\", position: (2.0, 0.9, 3.5))",
+        "(type: \"Potato\", position: (2.0, 0.88, 3.5))",
+        1,
+    );
+    assert_ne!(sunk, text);
+    let file = dir.join("sunk.ron");
+    std::fs::write(&file, sunk).unwrap();
+    let out = hearth()
+        .args(["scene", "render", "--map", "--out"])
+        .arg(dir.join("pictures"))
+        .arg(&file)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    assert!(
+        stdout.contains("\"Potato_1\": sinks 2.0 cm into CounterTop_1"),
+        "{stdout}"
+    );
+    let map = sim::output::read_png(&dir.join("pictures/map.png")).unwrap();
+    let red = map.pixels.chunks(3).filter(|p| p == &[235, 40, 40]).count();
+    assert!(
+        red > 20,
+        "the sunk potato is outlined in red ({red} pixels)"
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }

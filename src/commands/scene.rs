@@ -85,8 +85,19 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
             Ok(scene) => {
                 let objects = scene.entities.len();
                 let rooms = scene.rooms.len();
+                let scene = std::sync::Arc::new(scene);
+                let mut env = sim::Env::new(sim::expert::solvability_config(), scene.clone(), 0)?;
+                let warnings: Vec<String> = sim::expert::unreachable_objects(&mut env, &scene)
+                    .into_iter()
+                    .map(|(i, why)| {
+                        format!(
+                            "{}: the agent can never pick it up from any reachable pose ({why})",
+                            scene.entities[i].label
+                        )
+                    })
+                    .collect();
                 let unsolvable = if args.tasks {
-                    unsolvable_tasks(scene)?
+                    sim::expert::unsolvable_tasks_and_why(&mut env, &scene)
                 } else {
                     Vec::new()
                 };
@@ -100,7 +111,7 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
                 } else if args.json {
                     println!(
                         "{}",
-                        serde_json::json!({"file": file.display().to_string(), "ok": true, "objects": objects})
+                        serde_json::json!({"file": file.display().to_string(), "ok": true, "objects": objects, "warnings": warnings})
                     );
                 } else {
                     println!(
@@ -109,6 +120,11 @@ fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
                         rooms,
                         objects
                     );
+                }
+                if !args.json {
+                    for w in &warnings {
+                        println!("  warning: {w}");
+                    }
                 }
             }
             Err(SimError::Scene(diagnostics)) => {
@@ -209,13 +225,6 @@ fn print_failure(file: &std::path::Path, problems: &[String], json: bool) {
     }
 }
 
-/// The task types `scene`'s room type allows that the sampler and expert could not solve in it.
-fn unsolvable_tasks(scene: sim::Scene) -> anyhow::Result<Vec<(sim::task::TaskType, String)>> {
-    let scene = std::sync::Arc::new(scene);
-    let mut env = sim::Env::new(sim::expert::solvability_config(), scene.clone(), 0)?;
-    Ok(sim::expert::unsolvable_tasks_and_why(&mut env, &scene))
-}
-
 /// Parses `x,z,rotation_deg,horizon_deg`.
 pub fn parse_pose(text: &str) -> anyhow::Result<sim::Action> {
     let v: Vec<f32> = text
@@ -239,7 +248,11 @@ pub fn parse_pose(text: &str) -> anyhow::Result<sim::Action> {
 
 fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     use sim::output::{depth_image, instance_image, rgb_image, top_down_map, write_png};
-    let scene = std::sync::Arc::new(load_scene(&args.scene, &LoadOptions::default())?);
+    let scene = match load_scene(&args.scene, &LoadOptions::default()) {
+        Ok(scene) => std::sync::Arc::new(scene),
+        Err(SimError::Scene(problems)) if args.map => return render_invalid(&args, &problems),
+        Err(e) => return Err(e.into()),
+    };
     let mut config = sim::EnvConfig::default();
     config.render.renderer = args.renderer;
     config.render.width = args.size;
@@ -282,6 +295,42 @@ fn render(args: RenderArgs) -> anyhow::Result<ExitCode> {
     println!("wrote {} in {}", written.join(", "), args.out.display());
     println!("in view: {}", visible.join(", "));
     Ok(ExitCode::SUCCESS)
+}
+
+/// `render --map` of a scene that does not load: the map as authored, with the items its
+/// problems name outlined in red, and the problems listed; exit status 1. Nothing else can be
+/// drawn (the views need a scene that loads).
+fn render_invalid(
+    args: &RenderArgs,
+    problems: &[sim::diagnostic::Diagnostic],
+) -> anyhow::Result<ExitCode> {
+    let (scene, problems) =
+        match sim::load::load_scene_as_authored(&args.scene, &LoadOptions::default()) {
+            Ok(drawn) => drawn,
+            // Nothing resolves (a syntax error, an unknown type): no map, only the problems.
+            Err(_) => {
+                print_failure(
+                    &args.scene,
+                    &problems.iter().map(|d| d.to_string()).collect::<Vec<_>>(),
+                    false,
+                );
+                return Ok(ExitCode::FAILURE);
+            }
+        };
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", args.out.display()))?;
+    let map = args.out.join("map.png");
+    sim::output::write_png(&map, &sim::output::authored_map(&scene, &problems))?;
+    print_failure(
+        &args.scene,
+        &problems.iter().map(|d| d.to_string()).collect::<Vec<_>>(),
+        false,
+    );
+    println!(
+        "the scene does not load: wrote {} only (as authored, the items above outlined in red)",
+        map.display()
+    );
+    Ok(ExitCode::FAILURE)
 }
 
 fn visible_in(frame: &sim::render::Frame, i: usize) -> bool {

@@ -78,6 +78,44 @@ pub fn solve(
     Ok(run.demo)
 }
 
+/// Walks to entity `i` and picks it up, opening what it is shut in first, as a task's pickup
+/// subgoal would; stepping `env`. Fails when no reachable pose lets the agent do it: the
+/// object is out of every reachable camera's reach or sight. Needs rendering on.
+pub fn pick_up(env: &mut Env, i: usize, config: &ExpertConfig) -> Result<(), SimError> {
+    if env.frame().is_none() {
+        return Err(SimError::Expert("the expert needs rendering on".into()));
+    }
+    let start = env.agent();
+    let task = TaskParams {
+        task_type: TaskType::PickAndPlaceSimple,
+        object_target: env.object_type(i).name.clone(),
+        parent_target: String::new(),
+        mrecep_target: String::new(),
+        toggle_target: String::new(),
+        object_sliced: false,
+    };
+    let mut run = Run {
+        env,
+        config,
+        demo: Demonstration {
+            task,
+            start,
+            subgoals: Vec::new(),
+            actions: Vec::new(),
+        },
+    };
+    let first = match run.closed_container(i) {
+        Some(c) => (OPEN, c),
+        None => (PICKUP, i),
+    };
+    run.goto(vec![Option_ { instance: i, first }])?;
+    let k = run.subgoal(SubgoalKind::PickupObject, vec![run.type_name(i)], i, None);
+    if let Some(c) = run.closed_container(i) {
+        run.act(k, OPEN, c)?;
+    }
+    run.act(k, PICKUP, i)
+}
+
 /// The interactions, by the short names the plans below use.
 const PICKUP: Verb = Verb::PickupObject;
 const PUT: Verb = Verb::PutObject;

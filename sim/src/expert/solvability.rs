@@ -3,7 +3,7 @@
 use std::sync::Arc;
 
 use crate::env::{Env, EnvConfig};
-use crate::expert::{Demonstration, ExpertConfig, solve};
+use crate::expert::{Demonstration, ExpertConfig, pick_up, solve};
 use crate::rng::Rng;
 use crate::scene::Scene;
 use crate::task::{Inventory, TaskType, candidates, sample_task};
@@ -162,6 +162,19 @@ pub fn unsolvable_tasks_and_why(env: &mut Env, scene: &Arc<Scene>) -> Vec<(TaskT
             solve_some_or_why(env, scene, t, SOLVABILITY_TRIES)
                 .err()
                 .map(|why| (t, why))
+        })
+        .collect()
+}
+
+/// The pickupable objects of `scene` the agent can never pick up from its start: no reachable
+/// pose (opening what they are shut in) brings them within reach and sight. Each with why.
+pub fn unreachable_objects(env: &mut Env, scene: &Arc<Scene>) -> Vec<(usize, String)> {
+    let config = ExpertConfig::default();
+    (0..scene.entities.len())
+        .filter(|&i| scene.object_type(i).pickupable)
+        .filter_map(|i| {
+            env.reset(scene.clone(), 0);
+            pick_up(env, i, &config).err().map(|e| (i, e.to_string()))
         })
         .collect()
 }

@@ -5,6 +5,7 @@ use glam::Vec3;
 
 use crate::action::Action;
 use crate::env::Env;
+use crate::navigation::NavGraph;
 use crate::types::{AgentPose, wrap_deg};
 
 /// A pose to go to and the way there.
@@ -71,27 +72,27 @@ pub fn find_view(
             .then(a.2.cmp(&b.2))
             .then(a.3.cmp(&b.3))
     });
-    let mut fallback: Option<(AgentPose, usize, usize, u32)> = None;
-    for &(_, _, cell, heading, horizon) in candidates.iter().take(max_probes) {
-        let pose = AgentPose {
-            position: graph.position(cell),
-            rotation_deg: wrap_deg(heading as f32 * 90.0),
-            horizon_deg: horizon,
-        };
-        let probe = env.probe(pose, action);
-        if let Err(e) = &probe.outcome {
-            if std::env::var_os("HEARTH_DEBUG_EXPERT").is_some() {
-                eprintln!("  probe {pose:?}: {e}");
-            }
-            continue;
-        }
-        let pixels = probe.pixels.get(target).copied().unwrap_or(0);
-        if pixels >= preferred_pixels {
-            fallback = Some((pose, cell, heading, pixels));
-            break;
-        }
-        fallback.get_or_insert((pose, cell, heading, pixels));
-    }
+    // The cheapest poses first; should none of them work (the target deep in a fridge, seen
+    // only from close by), the nearest ones.
+    let mut nearest: Vec<_> = candidates.iter().skip(max_probes).copied().collect();
+    nearest.sort_by(|a, b| {
+        a.1.total_cmp(&b.1)
+            .then(a.0.cmp(&b.0))
+            .then(a.2.cmp(&b.2))
+            .then(a.3.cmp(&b.3))
+    });
+    let cheapest = candidates.iter().take(max_probes).copied();
+    let fallback =
+        probe_in_turn(env, &graph, target, action, preferred_pixels, cheapest).or_else(|| {
+            probe_in_turn(
+                env,
+                &graph,
+                target,
+                action,
+                preferred_pixels,
+                nearest.into_iter().take(max_probes),
+            )
+        });
     let (pose, cell, heading, pixels) = fallback?;
     let mut actions = tree.path_to(cell, heading)?;
     let step = cfg.horizon_step_deg;
@@ -107,4 +108,38 @@ pub fn find_view(
         actions,
         pixels,
     })
+}
+
+/// Probes `candidates` (cost, distance, cell, heading, horizon) in order: the first pose that
+/// shows at least `preferred_pixels` of `target`, else the first from which `action` works at
+/// all, with its cell, heading and the target's pixels.
+fn probe_in_turn(
+    env: &mut Env,
+    graph: &NavGraph,
+    target: usize,
+    action: &Action,
+    preferred_pixels: u32,
+    candidates: impl Iterator<Item = (u32, f32, usize, usize, f32)>,
+) -> Option<(AgentPose, usize, usize, u32)> {
+    let mut fallback = None;
+    for (_, _, cell, heading, horizon) in candidates {
+        let pose = AgentPose {
+            position: graph.position(cell),
+            rotation_deg: wrap_deg(heading as f32 * 90.0),
+            horizon_deg: horizon,
+        };
+        let probe = env.probe(pose, action);
+        if let Err(e) = &probe.outcome {
+            if std::env::var_os("HEARTH_DEBUG_EXPERT").is_some() {
+                eprintln!("  probe {pose:?}: {e}");
+            }
+            continue;
+        }
+        let pixels = probe.pixels.get(target).copied().unwrap_or(0);
+        if pixels >= preferred_pixels {
+            return Some((pose, cell, heading, pixels));
+        }
+        fallback.get_or_insert((pose, cell, heading, pixels));
+    }
+    fallback
 }

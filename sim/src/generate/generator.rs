@@ -6,7 +6,7 @@ use std::path::Path;
 use super::layout::{Layout, Rect, Surface, item};
 use crate::catalogue::Catalogue;
 use crate::error::SimError;
-use crate::load::{LoadOptions, load_scene_str};
+use crate::load::{LoadOptions, load_scene_str, objects_out_of_reach};
 use crate::rng::Rng;
 use crate::scene::{AgentStartDesc, DoorwayDesc, LightDesc, RoomDesc, RoomType, Scene, SceneFile};
 
@@ -1128,6 +1128,31 @@ pub fn to_ron(file: &SceneFile) -> Result<String, SimError> {
     ))
 }
 
+/// Loads a generated scene file; objects no reachable camera comes within reach of (too low, too
+/// deep, behind furniture) are left out and the rest loaded again.
+fn load_within_reach(
+    mut file: SceneFile,
+    name: &str,
+    options: &LoadOptions,
+) -> Result<(String, Scene), SimError> {
+    let path = format!("{name}.ron");
+    let text = to_ron(&file)?;
+    let scene = load_scene_str(&text, Path::new(&path), options)?;
+    let far = objects_out_of_reach(&scene, options);
+    if far.is_empty() {
+        return Ok((text, scene));
+    }
+    let furniture = file.furniture.len();
+    let mut k = 0;
+    file.objects.retain(|_| {
+        k += 1;
+        !far.iter().any(|&(i, _)| i == furniture + k - 1)
+    });
+    let text = to_ron(&file)?;
+    let scene = load_scene_str(&text, Path::new(&path), options)?;
+    Ok((text, scene))
+}
+
 /// A scene of `room` from `seed` that passes every check of `scene check`: attempts derived from
 /// the seed are tried in order until one validates. Same seed, same bytes.
 pub fn generate(
@@ -1158,9 +1183,8 @@ pub fn generate_layout(
         let Some(file) = attempt(&options.catalogue, room, derived, variant, &name) else {
             continue;
         };
-        let text = to_ron(&file)?;
-        match load_scene_str(&text, Path::new(&format!("{name}.ron")), options) {
-            Ok(scene) => return Ok((text, scene)),
+        match load_within_reach(file, &name, options) {
+            Ok(done) => return Ok(done),
             Err(e) => last = Some(e),
         }
     }

@@ -50,39 +50,66 @@ impl Default for LoadOptions {
 
 /// Reads, parses and validates the scene at `path`.
 pub fn load_scene(path: &Path, options: &LoadOptions) -> Result<Scene, SimError> {
+    let text = read_scene_text(path)?;
+    load_scene_str(&text, path, options)
+}
+
+/// The scene at `path` as authored (parsed and resolved, not settled) and every problem loading
+/// it finds, for drawing a scene that does not load. Fails only where there is nothing to draw:
+/// the file cannot be read, parsed or resolved.
+pub fn load_scene_as_authored(
+    path: &Path,
+    options: &LoadOptions,
+) -> Result<(Scene, Vec<Diagnostic>), SimError> {
+    let text = read_scene_text(path)?;
+    let mut report = Report::new(&path.display().to_string());
+    let scene = parse_scene_file(&text, &mut report).and_then(|file| {
+        resolve(
+            file,
+            path,
+            &options.catalogue,
+            &options.assets_dir,
+            &mut report,
+        )
+    });
+    match scene {
+        Some(scene) if report.list.is_empty() => {
+            let problems = match load_scene_str(&text, path, options) {
+                Err(SimError::Scene(list)) => list,
+                Err(e) => vec![Diagnostic {
+                    file: report.file.clone(),
+                    line_col: None,
+                    item: None,
+                    message: e.to_string(),
+                }],
+                Ok(_) => Vec::new(),
+            };
+            Ok((scene, problems))
+        }
+        _ => Err(SimError::Scene(report.list)),
+    }
+}
+
+/// A scene file's text: bounded in size, UTF-8; problems name the file.
+fn read_scene_text(path: &Path) -> Result<String, SimError> {
     let label = path.display().to_string();
-    let io = |e: std::io::Error| {
+    let problem = |message: String| {
         SimError::Scene(vec![Diagnostic {
             file: label.clone(),
             line_col: None,
             item: None,
-            message: e.to_string(),
+            message,
         }])
     };
-    let meta = std::fs::metadata(path).map_err(io)?;
+    let meta = std::fs::metadata(path).map_err(|e| problem(e.to_string()))?;
     if meta.len() > MAX_SCENE_BYTES {
-        let message = format!(
+        return Err(problem(format!(
             "file is {} bytes; scenes are limited to {MAX_SCENE_BYTES}",
             meta.len()
-        );
-        return Err(SimError::Scene(vec![Diagnostic {
-            file: label,
-            line_col: None,
-            item: None,
-            message,
-        }]));
+        )));
     }
-    let bytes = std::fs::read(path).map_err(io)?;
-    let Ok(text) = String::from_utf8(bytes) else {
-        let message = "not a text file (invalid UTF-8)".to_string();
-        return Err(SimError::Scene(vec![Diagnostic {
-            file: label,
-            line_col: None,
-            item: None,
-            message,
-        }]));
-    };
-    load_scene_str(&text, path, options)
+    let bytes = std::fs::read(path).map_err(|e| problem(e.to_string()))?;
+    String::from_utf8(bytes).map_err(|_| problem("not a text file (invalid UTF-8)".to_string()))
 }
 
 /// Parses and validates scene text; `path` names it in diagnostics and gives the default name.
@@ -201,6 +228,39 @@ fn overlap_message(scene: &Scene, i: usize, j: usize) -> (String, String) {
     }
 }
 
+/// How far the nearest of the reachable camera positions (`grid`, at `camera_m` above the floor)
+/// is from the box `b`, metres.
+fn nearest_camera_m(grid: &[Vec2], b: &crate::geometry::OrientedBox, camera_m: f32) -> f32 {
+    grid.iter()
+        .map(|p| b.distance(Vec3::new(p.x, camera_m, p.y)))
+        .fold(f32::INFINITY, f32::min)
+}
+
+/// The pickupable objects of a loaded `scene` that no reachable camera position comes within
+/// reach of (less a 5 cm margin, as the expert's pose search asks), each with the nearest
+/// camera's distance in metres. Objects a receptacle shuts in count where they stand. A loaded
+/// scene has a free start; an empty list otherwise.
+pub fn objects_out_of_reach(scene: &Scene, options: &LoadOptions) -> Vec<(usize, f32)> {
+    let physics = PhysicsWorld::build(scene, &options.physics, options.agent.shape());
+    let start = scene.agent_start.position;
+    if check_stand(&physics, scene, start, None).is_err() {
+        return Vec::new();
+    }
+    let grid = NavGraph::build(&physics, scene, start, options.agent.step_m, None).positions();
+    let reach = options.agent.visibility_distance_m - 0.05;
+    (0..scene.entities.len())
+        .filter(|&i| scene.object_type(i).pickupable)
+        .map(|i| {
+            let b = scene.entities[i].bounds();
+            (
+                i,
+                nearest_camera_m(&grid, &b, options.agent.camera_height_m),
+            )
+        })
+        .filter(|&(_, d)| d > reach)
+        .collect()
+}
+
 fn physical_checks(scene: &mut Scene, options: &LoadOptions, report: &mut Report) {
     let mut physics = PhysicsWorld::build(scene, &options.physics, options.agent.shape());
     let n = scene.entities.len();
@@ -289,17 +349,12 @@ fn physical_checks(scene: &mut Scene, options: &LoadOptions, report: &mut Report
         Ok(()) => {
             let grid =
                 NavGraph::build(&physics, scene, start, options.agent.step_m, None).positions();
-            let cam = options.agent.camera_height_m;
             let reach = options.agent.visibility_distance_m;
             for (i, e) in scene.entities.iter().enumerate() {
                 if !scene.object_type(i).is_receptacle() {
                     continue;
                 }
-                let b = e.bounds();
-                let nearest = grid
-                    .iter()
-                    .map(|p: &Vec2| b.distance(Vec3::new(p.x, cam, p.y)))
-                    .fold(f32::INFINITY, f32::min);
+                let nearest = nearest_camera_m(&grid, &e.bounds(), options.agent.camera_height_m);
                 if nearest > reach {
                     report.item(
                         &e.label,

@@ -4,8 +4,10 @@ use font8x8::UnicodeFonts;
 use glam::Vec2;
 
 use super::image::RgbImage;
+use crate::diagnostic::Diagnostic;
 use crate::geometry::{OrientedBox, point_in_polygon};
 use crate::scene::{EntityKind, Scene};
+use crate::types::Pose;
 use hearth_api::Metadata;
 
 /// Pixels per metre.
@@ -66,6 +68,14 @@ impl Canvas {
         }
     }
 
+    /// A 3-pixel outline around the footprint of `b`.
+    fn outline_box(&mut self, b: &OrientedBox, colour: [u8; 3]) {
+        let corners = b.footprint();
+        for k in 0..4 {
+            self.line(corners[k], corners[(k + 1) % 4], colour, 3);
+        }
+    }
+
     fn disc(&mut self, c: Vec2, radius_px: f32, colour: [u8; 3]) {
         let (cx, cy) = self.px(c);
         let r = radius_px.ceil() as i32;
@@ -93,8 +103,8 @@ impl Canvas {
         }
     }
 
-    fn text(&mut self, at: Vec2, s: &str, colour: [u8; 3]) {
-        let (cx, cy) = self.px(at);
+    /// Writes `s` centred on pixel `(cx, cy)`, in 8×8 glyphs with a dark shadow.
+    fn text_px(&mut self, (cx, cy): (f32, f32), s: &str, colour: [u8; 3]) {
         let x0 = cx as i32 - (s.len() as i32 * 8) / 2;
         let y0 = cy as i32 - 4;
         for (k, ch) in s.chars().enumerate() {
@@ -118,6 +128,53 @@ impl Canvas {
 
 /// Draws the map for `scene` in the state `metadata` describes, with `reachable` grid points.
 pub fn top_down_map(scene: &Scene, metadata: &Metadata, reachable: &[Vec2]) -> RgbImage {
+    let poses: Vec<Pose> = metadata
+        .objects
+        .iter()
+        .map(|o| Pose {
+            position: o.position,
+            yaw_deg: o.rotation_deg,
+        })
+        .collect();
+    let a = &metadata.agent;
+    let agent = (Vec2::new(a.position.x, a.position.z), a.rotation_deg);
+    draw(scene, &poses, agent, reachable, &[])
+}
+
+/// Draws `scene` as authored (every item where the file puts it, the agent at its start, no
+/// reachable grid), the items `problems` name outlined in red: the map of a scene that does not
+/// load, showing where its problems are.
+pub fn authored_map(scene: &Scene, problems: &[Diagnostic]) -> RgbImage {
+    let poses: Vec<Pose> = scene.entities.iter().map(|e| e.pose).collect();
+    let flagged: Vec<usize> = (0..scene.entities.len())
+        .filter(|&i| {
+            let label = &scene.entities[i].label;
+            problems.iter().any(|d| {
+                d.item.as_deref() == Some(label.as_str())
+                    || d.message.contains(&format!(" {} ", scene.entities[i].id))
+                    || d.message.ends_with(&format!(" {}", scene.entities[i].id))
+            })
+        })
+        .collect();
+    let start = &scene.agent_start;
+    draw(
+        scene,
+        &poses,
+        (start.position, start.rotation_deg),
+        &[],
+        &flagged,
+    )
+}
+
+/// The map: rooms' floors, walls, `reachable` points, entities at `poses` (those in `flagged`
+/// outlined in red), receptacle labels, the agent at `agent` (position, heading in degrees).
+fn draw(
+    scene: &Scene,
+    poses: &[Pose],
+    agent: (Vec2, f32),
+    reachable: &[Vec2],
+    flagged: &[usize],
+) -> RgbImage {
     let (lo, hi) = scene.floor_bounds();
     let origin = lo - Vec2::splat(MARGIN_M);
     let size = (hi - lo + Vec2::splat(2.0 * MARGIN_M)) * SCALE;
@@ -145,47 +202,62 @@ pub fn top_down_map(scene: &Scene, metadata: &Metadata, reachable: &[Vec2]) -> R
     order.sort_by_key(|&i| {
         (
             scene.entities[i].kind == EntityKind::Object,
-            metadata.objects[i].position.y.to_bits(),
+            poses[i].position.y.to_bits(),
         )
     });
     for &i in &order {
         let e = &scene.entities[i];
-        let o = &metadata.objects[i];
-        let b = e.bounds_at(&crate::types::Pose {
-            position: o.position,
-            yaw_deg: o.rotation_deg,
-        });
+        let b = e.bounds_at(&poses[i]);
         let col = [e.colour.0, e.colour.1, e.colour.2];
         c.fill_box(&b, col, Some([15, 15, 15]));
     }
-    // Labels for receptacles standing on the floor, then the others, skipping any that would
-    // overlap a label already drawn.
+    for &i in flagged {
+        let b = scene.entities[i].bounds_at(&poses[i]);
+        c.outline_box(&b, [235, 40, 40]);
+    }
+    label_receptacles(&mut c, scene, poses);
+    let (at, heading) = agent;
+    let (s, co) = crate::types::sin_cos_deg(heading);
+    c.disc(at, 0.2 * SCALE, [220, 60, 50]);
+    c.line(at, at + Vec2::new(s, co) * 0.4, [255, 230, 80], 3);
+    c.image
+}
+
+/// Labels receptacles standing on the floor, then the others. A label that would overlap one
+/// already drawn moves a line down or up (stacked shelves share a footprint); one with no free
+/// line nearby is left out. Labels stay inside the picture.
+fn label_receptacles(c: &mut Canvas, scene: &Scene, poses: &[Pose]) {
     let mut placed: Vec<(f32, f32, f32, f32)> = Vec::new();
     let mut labelled: Vec<usize> = (0..scene.entities.len())
         .filter(|&i| {
             scene.entities[i].kind == EntityKind::Furniture && scene.object_type(i).is_receptacle()
         })
         .collect();
-    labelled.sort_by_key(|&i| scene.object_type(i).placement != crate::catalogue::Placement::Floor);
+    labelled.sort_by_key(|&i| {
+        (
+            scene.object_type(i).placement != crate::catalogue::Placement::Floor,
+            poses[i].position.y.to_bits(),
+        )
+    });
+    let (w, h) = (c.image.width as f32, c.image.height as f32);
     for i in labelled {
-        let p = metadata.objects[i].position;
+        let p = poses[i].position;
         let label = scene.entities[i].id.as_str();
         let (x, y) = c.px(Vec2::new(p.x, p.z));
         let half = label.len() as f32 * 4.0 + 2.0;
-        let rect = (x - half, y - 6.0, x + half, y + 6.0);
-        if placed
-            .iter()
-            .any(|r| rect.0 < r.2 && r.0 < rect.2 && rect.1 < r.3 && r.1 < rect.3)
-        {
-            continue;
+        let x = x.clamp(half, (w - half).max(half));
+        for dy in [0.0, 11.0, -11.0, 22.0, -22.0] {
+            let y = (y + dy).clamp(6.0, (h - 6.0).max(6.0));
+            let rect = (x - half, y - 6.0, x + half, y + 6.0);
+            if placed
+                .iter()
+                .any(|r| rect.0 < r.2 && r.0 < rect.2 && rect.1 < r.3 && r.1 < rect.3)
+            {
+                continue;
+            }
+            placed.push(rect);
+            c.text_px((x, y), label, [250, 250, 250]);
+            break;
         }
-        placed.push(rect);
-        c.text(Vec2::new(p.x, p.z), label, [250, 250, 250]);
     }
-    let a = &metadata.agent;
-    let at = Vec2::new(a.position.x, a.position.z);
-    let (s, co) = crate::types::sin_cos_deg(a.rotation_deg);
-    c.disc(at, 0.2 * SCALE, [220, 60, 50]);
-    c.line(at, at + Vec2::new(s, co) * 0.4, [255, 230, 80], 3);
-    c.image
 }

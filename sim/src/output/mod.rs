@@ -6,4 +6,4 @@ mod map;
 
 pub use files::{encode_gif, encode_png, read_png, write_atomic, write_png};
 pub use image::{RgbImage, depth_image, instance_colour, instance_image, rgb_image};
-pub use map::top_down_map;
+pub use map::{authored_map, top_down_map};
