@@ -361,3 +361,78 @@ fn regression_a_missing_field_named_a_rust_struct_instead_of_the_item() {
     assert!(p.contains("objects[1]: missing field `position`"), "{p}");
     assert!(!p.contains("ItemDesc"), "{p}");
 }
+
+/// The section of scenes/README.md under `heading`, up to the next `## `.
+fn readme_section(heading: &str) -> String {
+    let text = std::fs::read_to_string(common::repo().join("scenes/README.md")).unwrap();
+    let start = text
+        .find(heading)
+        .unwrap_or_else(|| panic!("{heading} not in the README"));
+    let rest = &text[start + heading.len()..];
+    rest[..rest.find("\n## ").unwrap_or(rest.len())].to_string()
+}
+
+#[test]
+fn the_readme_furniture_heights_are_the_models_inner_floors_and_shelves() {
+    let table = readme_section("## Where things rest: furniture heights");
+    let rows: Vec<&str> = table
+        .lines()
+        .filter(|l| l.starts_with("| ") && l.contains("urdf/"))
+        .collect();
+    assert_eq!(rows.len(), 5, "{table}");
+    // Each type alone against the north wall of the test room, at its catalogue size.
+    for row in rows {
+        let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+        let type_name = cells[1];
+        let scene = common::load(&common::room(
+            &format!("(type: \"{type_name}\", position: (1.5, 0.0, 2.6), rotation_deg: 180.0)"),
+            "",
+        ))
+        .unwrap_or_else(|e| panic!("{type_name}: {e}"));
+        let e = &scene.entities[0];
+        let mut tops: Vec<f32> = e
+            .surfaces_at(&e.pose, 0.0)
+            .iter()
+            .map(|b| b.top())
+            .collect();
+        tops.sort_by(f32::total_cmp);
+        let documented: Vec<f32> = cells[6]
+            .trim_end_matches(" m")
+            .split([';', ','])
+            .map(|v| v.trim().parse().unwrap())
+            .collect();
+        assert_eq!(tops.len(), documented.len(), "{type_name}: {tops:?}");
+        for (t, d) in tops.iter().zip(&documented) {
+            assert!(
+                (t - d).abs() < 0.006,
+                "{type_name}: surfaces {tops:?}, README {documented:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_readme_worked_example_passes_scene_check_tasks_as_written() {
+    let section = readme_section("## A new room from nothing to `check --tasks`");
+    let ron = section
+        .split("```ron\n")
+        .nth(1)
+        .and_then(|r| r.split("```").next())
+        .unwrap();
+    let dir = common::temp_dir("worked-example");
+    std::fs::create_dir_all(dir.join("my_scenes")).unwrap();
+    std::fs::write(dir.join("my_scenes/small_bath.ron"), ron).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hearth"))
+        .current_dir(&dir)
+        .args(["scene", "check", "--tasks", "my_scenes"])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    assert!(
+        stdout.contains("ok    my_scenes/small_bath.ron  (1 rooms, 16 objects)")
+            && !stdout.contains("warning"),
+        "{stdout}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -121,7 +121,13 @@ impl Entity {
         let holds = |link: usize| link == 0 || model.slides(link);
         self.parts_at(pose, openness)
             .into_iter()
-            .filter(|(link, b, _)| holds(*link) && b.top() < top && b.half_extents.y < 0.05)
+            // Thin, wide panels below the lid: floors and shelves, not the tops of side walls.
+            .filter(|(link, b, _)| {
+                holds(*link)
+                    && b.top() < top
+                    && b.half_extents.y < 0.05
+                    && b.half_extents.x.min(b.half_extents.z) > 0.05
+            })
             .map(|(_, b, _)| b)
             .collect()
     }
