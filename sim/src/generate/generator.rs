@@ -12,6 +12,8 @@ use crate::scene::{AgentStartDesc, DoorwayDesc, LightDesc, RoomDesc, RoomType, S
 
 /// A bathroom vanity's sink base (width, height, depth), metres; the counter top sits on it.
 const VANITY_SIZE_M: (f32, f32, f32) = (0.9, 0.8, 0.55);
+/// Chance that a generated kitchen's sink basin is left empty when the room is stocked.
+const KITCHEN_SINK_EMPTY_CHANCE: f32 = 0.5;
 /// Height of the vanity's counter top and basin surfaces, metres.
 const VANITY_TOP_M: f32 = 0.85;
 /// How far the faucet stands behind the basin's centre, towards the wall, metres.
@@ -437,12 +439,16 @@ impl Gen<'_> {
                     if wall.is_multiple_of(2) { 0.27 } else { 0.2 },
                     if wall.is_multiple_of(2) { 0.2 } else { 0.27 },
                 );
+                // Half the kitchen sinks start empty: a pan or a pot fills a basin, so one
+                // holding a sponge could never take them (ALFRED's pan and pot tasks are mostly
+                // about the sink).
+                let empty = self.extra_chance(KITCHEN_SINK_EMPTY_CHANCE);
                 self.l.surfaces.push(Surface {
                     rect: basin,
                     yaw,
                     top_m: 0.91,
                     owner: "SinkBasin".into(),
-                    taken: Vec::new(),
+                    taken: if empty { vec![basin] } else { Vec::new() },
                 });
                 taken.push(brect);
             }
