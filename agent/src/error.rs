@@ -21,6 +21,9 @@ pub enum AgentError {
     /// The chosen burn backend is unknown or not built in.
     #[error("backend {0}")]
     Backend(String),
+    /// An argument out of its domain: an unknown class, a frame of the wrong size.
+    #[error("{0}")]
+    Invalid(String),
 }
 
 impl AgentError {

@@ -1,6 +1,7 @@
 //! MCR-Agent's modules on burn. This first part holds the language side: ALFRED data readers,
 //! the tokenizer, the shared language encoder (embeddings → bidirectional LSTM → self-attention
-//! pooling), the policy composition controller (PCC) and the object encoding module (OEM).
+//! pooling), the policy composition controller (PCC) and the object encoding module (OEM); and
+//! the perception side's classes, instance selection and oracle.
 
 pub mod alfred_data;
 pub mod backend;
@@ -10,6 +11,7 @@ pub mod error;
 pub mod examples;
 pub mod lstm;
 pub mod optimizer;
+pub mod perception;
 mod rng;
 pub mod tokenizer;
 pub mod training;

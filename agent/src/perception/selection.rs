@@ -1,0 +1,96 @@
+//! MOCA's instance selection: which of a frame's instances of the requested class to act on.
+
+use super::{Instance, MaskClass};
+
+/// Picks the instance an interaction acts on, as MOCA's and MCR-Agent's evaluation does: the
+/// first time a class is asked for, its highest-scoring instance; asked for again within the
+/// same subgoal, the instance whose centroid is nearest the one chosen before (the same object
+/// as the agent moves, not whichever scores highest now).
+#[derive(Clone, Debug, Default)]
+pub struct InstanceSelector {
+    /// The class chosen last in this subgoal and the centroid of its instance.
+    previous: Option<(MaskClass, (f32, f32))>,
+}
+
+impl InstanceSelector {
+    /// A selector with no history.
+    pub fn new() -> InstanceSelector {
+        InstanceSelector::default()
+    }
+
+    /// A new subgoal begins: the next request of any class takes the highest score again.
+    pub fn new_subgoal(&mut self) {
+        self.previous = None;
+    }
+
+    /// The instance of `class` to act on among `instances`, or `None` when none shows it.
+    /// Ties keep the earlier instance.
+    pub fn select<'a>(
+        &mut self,
+        instances: &'a [Instance],
+        class: MaskClass,
+    ) -> Option<&'a Instance> {
+        let of_class = instances
+            .iter()
+            .filter(|i| i.class == class && i.centroid().is_some());
+        let chosen = match self.previous {
+            Some((c, (px, py))) if c == class => of_class.min_by(|a, b| {
+                let d = |i: &Instance| {
+                    let (x, y) = i.centroid().expect("filtered");
+                    (x - px).powi(2) + (y - py).powi(2)
+                };
+                d(a).total_cmp(&d(b))
+            }),
+            _ => of_class.fold(None, |best: Option<&Instance>, i| match best {
+                Some(b) if b.score >= i.score => Some(b),
+                _ => Some(i),
+            }),
+        }?;
+        self.previous = Some((class, chosen.centroid().expect("filtered")));
+        Some(chosen)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hearth_api::Mask;
+
+    /// An instance covering the `w × h` box at (x, y) of a 20 × 20 frame.
+    fn boxed(class: &str, score: f32, x: usize, y: usize) -> Instance {
+        let mut bits = vec![0u8; 400];
+        for yy in y..y + 2 {
+            for xx in x..x + 2 {
+                bits[yy * 20 + xx] = 1;
+            }
+        }
+        Instance {
+            class: MaskClass::from_name(class).unwrap(),
+            score,
+            mask: Mask::from_bitmap(&bits, 20, 20),
+        }
+    }
+
+    #[test]
+    fn first_the_highest_score_then_the_nearest_to_the_last_choice() {
+        let mug = MaskClass::from_name("Mug").unwrap();
+        let mut s = InstanceSelector::new();
+        let frame1 = [
+            boxed("Mug", 0.6, 2, 2),
+            boxed("Mug", 0.9, 15, 15),
+            boxed("Cup", 1.0, 8, 8),
+        ];
+        assert_eq!(s.select(&frame1, mug).unwrap().score, 0.9);
+        // The agent moved: the chosen mug is now at (13, 14) and scores lower than the other.
+        let frame2 = [boxed("Mug", 0.95, 3, 2), boxed("Mug", 0.5, 13, 14)];
+        assert_eq!(s.select(&frame2, mug).unwrap().score, 0.5);
+        // A new subgoal forgets it.
+        s.new_subgoal();
+        assert_eq!(s.select(&frame2, mug).unwrap().score, 0.95);
+        // Another class in between also starts from the score.
+        let cup = MaskClass::from_name("Cup").unwrap();
+        assert!(s.select(&frame2, cup).is_none());
+        assert_eq!(s.select(&frame1, cup).unwrap().score, 1.0);
+        assert_eq!(s.select(&frame2, mug).unwrap().score, 0.95);
+    }
+}
