@@ -159,7 +159,7 @@ fn datasets_are_deterministic_and_shards_and_resumed_runs_make_the_same_files() 
 }
 
 #[test]
-fn frames_are_written_as_png_and_npy_and_match_a_replay() {
+fn frames_and_their_labels_are_written_as_png_and_npy_and_match_a_replay() {
     let dir = common::temp_dir("bench-frames");
     hearth(&[
         "gen",
@@ -168,6 +168,7 @@ fn frames_are_written_as_png_and_npy_and_match_a_replay() {
         "--episodes",
         "2",
         "--frames",
+        "--labels",
         "--out",
         dir.to_str().unwrap(),
     ]);
@@ -205,6 +206,36 @@ fn frames_are_written_as_png_and_npy_and_match_a_replay() {
         replayed == data,
         "a replay draws the frames the dataset holds"
     );
+    // The labels: each pixel's mask class (from the instance buffer) and depth in millimetres.
+    let (shape, classes) = read_npy_u8(
+        &std::fs::read(episode.join("classes.npy")).unwrap(),
+        "classes.npy",
+    )
+    .unwrap();
+    assert_eq!(shape, vec![n, 300, 300]);
+    let table = sim::dataset::entity_classes(env.scene());
+    let expected: Vec<u8> = frames
+        .iter()
+        .flat_map(|f| sim::dataset::class_map(f, &table))
+        .collect();
+    assert!(
+        classes == expected,
+        "classes.npy is the replay's instance classes"
+    );
+    assert!(classes.iter().any(|&c| c > 0) && classes.iter().any(|&c| c == 0));
+    let depth = std::fs::read(episode.join("depth_mm.npy")).unwrap();
+    let header = u16::from_le_bytes([depth[8], depth[9]]) as usize + 10;
+    assert!(
+        std::str::from_utf8(&depth[10..header])
+            .unwrap()
+            .contains("'<u2'")
+    );
+    let depth_mm: Vec<u16> = depth[header..]
+        .chunks(2)
+        .map(|b| u16::from_le_bytes([b[0], b[1]]))
+        .collect();
+    let expected: Vec<u16> = frames.iter().flat_map(sim::dataset::depth_mm).collect();
+    assert_eq!(depth_mm, expected);
     std::fs::remove_dir_all(dir).unwrap();
 }
 

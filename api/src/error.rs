@@ -14,4 +14,7 @@ pub enum ApiError {
     /// A dataset file could not be read, or is malformed.
     #[error("{path}: {message}")]
     Dataset { path: String, message: String },
+    /// A name that is not one of the 119 mask classes.
+    #[error("{0}")]
+    UnknownClass(String),
 }

@@ -41,6 +41,10 @@ pub struct GenArgs {
     /// Also write every step's frame (PNG files and one frames.npy array per episode).
     #[arg(long)]
     pub frames: bool,
+    /// With --frames, also write each frame's labels: classes.npy (per-pixel mask class ids,
+    /// u8, the 119 of MOCA) and depth_mm.npy (u16 millimetres), for training perception.
+    #[arg(long, requires = "frames")]
+    pub labels: bool,
     /// The dataset's seed.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -146,7 +150,7 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
                         max_attempts: 40,
                     };
                     let marker = match record_episode(env, &config, &req) {
-                        Ok(rec) => write_episode(&args.out, &args.split, rec)?,
+                        Ok(rec) => write_episode(&args.out, &args.split, rec, args.labels)?,
                         Err(e) => {
                             failures.fetch_add(1, Ordering::Relaxed);
                             failed.lock().expect("not poisoned").push(index);
@@ -222,7 +226,7 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
 }
 
 /// Writes an episode's files (frames first, `traj_data.json` last) and returns its marker.
-fn write_episode(out: &Path, split: &str, rec: Recording) -> anyhow::Result<Marker> {
+fn write_episode(out: &Path, split: &str, rec: Recording, labels: bool) -> anyhow::Result<Marker> {
     let mut traj = rec.traj;
     let rel = DatasetDir::episode_rel(split, &traj);
     let dir = out.join(&rel);
@@ -256,6 +260,9 @@ fn write_episode(out: &Path, split: &str, rec: Recording) -> anyhow::Result<Mark
             &DatasetDir::frames_npy(&dir),
             &write_npy_u8(&[rec.frames.len(), h, w, 3], &all),
         )?;
+        if labels {
+            write_labels(&dir, &rec.frames, &rec.entity_classes)?;
+        }
     }
     write_atomic(
         &DatasetDir::traj_data(&dir),
@@ -271,6 +278,30 @@ fn write_episode(out: &Path, split: &str, rec: Recording) -> anyhow::Result<Mark
         failure: None,
         anns: traj.turk_annotations.anns.clone(),
     })
+}
+
+/// Writes an episode's `classes.npy` and `depth_mm.npy` (see `DatasetDir::classes_npy`).
+fn write_labels(
+    dir: &Path,
+    frames: &[sim::render::Frame],
+    classes: &[hearth_api::MaskClass],
+) -> anyhow::Result<()> {
+    let (w, h) = (frames[0].width as usize, frames[0].height as usize);
+    let shape = [frames.len(), h, w];
+    let class_ids: Vec<u8> = frames
+        .iter()
+        .flat_map(|f| sim::dataset::class_map(f, classes))
+        .collect();
+    write_atomic(
+        &DatasetDir::classes_npy(dir),
+        &write_npy_u8(&shape, &class_ids),
+    )?;
+    let depth: Vec<u16> = frames.iter().flat_map(sim::dataset::depth_mm).collect();
+    write_atomic(
+        &DatasetDir::depth_npy(dir),
+        &sim::dataset::write_npy_u16(&shape, &depth),
+    )?;
+    Ok(())
 }
 
 /// Rewrites `manifest.json` from every split's markers: what shards made, merged; `scenes`

@@ -62,6 +62,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         jobs: args.jobs,
         shard: "0/1".parse().map_err(anyhow::Error::msg)?,
         frames: false,
+        labels: false,
         seed: 0,
         annotations: 3,
         allow_fewer: false,

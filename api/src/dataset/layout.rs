@@ -94,6 +94,18 @@ impl DatasetDir {
         episode.join("frames.npy")
     }
 
+    /// The episode's per-pixel mask classes (`gen --labels`): `(frames, height, width)` u8,
+    /// [`MaskClass`](crate::MaskClass) ids, 0 where no object is.
+    pub fn classes_npy(episode: &Path) -> PathBuf {
+        episode.join("classes.npy")
+    }
+
+    /// The episode's depth (`gen --labels`): `(frames, height, width)` u16, millimetres, 0 where
+    /// nothing was drawn.
+    pub fn depth_npy(episode: &Path) -> PathBuf {
+        episode.join("depth_mm.npy")
+    }
+
     /// Every marker of `split`, by index (none when the split was never generated).
     pub fn markers(&self, split: &str) -> Result<BTreeMap<u64, Marker>, ApiError> {
         let folder = self.index_dir(split);

@@ -5,8 +5,9 @@ mod recorder;
 mod replay;
 
 pub use hearth_api::dataset::*;
-pub use npy::{read_npy_u8, write_npy_u8};
+pub use npy::{read_npy_u8, write_npy_u8, write_npy_u16};
 pub use recorder::{
-    EpisodeRequest, Recording, episode_seed, record_episode, replay_frames, task_type_of,
+    EpisodeRequest, Recording, class_map, depth_mm, entity_classes, episode_seed, record_episode,
+    replay_frames, task_type_of,
 };
 pub use replay::{Digest, ReplayReport, replay, state_digest};

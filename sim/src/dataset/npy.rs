@@ -9,22 +9,38 @@ pub fn write_npy_u8(shape: &[usize], data: &[u8]) -> Vec<u8> {
         data.len(),
         "shape does not match the data"
     );
+    npy_with_header("|u1", shape, data)
+}
+
+/// Encodes a C-ordered `u16` array of `shape` as `.npy` version 1.0 (little-endian, `<u2`).
+pub fn write_npy_u16(shape: &[usize], data: &[u16]) -> Vec<u8> {
+    assert_eq!(
+        shape.iter().product::<usize>(),
+        data.len(),
+        "shape does not match the data"
+    );
+    let bytes: Vec<u8> = data.iter().flat_map(|v| v.to_le_bytes()).collect();
+    npy_with_header("<u2", shape, &bytes)
+}
+
+/// The `.npy` 1.0 file of `bytes` with dtype `descr` and `shape`.
+fn npy_with_header(descr: &str, shape: &[usize], bytes: &[u8]) -> Vec<u8> {
     let dims: Vec<String> = shape.iter().map(|d| d.to_string()).collect();
     let tuple = if dims.len() == 1 {
         format!("({},)", dims[0])
     } else {
         format!("({})", dims.join(", "))
     };
-    let mut header = format!("{{'descr': '|u1', 'fortran_order': False, 'shape': {tuple}, }}");
+    let mut header = format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': {tuple}, }}");
     // Magic (6) + version (2) + length (2) + header + '\n', padded to a multiple of 64.
     let total = 10 + header.len() + 1;
     header.push_str(&" ".repeat((64 - total % 64) % 64));
     header.push('\n');
-    let mut out = Vec::with_capacity(10 + header.len() + data.len());
+    let mut out = Vec::with_capacity(10 + header.len() + bytes.len());
     out.extend_from_slice(b"\x93NUMPY\x01\x00");
     out.extend_from_slice(&(header.len() as u16).to_le_bytes());
     out.extend_from_slice(header.as_bytes());
-    out.extend_from_slice(data);
+    out.extend_from_slice(bytes);
     out
 }
 

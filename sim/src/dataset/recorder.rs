@@ -13,10 +13,10 @@ use crate::rng::Rng;
 use crate::scene::{RoomType, Scene};
 use crate::task::{AlfredTasks, Inventory, TaskType, sample_task};
 use crate::types::AgentPose;
-use hearth_api::SceneRef;
 use hearth_api::dataset::{
     HearthInfo, InitAction, ObjectPose, ObjectToggle, TrajData, TrajScene, Xyz,
 };
+use hearth_api::{MaskClass, SceneRef};
 
 /// What to make.
 #[derive(Clone, Debug)]
@@ -45,6 +45,38 @@ pub struct Recording {
     pub frames: Vec<Frame>,
     /// Tasks drawn until one was solved.
     pub attempts: usize,
+    /// The mask class of each of the scene's entities, by entity index (background for types
+    /// outside the 119): what a frame's instance ids mean as classes.
+    pub entity_classes: Vec<MaskClass>,
+}
+
+/// The mask class of every entity of `scene`, by entity index.
+pub fn entity_classes(scene: &Scene) -> Vec<MaskClass> {
+    (0..scene.entities.len())
+        .map(|i| MaskClass::from_name(&scene.object_type(i).name).unwrap_or(MaskClass::BACKGROUND))
+        .collect()
+}
+
+/// A frame's instance buffer as mask class ids per pixel (0 where no object is).
+pub fn class_map(frame: &Frame, classes: &[MaskClass]) -> Vec<u8> {
+    frame
+        .instance
+        .iter()
+        .map(|id| {
+            id.entity_index()
+                .and_then(|i| classes.get(i))
+                .map_or(0, |c| c.index() as u8)
+        })
+        .collect()
+}
+
+/// A frame's depth in whole millimetres (0 where nothing was drawn; at most 65.535 m).
+pub fn depth_mm(frame: &Frame) -> Vec<u16> {
+    frame
+        .depth_m
+        .iter()
+        .map(|&d| (d * 1000.0).round().clamp(0.0, u16::MAX as f32) as u16)
+        .collect()
 }
 
 /// The task type of episode `index` of a split: the seven in turn, so splits are balanced.
@@ -282,6 +314,7 @@ fn finish(
         traj,
         frames,
         attempts,
+        entity_classes: entity_classes(scene),
     })
 }
 

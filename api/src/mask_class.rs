@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::AgentError;
+use crate::error::ApiError;
 
 /// The class names, index = class id: `"0"` (background), ALFRED's `OBJECTS`, then
 /// `AppleSliced, ShowerCurtain, TomatoSliced, LettuceSliced, Lamp, ShowerHead, EggCracked,
@@ -177,13 +177,13 @@ impl std::fmt::Display for MaskClass {
 }
 
 impl TryFrom<String> for MaskClass {
-    type Error = AgentError;
+    type Error = ApiError;
 
-    fn try_from(name: String) -> Result<MaskClass, AgentError> {
+    fn try_from(name: String) -> Result<MaskClass, ApiError> {
         MaskClass::from_name(&name).ok_or_else(|| {
-            AgentError::Invalid(format!(
+            ApiError::UnknownClass(format!(
                 "{name:?} is not one of the 119 mask classes{}",
-                hearth_api::suggest(&name, MASK_CLASS_NAMES.iter().copied())
+                crate::suggest(&name, MASK_CLASS_NAMES.iter().copied())
                     .map(|s| format!(" (did you mean {s:?}?)"))
                     .unwrap_or_default()
             ))
