@@ -71,3 +71,62 @@ fn selection_takes_the_best_score_then_follows_the_same_mug_as_the_agent_moves()
         frame.entity_mask(mug_1)
     );
 }
+
+#[test]
+fn the_expert_acting_through_oracle_masks_chosen_by_class_still_solves_most_episodes() {
+    // The expert's demonstration with every interaction's mask replaced by the largest
+    // ground-truth instance of its target's class (MOCA's rule): choosing by class loses the
+    // episodes where another instance of the class is picked (measured: 91% SR on 140
+    // valid_unseen episodes), never all of them.
+    use agent::perception::{MaskSource, PerceivedExpertFactory};
+    use sim::agent::AgentFactory;
+    let dir = common::temp_dir("perceived-expert");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_hearth"))
+        .args([
+            "gen",
+            "--split",
+            "valid_unseen",
+            "--episodes",
+            "14",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(status.status.success());
+    let splits = sim::splits::Splits::load(&common::repo().join("scenes/splits.ron")).unwrap();
+    let factory = PerceivedExpertFactory::new(MaskSource::Oracle);
+    assert!(
+        factory.name().contains("oracle"),
+        "results say the masks are the oracle's"
+    );
+    let mut solved = 0;
+    let paths = sim::dataset::DatasetDir::new(&dir)
+        .episodes("valid_unseen")
+        .unwrap();
+    for p in &paths {
+        let traj = sim::dataset::TrajData::load(p).unwrap();
+        let demo = traj.demonstration().unwrap();
+        let scene = std::sync::Arc::new(
+            splits
+                .load_scene(&traj.scene.hearth_scene, &sim::LoadOptions::default())
+                .unwrap(),
+        );
+        let mut env = sim::Env::new(sim::expert::solvability_config(), scene.clone(), 0).unwrap();
+        let mut agent = factory.make();
+        let outcome = sim::evaluation::run_episode(
+            &mut env,
+            scene,
+            &traj,
+            &demo,
+            agent.as_mut(),
+            &sim::evaluation::EvalLimits::default(),
+            None,
+        )
+        .unwrap();
+        solved += usize::from(outcome.success);
+    }
+    assert_eq!(paths.len(), 14);
+    assert!(solved >= 10, "{solved} of 14 solved");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -25,6 +25,9 @@ pub enum AgentKind {
     Expert,
     /// Uniformly random actions and masks.
     Random,
+    /// The expert's actions, each interaction with the mask perception gives for the class of
+    /// its target, chosen as MOCA chooses (with the ground truth's instances: marked oracle).
+    ExpertOracleMasks,
 }
 
 #[derive(Args)]
@@ -69,6 +72,9 @@ fn factory(args: &EvalArgs) -> Box<dyn AgentFactory> {
     match args.agent {
         AgentKind::Expert => Box::new(ExpertFactory),
         AgentKind::Random => Box::new(RandomFactory { seed: args.seed }),
+        AgentKind::ExpertOracleMasks => Box::new(agent::perception::PerceivedExpertFactory::new(
+            agent::perception::MaskSource::Oracle,
+        )),
     }
 }
 

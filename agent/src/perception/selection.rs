@@ -24,7 +24,7 @@ impl InstanceSelector {
     }
 
     /// The instance of `class` to act on among `instances`, or `None` when none shows it.
-    /// Ties keep the earlier instance.
+    /// Equal scores go to the larger instance, then the earlier.
     pub fn select<'a>(
         &mut self,
         instances: &'a [Instance],
@@ -41,8 +41,10 @@ impl InstanceSelector {
                 };
                 d(a).total_cmp(&d(b))
             }),
+            // Equal scores (the oracle's are all 1): the larger instance, as a detector is
+            // surest of what it sees best.
             _ => of_class.fold(None, |best: Option<&Instance>, i| match best {
-                Some(b) if b.score >= i.score => Some(b),
+                Some(b) if (b.score, b.pixels()) >= (i.score, i.pixels()) => Some(b),
                 _ => Some(i),
             }),
         }?;
@@ -56,11 +58,16 @@ mod tests {
     use super::*;
     use hearth_api::Mask;
 
-    /// An instance covering the `w × h` box at (x, y) of a 20 × 20 frame.
+    /// An instance covering the 2 × 2 box at (x, y) of a 20 × 20 frame.
     fn boxed(class: &str, score: f32, x: usize, y: usize) -> Instance {
+        sized(class, score, x, y, 2)
+    }
+
+    /// An instance covering the `side × side` box at (x, y) of a 20 × 20 frame.
+    fn sized(class: &str, score: f32, x: usize, y: usize, side: usize) -> Instance {
         let mut bits = vec![0u8; 400];
-        for yy in y..y + 2 {
-            for xx in x..x + 2 {
+        for yy in y..y + side {
+            for xx in x..x + side {
                 bits[yy * 20 + xx] = 1;
             }
         }
@@ -92,5 +99,13 @@ mod tests {
         assert!(s.select(&frame2, cup).is_none());
         assert_eq!(s.select(&frame1, cup).unwrap().score, 1.0);
         assert_eq!(s.select(&frame2, mug).unwrap().score, 0.95);
+    }
+
+    #[test]
+    fn equal_scores_go_to_the_larger_instance() {
+        let apple = MaskClass::from_name("Apple").unwrap();
+        let frame = [sized("Apple", 1.0, 1, 1, 2), sized("Apple", 1.0, 10, 10, 4)];
+        let chosen = InstanceSelector::new().select(&frame, apple).unwrap();
+        assert_eq!(chosen.pixels(), 16);
     }
 }

@@ -1,0 +1,131 @@
+//! The expert acting through perception: its demonstration replayed, but each interaction
+//! sent with the mask perception gives for the class of the expert's target, selected as MOCA
+//! does. It measures what perception costs the expert (the interaction-success measure).
+
+use hearth_api::{Action, Agent, AgentFactory, EpisodeInfo, LowAction, Observation, Target};
+
+use super::{Instance, InstanceSelector, MaskClass, oracle_instances_of};
+
+/// Where the expert's masks come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MaskSource {
+    /// The ground truth's instances, chosen by class as a model's would be (results are marked
+    /// `oracle`).
+    Oracle,
+}
+
+impl MaskSource {
+    /// The name results carry.
+    pub fn name(self) -> &'static str {
+        match self {
+            MaskSource::Oracle => "oracle",
+        }
+    }
+}
+
+/// Makes [`PerceivedExpert`]s.
+pub struct PerceivedExpertFactory {
+    pub source: MaskSource,
+    name: String,
+}
+
+impl PerceivedExpertFactory {
+    pub fn new(source: MaskSource) -> PerceivedExpertFactory {
+        PerceivedExpertFactory {
+            source,
+            name: format!("expert+{}-masks", source.name()),
+        }
+    }
+}
+
+impl AgentFactory for PerceivedExpertFactory {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn make(&self) -> Box<dyn Agent> {
+        Box::new(PerceivedExpert {
+            source: self.source,
+            name: self.name.clone(),
+            actions: Vec::new(),
+            next: 0,
+            selector: InstanceSelector::new(),
+            subgoal: None,
+        })
+    }
+}
+
+/// The expert's actions with perception's masks (see the module).
+pub struct PerceivedExpert {
+    source: MaskSource,
+    name: String,
+    actions: Vec<LowAction>,
+    next: usize,
+    selector: InstanceSelector,
+    /// The subgoal of the last interaction: selection starts over with each subgoal.
+    subgoal: Option<usize>,
+}
+
+impl PerceivedExpert {
+    /// The instances perception finds in the observation's frame.
+    fn instances(&self, obs: &Observation<'_>) -> Vec<Instance> {
+        match self.source {
+            MaskSource::Oracle => oracle_instances_of(obs).unwrap_or_default(),
+        }
+    }
+}
+
+impl Agent for PerceivedExpert {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The demonstration and the target's type come from the privileged side; the masks only
+    /// from perception.
+    fn privileged(&self) -> bool {
+        true
+    }
+
+    fn wants_frame(&self) -> bool {
+        self.actions
+            .get(self.next)
+            .is_some_and(|a| a.action.target().is_some())
+    }
+
+    fn reset(&mut self, episode: &EpisodeInfo<'_>) {
+        self.actions = episode
+            .demonstration
+            .map(|d| d.actions.clone())
+            .unwrap_or_default();
+        self.next = episode.start_action;
+        self.selector = InstanceSelector::new();
+        self.subgoal = None;
+    }
+
+    fn act(&mut self, obs: &Observation<'_>) -> Action {
+        let Some(a) = self.actions.get(self.next).cloned() else {
+            return Action::Done;
+        };
+        self.next += 1;
+        let (Some(id), Some(p)) = (a.object_id.as_ref(), obs.privileged.as_ref()) else {
+            return a.action;
+        };
+        if self.subgoal != Some(a.high_idx) {
+            self.selector.new_subgoal();
+            self.subgoal = Some(a.high_idx);
+        }
+        let class = p
+            .metadata
+            .objects
+            .iter()
+            .find(|o| &o.id == id)
+            .and_then(|o| MaskClass::from_name(&o.object_type));
+        let instances = self.instances(obs);
+        let mask = class
+            .and_then(|c| self.selector.select(&instances, c))
+            .map(|i| i.mask.clone())
+            // Nothing of the class in view: an empty mask, which the simulator refuses.
+            .unwrap_or_else(|| hearth_api::Mask::from_bitmap(&[], p.frame.width, p.frame.height));
+        a.action.with_target(Target::Mask(mask)).unwrap_or(a.action)
+    }
+}
