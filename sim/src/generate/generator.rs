@@ -6,7 +6,7 @@ use std::path::Path;
 use super::layout::{Layout, Rect, Surface, item};
 use crate::catalogue::Catalogue;
 use crate::error::SimError;
-use crate::load::{LoadOptions, load_scene_str, objects_out_of_reach};
+use crate::load::{LoadOptions, load_scene_str};
 use crate::rng::Rng;
 use crate::scene::{AgentStartDesc, DoorwayDesc, LightDesc, RoomDesc, RoomType, Scene, SceneFile};
 
@@ -1144,7 +1144,7 @@ fn load_within_reach(
     let path = format!("{name}.ron");
     let text = to_ron(&file)?;
     let scene = load_scene_str(&text, Path::new(&path), options)?;
-    let far = objects_out_of_reach(&scene, options);
+    let far = &scene.out_of_reach;
     if far.is_empty() {
         return Ok((text, scene));
     }

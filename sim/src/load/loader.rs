@@ -236,31 +236,6 @@ fn nearest_camera_m(grid: &[Vec2], b: &crate::geometry::OrientedBox, camera_m: f
         .fold(f32::INFINITY, f32::min)
 }
 
-/// The pickupable objects of a loaded `scene` that no reachable camera position comes within
-/// reach of (less a 5 cm margin, as the expert's pose search asks), each with the nearest
-/// camera's distance in metres. Objects a receptacle shuts in count where they stand. A loaded
-/// scene has a free start; an empty list otherwise.
-pub fn objects_out_of_reach(scene: &Scene, options: &LoadOptions) -> Vec<(usize, f32)> {
-    let physics = PhysicsWorld::build(scene, &options.physics, options.agent.shape());
-    let start = scene.agent_start.position;
-    if check_stand(&physics, scene, start, None).is_err() {
-        return Vec::new();
-    }
-    let grid = NavGraph::build(&physics, scene, start, options.agent.step_m, None).positions();
-    let reach = options.agent.visibility_distance_m - 0.05;
-    (0..scene.entities.len())
-        .filter(|&i| scene.object_type(i).pickupable)
-        .map(|i| {
-            let b = scene.entities[i].bounds();
-            (
-                i,
-                nearest_camera_m(&grid, &b, options.agent.camera_height_m),
-            )
-        })
-        .filter(|&(_, d)| d > reach)
-        .collect()
-}
-
 fn physical_checks(scene: &mut Scene, options: &LoadOptions, report: &mut Report) {
     let mut physics = PhysicsWorld::build(scene, &options.physics, options.agent.shape());
     let n = scene.entities.len();
@@ -362,6 +337,19 @@ fn physical_checks(scene: &mut Scene, options: &LoadOptions, report: &mut Report
                     );
                 }
             }
+            // Objects out of every camera's reach (less the expert's 5 cm margin): a warning
+            // for `scene check`, and what the generator leaves out.
+            scene.out_of_reach = (0..scene.entities.len())
+                .filter(|&i| scene.object_type(i).pickupable)
+                .map(|i| {
+                    let b = scene.entities[i].bounds();
+                    (
+                        i,
+                        nearest_camera_m(&grid, &b, options.agent.camera_height_m),
+                    )
+                })
+                .filter(|&(_, d)| d > reach - 0.05)
+                .collect();
         }
     }
 }

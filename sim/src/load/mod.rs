@@ -10,5 +10,5 @@ pub use crate::install_dirs::{
 
 pub use loader::{
     LoadOptions, MAX_NESTING, MAX_SCENE_BYTES, OVERLAP_TOLERANCE_M, SETTLE_DRIFT_M, load_scene,
-    load_scene_as_authored, load_scene_str, objects_out_of_reach, parse_scene_file_str,
+    load_scene_as_authored, load_scene_str, parse_scene_file_str,
 };

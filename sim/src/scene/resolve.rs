@@ -178,6 +178,7 @@ pub(crate) fn resolve(
         agent_start: agent_start?,
         lights,
         catalogue: catalogue.clone(),
+        out_of_reach: Vec::new(),
     };
     if !scene.on_floor(scene.agent_start.position) {
         report.item(

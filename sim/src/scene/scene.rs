@@ -178,6 +178,9 @@ pub struct Scene {
     pub agent_start: AgentPose,
     pub lights: Vec<Light>,
     pub catalogue: Arc<Catalogue>,
+    /// The pickupable objects no reachable camera position comes within reach of (less a 5 cm
+    /// margin), each with the nearest one's distance in metres: found by the load's checks.
+    pub out_of_reach: Vec<(usize, f32)>,
 }
 
 impl Scene {
