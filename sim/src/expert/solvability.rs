@@ -43,12 +43,6 @@ pub fn solve_some_or_why(
     task_type: TaskType,
     tries: u64,
 ) -> Result<Demonstration, String> {
-    if candidates(scene, task_type).is_empty() {
-        return Err(format!(
-            "the scene lacks what it needs: {}",
-            needs(task_type)
-        ));
-    }
     solvability_draws(env, scene, task_type, tries).map(|d| d.demo)
 }
 
