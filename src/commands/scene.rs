@@ -8,9 +8,11 @@ use sim::{LoadOptions, SimError, load_scene};
 
 #[derive(Subcommand)]
 pub enum SceneCommand {
-    /// Validate scene files: syntax, types, overlaps, settling, a free start and reachable receptacles.
+    /// Validate scene files: syntax, types, overlaps, settling, a free start and reachable
+    /// receptacles; warn of objects the agent can never pick up (the file still passes).
     Check(CheckArgs),
-    /// Render a scene to rgb.png, depth.png and instances.png (and map.png with --map).
+    /// Render a scene to rgb.png, depth.png and instances.png (and map.png with --map; a scene
+    /// that does not load gets its map alone, its problems outlined in red).
     Render(RenderArgs),
     /// Generate a room from a seed: deterministic, and it passes `scene check`.
     Generate(GenerateArgs),
