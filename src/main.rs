@@ -37,6 +37,9 @@ enum Command {
     /// Train and evaluate MCR-Agent's language modules (PCC, OEM) on ALFRED's instructions.
     #[command(subcommand)]
     Lang(commands::lang::LangCommand),
+    /// Train, score and look at the agent's perception: the visual encoder and the mask model.
+    #[command(subcommand)]
+    Perception(commands::perception::PerceptionCommand),
 }
 
 fn main() -> ExitCode {
@@ -65,6 +68,7 @@ fn main() -> ExitCode {
         Command::Dataset(cmd) => commands::dataset::run(cmd),
         Command::Replay(args) => commands::replay::run(args),
         Command::Lang(cmd) => commands::lang::run(cmd),
+        Command::Perception(cmd) => commands::perception::run(cmd),
     };
     match result {
         Ok(code) => code,

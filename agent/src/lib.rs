@@ -6,10 +6,12 @@
 pub mod alfred_data;
 pub mod backend;
 pub mod classifier;
+pub mod conv;
 pub mod encoder;
 pub mod error;
 pub mod examples;
 pub mod lstm;
+mod matmul;
 pub mod optimizer;
 pub mod perception;
 mod rng;

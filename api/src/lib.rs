@@ -16,6 +16,7 @@ mod ids;
 mod image;
 mod mask_class;
 mod metadata;
+pub mod npy;
 mod observation;
 mod percent;
 mod pose;

@@ -28,6 +28,8 @@ pub enum AgentKind {
     /// The expert's actions, each interaction with the mask perception gives for the class of
     /// its target, chosen as MOCA chooses (with the ground truth's instances: marked oracle).
     ExpertOracleMasks,
+    /// As expert-oracle-masks, with the instances of the mask model `--masks` names.
+    ExpertModelMasks,
 }
 
 #[derive(Args)]
@@ -65,22 +67,45 @@ pub struct EvalArgs {
     /// Exit with status 1 when the success rate (percent) is below this (for CI gates).
     #[arg(long)]
     pub min_sr: Option<f64>,
+    /// The mask model of `--agent expert-model-masks` (a `hearth perception train masks`
+    /// folder).
+    #[arg(long, default_value = "assets/models/masks")]
+    pub masks: PathBuf,
 }
 
 /// `--agent`'s factory: agents are made once per worker and reset for every episode.
-fn factory(args: &EvalArgs) -> Box<dyn AgentFactory> {
-    match args.agent {
+fn factory(args: &EvalArgs) -> anyhow::Result<Box<dyn AgentFactory>> {
+    use agent::perception::{MaskPredictor, MaskSource, PerceivedExpertFactory};
+    Ok(match args.agent {
         AgentKind::Expert => Box::new(ExpertFactory),
         AgentKind::Random => Box::new(RandomFactory { seed: args.seed }),
-        AgentKind::ExpertOracleMasks => Box::new(agent::perception::PerceivedExpertFactory::new(
-            agent::perception::MaskSource::Oracle,
-        )),
-    }
+        AgentKind::ExpertOracleMasks => Box::new(PerceivedExpertFactory::new(MaskSource::Oracle)),
+        AgentKind::ExpertModelMasks => {
+            let model = MaskPredictor::load(&args.masks)?;
+            Box::new(PerceivedExpertFactory::new(MaskSource::Model(Arc::new(
+                model,
+            ))))
+        }
+    })
 }
 
 pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
+    let factory = factory(&args)?;
+    let metrics = evaluate(&args, factory.as_ref())?;
+    if let Some(min) = args.min_sr
+        && metrics.sr < min
+    {
+        eprintln!("SR {:.2} is below the required {min:.2}", metrics.sr);
+        return Ok(ExitCode::FAILURE);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Runs `factory`'s agents on the split `args` names: prints the table, writes `--out`, and
+/// returns the metrics.
+pub fn evaluate(args: &EvalArgs, factory: &dyn AgentFactory) -> anyhow::Result<SplitMetrics> {
     let (jobs, pool) = super::worker_pool(args.jobs)?;
-    let trajs = load_episodes(&args, &pool)?;
+    let trajs = load_episodes(args, &pool)?;
     let mut refs: Vec<_> = trajs.iter().map(|t| t.scene.hearth_scene.clone()).collect();
     refs.sort();
     refs.dedup();
@@ -99,14 +124,13 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
     if let Some(dir) = &args.save_frames {
         std::fs::create_dir_all(dir).with_context(|| dir.display().to_string())?;
     }
-    let factory = factory(&args);
     eprintln!(
         "eval {} agent on {} episodes of {} ({jobs} jobs)",
         factory.name(),
         trajs.len(),
         args.split
     );
-    let hooks = Hooks::new(&args, factory.name(), trajs.len())?;
+    let hooks = Hooks::new(args, factory.name(), trajs.len())?;
     let done = trajs
         .iter()
         .filter(|t| hooks.part_of(t).is_some_and(|p| p.exists()))
@@ -120,7 +144,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
         limits: EvalLimits::default(),
         subgoals: !args.no_subgoals,
     };
-    let results = evaluate_episodes(&trajs, &scenes, &config, factory.as_ref(), &options, &hooks)?;
+    let results = evaluate_episodes(&trajs, &scenes, &config, factory, &options, &hooks)?;
     hooks.bar.finish_and_clear();
     let seconds = started.elapsed().as_secs_f64();
     let subgoals: Vec<(String, bool)> = results
@@ -146,13 +170,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
             std::fs::remove_dir_all(d).with_context(|| d.display().to_string())?;
         }
     }
-    if let Some(min) = args.min_sr
-        && metrics.sr < min
-    {
-        eprintln!("SR {:.2} is below the required {min:.2}", metrics.sr);
-        return Ok(ExitCode::FAILURE);
-    }
-    Ok(ExitCode::SUCCESS)
+    Ok(metrics)
 }
 
 /// The split's episodes (the first `--limit`), read in parallel.

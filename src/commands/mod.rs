@@ -6,6 +6,7 @@ pub mod dataset_dir;
 pub mod eval;
 pub mod generate;
 pub mod lang;
+pub mod perception;
 pub mod play;
 pub mod replay;
 pub mod run;

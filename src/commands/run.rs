@@ -85,6 +85,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         seed: 0,
         env: episode_args(),
         min_sr: None,
+        masks: "assets/models/masks".into(),
     })?;
     // 4. One episode to look at.
     let gif = args.out.join("episode.gif");

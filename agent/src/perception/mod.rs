@@ -1,13 +1,29 @@
-//! Perception: the 119 mask classes, instances, MOCA's instance selection, oracle perception,
-//! and the expert acting through perception's masks.
+//! Perception: the 119 mask classes, the visual encoder and the instance-mask model with their
+//! training data, instances, MOCA's instance selection, oracle perception, and the expert acting
+//! through perception's masks.
 
+pub mod frames;
+pub mod image;
 mod instance;
+mod mask_model;
 mod oracle;
 mod perceived_expert;
+mod predictor;
+mod probe;
+mod segments;
 mod selection;
+pub mod training;
+mod visual_encoder;
 
 pub use hearth_api::{MASK_CLASS_NAMES, MaskClass};
 pub use instance::Instance;
+pub use mask_model::{MaskModel, MaskModelConfig};
 pub use oracle::{ORACLE_MIN_PIXELS, oracle_instances, oracle_instances_of};
-pub use perceived_expert::{MaskSource, PerceivedExpert, PerceivedExpertFactory};
+pub use perceived_expert::{InteractionTally, MaskSource, PerceivedExpert, PerceivedExpertFactory};
+pub use predictor::{FeatureEncoder, MIN_INSTANCE_CELLS, MaskPredictor};
+pub use probe::{ProbeScore, linear_probe, random_encoder};
+pub use segments::instances_from_probabilities;
 pub use selection::InstanceSelector;
+pub use visual_encoder::{
+    DEPTH_SCALE_M, EncoderHeads, EncoderTrainer, VisualEncoder, VisualEncoderConfig,
+};

@@ -2,24 +2,53 @@
 //! sent with the mask perception gives for the class of the expert's target, selected as MOCA
 //! does. It measures what perception costs the expert (the interaction-success measure).
 
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use hearth_api::{Action, Agent, AgentFactory, EpisodeInfo, LowAction, Observation, Target};
 
-use super::{Instance, InstanceSelector, MaskClass, oracle_instances_of};
+use super::{Instance, InstanceSelector, MaskClass, MaskPredictor, oracle_instances_of};
 
 /// Where the expert's masks come from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug)]
 pub enum MaskSource {
     /// The ground truth's instances, chosen by class as a model's would be (results are marked
     /// `oracle`).
     Oracle,
+    /// The mask model's instances, from the colour frame alone.
+    Model(Arc<MaskPredictor>),
 }
 
 impl MaskSource {
     /// The name results carry.
-    pub fn name(self) -> &'static str {
+    pub fn name(&self) -> &'static str {
         match self {
             MaskSource::Oracle => "oracle",
+            MaskSource::Model(_) => "model",
         }
+    }
+}
+
+/// Interactions sent and those the simulator carried out, over every agent of a factory.
+#[derive(Debug, Default)]
+pub struct InteractionTally {
+    sent: AtomicU64,
+    succeeded: AtomicU64,
+}
+
+impl InteractionTally {
+    fn record(&self, success: bool) {
+        self.sent.fetch_add(1, Ordering::Relaxed);
+        self.succeeded
+            .fetch_add(u64::from(success), Ordering::Relaxed);
+    }
+
+    /// (sent, succeeded).
+    pub fn counts(&self) -> (u64, u64) {
+        (
+            self.sent.load(Ordering::Relaxed),
+            self.succeeded.load(Ordering::Relaxed),
+        )
     }
 }
 
@@ -27,13 +56,16 @@ impl MaskSource {
 pub struct PerceivedExpertFactory {
     pub source: MaskSource,
     name: String,
+    /// What the agents' interactions came to.
+    pub tally: Arc<InteractionTally>,
 }
 
 impl PerceivedExpertFactory {
     pub fn new(source: MaskSource) -> PerceivedExpertFactory {
         PerceivedExpertFactory {
-            source,
             name: format!("expert+{}-masks", source.name()),
+            source,
+            tally: Arc::default(),
         }
     }
 }
@@ -45,12 +77,14 @@ impl AgentFactory for PerceivedExpertFactory {
 
     fn make(&self) -> Box<dyn Agent> {
         Box::new(PerceivedExpert {
-            source: self.source,
+            source: self.source.clone(),
             name: self.name.clone(),
             actions: Vec::new(),
             next: 0,
             selector: InstanceSelector::new(),
             subgoal: None,
+            tally: self.tally.clone(),
+            awaiting: false,
         })
     }
 }
@@ -64,13 +98,17 @@ pub struct PerceivedExpert {
     selector: InstanceSelector,
     /// The subgoal of the last interaction: selection starts over with each subgoal.
     subgoal: Option<usize>,
+    tally: Arc<InteractionTally>,
+    /// Whether the last action was an interaction, whose outcome this observation tells.
+    awaiting: bool,
 }
 
 impl PerceivedExpert {
     /// The instances perception finds in the observation's frame.
     fn instances(&self, obs: &Observation<'_>) -> Vec<Instance> {
-        match self.source {
+        match &self.source {
             MaskSource::Oracle => oracle_instances_of(obs).unwrap_or_default(),
+            MaskSource::Model(m) => m.instances(&obs.rgb).unwrap_or_default(),
         }
     }
 }
@@ -100,9 +138,13 @@ impl Agent for PerceivedExpert {
         self.next = episode.start_action;
         self.selector = InstanceSelector::new();
         self.subgoal = None;
+        self.awaiting = false;
     }
 
     fn act(&mut self, obs: &Observation<'_>) -> Action {
+        if std::mem::take(&mut self.awaiting) {
+            self.tally.record(obs.last_success);
+        }
         let Some(a) = self.actions.get(self.next).cloned() else {
             return Action::Done;
         };
@@ -121,6 +163,7 @@ impl Agent for PerceivedExpert {
             .find(|o| &o.id == id)
             .and_then(|o| MaskClass::from_name(&o.object_type));
         let instances = self.instances(obs);
+        self.awaiting = true;
         let mask = class
             .and_then(|c| self.selector.select(&instances, c))
             .map(|i| i.mask.clone())

@@ -10,7 +10,7 @@ use super::model_dir::{files, write_atomic};
 use crate::error::AgentError;
 
 /// Casts every float parameter of a module to one dtype.
-struct CastFloats(DType);
+pub(crate) struct CastFloats(pub(crate) DType);
 
 impl ModuleMapper for CastFloats {
     fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {

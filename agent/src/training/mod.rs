@@ -1,12 +1,12 @@
 //! Training, evaluating, loading and compacting the language modules.
 
 mod batches;
-mod compact;
+pub(crate) mod compact;
 mod config;
 mod evaluate;
 mod model;
-mod model_dir;
-mod train;
+pub(crate) mod model_dir;
+pub(crate) mod train;
 
 pub use compact::compact;
 pub use config::{EpochStats, MAX_TOKENS, TrainConfig, TrainReport};

@@ -25,7 +25,7 @@ use crate::tokenizer::Tokenizer;
 /// to the kernel and faulting them in again on the next batch (glibc's default adapts its
 /// threshold, but it still trims). Measured on the `lang_train` bench: 10–20% faster training.
 /// No-op off glibc.
-fn keep_freed_memory() {
+pub(crate) fn keep_freed_memory() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     // SAFETY: mallopt only sets allocator parameters; it is safe to call at any time.
     unsafe {

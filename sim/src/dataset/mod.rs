@@ -1,11 +1,10 @@
 //! Expert demonstrations as an ALFRED-style dataset: `traj_data.json` files, frames, a manifest.
 
-mod npy;
 mod recorder;
 mod replay;
 
 pub use hearth_api::dataset::*;
-pub use npy::{read_npy_u8, write_npy_u8, write_npy_u16};
+pub use hearth_api::npy::{read_npy_u8, write_npy_u8, write_npy_u16};
 pub use recorder::{
     EpisodeRequest, Recording, class_map, depth_mm, entity_classes, episode_seed, record_episode,
     replay_frames, task_type_of,

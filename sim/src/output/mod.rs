@@ -1,9 +1,11 @@
 //! Output people look at: PNG frames, colour-mapped depth, instance masks, top-down maps, GIFs.
 
+mod chart;
 mod files;
 mod image;
 mod map;
 
+pub use chart::{Series, line_chart};
 pub use files::{encode_gif, encode_png, read_png, write_atomic, write_png};
 pub use image::{RgbImage, depth_image, instance_colour, instance_image, rgb_image};
 pub use map::{authored_map, top_down_map};

@@ -1,0 +1,116 @@
+//! Frames as network inputs: area-averaged resizing of colour frames and label maps, and the
+//! normalisation the networks see.
+
+/// Mean and spread the networks' inputs are normalised by (`(v / 255 − MEAN) / STD`).
+const MEAN: f32 = 0.5;
+const STD: f32 = 0.25;
+
+/// For each output index `o` of `out` samples spanning `n` inputs, the input indices it covers
+/// and each one's share of it (area weights summing to 1).
+fn area_weights(n: usize, out: usize) -> Vec<Vec<(usize, f32)>> {
+    let scale = n as f64 / out as f64;
+    (0..out)
+        .map(|o| {
+            let (lo, hi) = (o as f64 * scale, (o + 1) as f64 * scale);
+            let mut w = Vec::new();
+            let mut i = lo.floor() as usize;
+            while (i as f64) < hi && i < n {
+                let cover = (hi.min(i as f64 + 1.0) - lo.max(i as f64)) / scale;
+                if cover > 0.0 {
+                    w.push((i, cover as f32));
+                }
+                i += 1;
+            }
+            w
+        })
+        .collect()
+}
+
+/// Resizes an sRGB frame (`h × w × 3` bytes, row-major) to `side × side` by area averaging:
+/// channel-major bytes (`3 × side × side`).
+pub fn resize_rgb(rgb: &[u8], w: usize, h: usize, side: usize) -> Vec<u8> {
+    let (wx, wy) = (area_weights(w, side), area_weights(h, side));
+    let mut rows = vec![0.0f32; h * side * 3];
+    for y in 0..h {
+        let src = &rgb[y * w * 3..(y + 1) * w * 3];
+        for (ox, taps) in wx.iter().enumerate() {
+            for c in 0..3 {
+                rows[(y * side + ox) * 3 + c] =
+                    taps.iter().map(|&(x, a)| a * src[x * 3 + c] as f32).sum();
+            }
+        }
+    }
+    let mut out = vec![0u8; 3 * side * side];
+    for (oy, taps) in wy.iter().enumerate() {
+        for ox in 0..side {
+            for c in 0..3 {
+                let v: f32 = taps
+                    .iter()
+                    .map(|&(y, a)| a * rows[(y * side + ox) * 3 + c])
+                    .sum();
+                out[(c * side + oy) * side + ox] = v.round().clamp(0.0, 255.0) as u8;
+            }
+        }
+    }
+    out
+}
+
+/// Channel-major bytes as the networks' normalised inputs.
+pub fn normalise(bytes: &[u8]) -> Vec<f32> {
+    bytes
+        .iter()
+        .map(|&v| (v as f32 / 255.0 - MEAN) / STD)
+        .collect()
+}
+
+/// The label at the centre of each cell of a `side × side` grid over an `h × w` label map.
+pub fn resize_labels_nearest(labels: &[u8], w: usize, h: usize, side: usize) -> Vec<u8> {
+    let mut out = vec![0u8; side * side];
+    for oy in 0..side {
+        let y = ((oy * 2 + 1) * h / (2 * side)).min(h - 1);
+        for ox in 0..side {
+            let x = ((ox * 2 + 1) * w / (2 * side)).min(w - 1);
+            out[oy * side + ox] = labels[y * w + x];
+        }
+    }
+    out
+}
+
+/// The `side × side` cell of each pixel of an `h × w` frame: `(row, column)`.
+pub fn cell_of(x: usize, y: usize, w: usize, h: usize, side: usize) -> (usize, usize) {
+    ((y * side / h).min(side - 1), (x * side / w).min(side - 1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn area_resizing_keeps_flat_colour_and_averages_halves() {
+        let (w, h) = (10, 6);
+        let mut rgb = vec![0u8; w * h * 3];
+        for y in 0..h {
+            for x in 0..w {
+                let v = if x < 5 { 200 } else { 100 };
+                rgb[(y * w + x) * 3..][..3].copy_from_slice(&[v, 50, 7]);
+            }
+        }
+        let out = resize_rgb(&rgb, w, h, 2);
+        // Red: left column 200, right 100; green and blue flat.
+        assert_eq!(&out[0..4], &[200, 100, 200, 100]);
+        assert!(out[4..8].iter().all(|&v| v == 50));
+        assert!(out[8..12].iter().all(|&v| v == 7));
+        let odd = resize_rgb(&rgb, w, h, 3);
+        assert_eq!(
+            odd[1], 150,
+            "the middle column straddles both halves equally"
+        );
+    }
+
+    #[test]
+    fn nearest_labels_read_each_cells_centre() {
+        let labels: Vec<u8> = (0..16).collect();
+        assert_eq!(resize_labels_nearest(&labels, 4, 4, 2), vec![5, 7, 13, 15]);
+        assert_eq!(cell_of(3, 0, 4, 4, 2), (0, 1));
+    }
+}

@@ -1,0 +1,217 @@
+//! Trained perception networks loaded from their model folders for inference: the mask model
+//! (a frame → instances) and the frozen visual encoder (views → feature maps).
+
+use std::path::Path;
+
+use burn::module::Module;
+use burn::tensor::activation::softmax;
+use burn::tensor::{Device, Tensor};
+use hearth_api::RgbView;
+
+use super::image::{normalise, resize_rgb};
+use super::training::{PerceptionFiles, PerceptionKind, PerceptionReport, PerceptionTrainConfig};
+use super::{EncoderTrainer, Instance, MaskModel, VisualEncoder, instances_from_probabilities};
+use crate::backend::Backend;
+use crate::error::AgentError;
+
+/// Regions smaller than this many output cells are not instances.
+pub const MIN_INSTANCE_CELLS: usize = 2;
+
+/// A model folder's configuration and progress, checked to be of `kind`.
+fn read_folder(
+    dir: &Path,
+    kind: PerceptionKind,
+) -> Result<(PerceptionTrainConfig, PerceptionReport), AgentError> {
+    let files = PerceptionFiles::of(dir);
+    let bad = |path: &Path, message: String| AgentError::Model {
+        path: dir.display().to_string(),
+        message: format!("{}: {message}", path.display()),
+    };
+    let read = |path: &Path| std::fs::read_to_string(path).map_err(|e| bad(path, e.to_string()));
+    let config: PerceptionTrainConfig = serde_json::from_str(&read(&files.config)?)
+        .map_err(|e| bad(&files.config, format!("line {}: {e}", e.line())))?;
+    let report: PerceptionReport = serde_json::from_str(&read(&files.progress)?)
+        .map_err(|e| bad(&files.progress, format!("line {}: {e}", e.line())))?;
+    if config.kind != kind {
+        return Err(bad(
+            &files.config,
+            format!(
+                "holds a {} model, not a {} one",
+                config.kind.name(),
+                kind.name()
+            ),
+        ));
+    }
+    Ok((config, report))
+}
+
+/// Loads `dir`'s weights (f32 or f16) into `module`.
+fn load_weights<M: Module>(module: M, dir: &Path) -> Result<M, AgentError> {
+    let path = PerceptionFiles::of(dir).model;
+    let error = |e: burn::store::RecordError| AgentError::Model {
+        path: dir.display().to_string(),
+        message: format!("{}: {e:?}", path.display()),
+    };
+    let record = burn::store::ModuleRecord::load(&path).map_err(error)?;
+    module
+        .try_load_record(record.cast_to_module_dtype())
+        .map_err(error)
+}
+
+/// Refuses a view of another size than the model was trained on.
+fn check_view(view: &RgbView<'_>, frame_size: (usize, usize)) -> Result<(), AgentError> {
+    let (w, h) = (view.width as usize, view.height as usize);
+    if (w, h) != frame_size {
+        return Err(AgentError::Invalid(format!(
+            "a {w}x{h} frame; the model was trained on {}x{} frames",
+            frame_size.0, frame_size.1
+        )));
+    }
+    if view.data.len() != w * h * 3 {
+        return Err(AgentError::Invalid(format!(
+            "a {w}x{h} frame needs {} bytes of colour, has {}",
+            w * h * 3,
+            view.data.len()
+        )));
+    }
+    Ok(())
+}
+
+/// The views as one normalised input batch.
+///
+/// # Shapes
+///
+/// - output: `[views.len(), 3, side, side]`
+fn views_batch(views: &[RgbView<'_>], side: usize, device: &Device) -> Tensor<4> {
+    let mut bytes = Vec::with_capacity(views.len() * 3 * side * side);
+    for v in views {
+        bytes.extend(resize_rgb(
+            v.data,
+            v.width as usize,
+            v.height as usize,
+            side,
+        ));
+    }
+    Tensor::from_data(
+        burn::tensor::TensorData::new(normalise(&bytes), [views.len(), 3, side, side]),
+        device,
+    )
+}
+
+/// The mask model, ready to find instances.
+#[derive(Debug)]
+pub struct MaskPredictor {
+    model: MaskModel,
+    device: Device,
+    frame_size: (usize, usize),
+}
+
+impl MaskPredictor {
+    /// Loads a `hearth perception train masks` folder.
+    pub fn load(dir: &Path) -> Result<MaskPredictor, AgentError> {
+        let (config, report) = read_folder(dir, PerceptionKind::Masks)?;
+        let device = Backend::from_env()?.device()?;
+        let model = load_weights(config.masks.init(&device), dir)?;
+        Ok(MaskPredictor::new(model, report.frame_size))
+    }
+
+    /// A predictor over a model in memory, for frames of `frame_size`.
+    pub fn new(model: MaskModel, frame_size: (usize, usize)) -> MaskPredictor {
+        let device = model
+            .devices()
+            .first()
+            .cloned()
+            .unwrap_or_else(Device::flex);
+        MaskPredictor {
+            model: model.valid(),
+            device,
+            frame_size,
+        }
+    }
+
+    /// Each output cell's class probabilities: `[119, side, side]` and `side`.
+    pub fn probabilities(&self, view: &RgbView<'_>) -> Result<(Vec<f32>, usize), AgentError> {
+        check_view(view, self.frame_size)?;
+        let x = views_batch(
+            std::slice::from_ref(view),
+            self.model.input_px(),
+            &self.device,
+        );
+        let p = softmax(self.model.forward(x), 1);
+        let side = p.dims()[2];
+        let values = p
+            .into_data()
+            .convert::<f32>()
+            .try_into_vec::<f32>()
+            .expect("f32 probabilities");
+        Ok((values, side))
+    }
+
+    /// The instances in a frame, largest first.
+    pub fn instances(&self, view: &RgbView<'_>) -> Result<Vec<Instance>, AgentError> {
+        let (p, side) = self.probabilities(view)?;
+        Ok(instances_from_probabilities(
+            &p,
+            side,
+            view.width as usize,
+            view.height as usize,
+            MIN_INSTANCE_CELLS,
+        ))
+    }
+}
+
+/// The frozen visual encoder.
+#[derive(Debug)]
+pub struct FeatureEncoder {
+    encoder: VisualEncoder,
+    device: Device,
+    frame_size: (usize, usize),
+    channels: usize,
+    cells: usize,
+}
+
+impl FeatureEncoder {
+    /// Loads a `hearth perception train encoder` folder (the encoder without its heads).
+    pub fn load(dir: &Path) -> Result<FeatureEncoder, AgentError> {
+        let (config, report) = read_folder(dir, PerceptionKind::Encoder)?;
+        let device = Backend::from_env()?.device()?;
+        let trainer = load_weights(EncoderTrainer::init(&config.encoder, &device), dir)?;
+        Ok(FeatureEncoder {
+            encoder: trainer.encoder.valid(),
+            device,
+            frame_size: report.frame_size,
+            channels: config.encoder.feature_channels(),
+            cells: config.encoder.cells(),
+        })
+    }
+
+    /// The network itself.
+    pub fn network(&self) -> &VisualEncoder {
+        &self.encoder
+    }
+
+    /// The configuration it was trained with.
+    pub fn config(dir: &Path) -> Result<PerceptionTrainConfig, AgentError> {
+        Ok(read_folder(dir, PerceptionKind::Encoder)?.0)
+    }
+
+    /// Channels and cells per side of the feature maps.
+    pub fn shape(&self) -> (usize, usize) {
+        (self.channels, self.cells)
+    }
+
+    /// The feature maps of `views`, one after the other: `[views, channels, cells, cells]`.
+    pub fn encode(&self, views: &[RgbView<'_>]) -> Result<Vec<f32>, AgentError> {
+        for v in views {
+            check_view(v, self.frame_size)?;
+        }
+        let x = views_batch(views, self.encoder.input_px(), &self.device);
+        Ok(self
+            .encoder
+            .forward(x)
+            .into_data()
+            .convert::<f32>()
+            .try_into_vec::<f32>()
+            .expect("f32 features"))
+    }
+}

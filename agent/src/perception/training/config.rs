@@ -1,0 +1,101 @@
+//! What a perception training run is defined by, and what it reports.
+
+use serde::{Deserialize, Serialize};
+
+use crate::perception::{MaskModelConfig, VisualEncoderConfig};
+
+/// Which network a run trains.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PerceptionKind {
+    /// The visual encoder (features for the policies).
+    Encoder,
+    /// The instance-mask model.
+    Masks,
+}
+
+impl PerceptionKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            PerceptionKind::Encoder => "encoder",
+            PerceptionKind::Masks => "masks",
+        }
+    }
+}
+
+/// Everything a perception training run is defined by; saved beside the model as
+/// `config.json`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PerceptionTrainConfig {
+    /// Which network.
+    pub kind: PerceptionKind,
+    /// Passes over the training frames. Default: 6.
+    pub epochs: usize,
+    /// Frames per batch. Default: 16.
+    pub batch_size: usize,
+    /// Adam's learning rate. Default: 0.002.
+    pub learning_rate: f64,
+    /// Seed of the initial weights and the batch order. Default: 0.
+    pub seed: u64,
+    /// Every `every`-th frame of each episode is read. Default: 2.
+    pub every: usize,
+    /// At most this many training frames. Default: 12000.
+    pub max_frames: usize,
+    /// The encoder's shape (kind `encoder`). Default: [`VisualEncoderConfig`]'s.
+    pub encoder: VisualEncoderConfig,
+    /// The mask model's shape (kind `masks`). Default: [`MaskModelConfig`]'s.
+    pub masks: MaskModelConfig,
+}
+
+impl PerceptionTrainConfig {
+    /// The defaults for `kind`.
+    pub fn new(kind: PerceptionKind) -> PerceptionTrainConfig {
+        PerceptionTrainConfig {
+            kind,
+            epochs: 6,
+            batch_size: 16,
+            learning_rate: 0.002,
+            seed: 0,
+            every: 2,
+            max_frames: 12_000,
+            encoder: VisualEncoderConfig::new(),
+            masks: MaskModelConfig::new(),
+        }
+    }
+
+    /// The configuration as JSON, for saving and for comparing with a saved run.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("config serialises")
+    }
+}
+
+impl Default for PerceptionTrainConfig {
+    fn default() -> Self {
+        PerceptionTrainConfig::new(PerceptionKind::Masks)
+    }
+}
+
+/// One epoch's numbers.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PerceptionEpoch {
+    pub epoch: usize,
+    pub train_loss: f64,
+    /// Loss on the held-out frames, when there are any.
+    pub valid_loss: Option<f64>,
+    /// Masks: share of held-out object pixels (class ≠ 0) labelled right, percent.
+    /// Encoder: share of held-out (cell, class) presence bits predicted right, percent.
+    pub valid_accuracy: Option<f64>,
+    /// Training throughput, frames per second.
+    pub frames_per_s: f64,
+}
+
+/// A run's progress: saved after every epoch as `progress.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PerceptionReport {
+    /// Training frames.
+    pub frames: usize,
+    /// The frame size the model was trained on (width, height); it refuses others.
+    pub frame_size: (usize, usize),
+    pub epochs: Vec<PerceptionEpoch>,
+}

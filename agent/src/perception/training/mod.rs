@@ -1,0 +1,9 @@
+//! Training the perception networks on a dataset's frames.
+
+mod config;
+mod losses;
+mod train;
+
+pub use config::{PerceptionEpoch, PerceptionKind, PerceptionReport, PerceptionTrainConfig};
+pub use losses::{BatchLoss, encoder_loss, input_batch, mask_loss};
+pub use train::{PerceptionFiles, train_perception};

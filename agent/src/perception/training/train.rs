@@ -1,0 +1,235 @@
+//! Training a perception network on a dataset's frames: seeded batches, Adam, a checkpoint per
+//! epoch (weights, optimizer, progress; written atomically), resumable from the last epoch.
+
+use std::path::Path;
+use std::time::Instant;
+
+use burn::module::Module;
+use burn::optim::{GradientsParams, ModuleOptimizer};
+use burn::tensor::Device;
+
+use super::config::{PerceptionEpoch, PerceptionKind, PerceptionReport, PerceptionTrainConfig};
+use super::losses::{BatchLoss, encoder_loss, mask_loss};
+use crate::backend::Backend;
+use crate::error::AgentError;
+use crate::optimizer::FusedAdamConfig;
+use crate::perception::EncoderTrainer;
+use crate::perception::frames::LabelledFrames;
+use crate::rng::SplitMix;
+use crate::training::model_dir::write_atomic;
+
+/// The files of a perception model folder.
+pub struct PerceptionFiles {
+    pub config: std::path::PathBuf,
+    pub model: std::path::PathBuf,
+    pub optimizer: std::path::PathBuf,
+    pub progress: std::path::PathBuf,
+}
+
+impl PerceptionFiles {
+    pub fn of(dir: &Path) -> PerceptionFiles {
+        PerceptionFiles {
+            config: dir.join("config.json"),
+            model: dir.join("model.bpk"),
+            optimizer: dir.join("optimizer.bpk"),
+            progress: dir.join("progress.json"),
+        }
+    }
+}
+
+/// Trains the network `config.kind` names on `train` (scoring `valid` after each epoch) into
+/// `out`, resuming a run `out` holds. `progress(done, total)` counts batches.
+pub fn train_perception(
+    train: &LabelledFrames,
+    valid: &LabelledFrames,
+    config: &PerceptionTrainConfig,
+    out: &Path,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<PerceptionReport, AgentError> {
+    if train.len == 0 {
+        return Err(AgentError::Invalid("no training frames".into()));
+    }
+    crate::training::train::keep_freed_memory();
+    std::fs::create_dir_all(out).map_err(|e| AgentError::io(out, e))?;
+    let device = Backend::from_env()?.device()?.autodiff();
+    device.seed(config.seed);
+    let report = PerceptionReport {
+        frames: train.len,
+        frame_size: train.frame_size,
+        epochs: Vec::new(),
+    };
+    match config.kind {
+        PerceptionKind::Masks => {
+            let model = config.masks.init(&device);
+            fit(
+                model, report, train, valid, config, out, &device, progress, &mask_loss,
+            )
+        }
+        PerceptionKind::Encoder => {
+            let model = EncoderTrainer::init(&config.encoder, &device);
+            fit(
+                model,
+                report,
+                train,
+                valid,
+                config,
+                out,
+                &device,
+                progress,
+                &encoder_loss,
+            )
+        }
+    }
+}
+
+type LossFn<M> = dyn Fn(&M, &LabelledFrames, &[usize], bool, &Device) -> BatchLoss;
+
+/// The epochs left of a run, checkpointing after each.
+#[allow(clippy::too_many_arguments)]
+fn fit<M: Module>(
+    mut model: M,
+    mut report: PerceptionReport,
+    train: &LabelledFrames,
+    valid: &LabelledFrames,
+    config: &PerceptionTrainConfig,
+    out: &Path,
+    device: &Device,
+    progress: &mut dyn FnMut(usize, usize),
+    loss_fn: &LossFn<M>,
+) -> Result<PerceptionReport, AgentError> {
+    let files = PerceptionFiles::of(out);
+    let mut optim = FusedAdamConfig::new().init();
+    resume(&mut model, &mut optim, &mut report, config, out)?;
+    write_atomic(&files.config, config.to_json().as_bytes())?;
+    let batches = train.len.div_ceil(config.batch_size);
+    for epoch in report.epochs.len()..config.epochs {
+        let mut order: Vec<usize> = (0..train.len).collect();
+        SplitMix(config.seed ^ (epoch as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15))
+            .shuffle(&mut order);
+        let started = Instant::now();
+        let mut loss_sum = 0.0f64;
+        for (n, ids) in order.chunks(config.batch_size).enumerate() {
+            let batch = loss_fn(&model, train, ids, false, device);
+            loss_sum += batch.loss.clone().into_scalar::<f32>() as f64 * ids.len() as f64;
+            let grads = GradientsParams::from_grads(batch.loss.backward(), &model);
+            model = optim.step(config.learning_rate, model, grads);
+            progress(epoch * batches + n + 1, config.epochs * batches);
+        }
+        let seconds = started.elapsed().as_secs_f64();
+        let (valid_loss, valid_accuracy) = score(&model.valid(), valid, config, loss_fn);
+        report.epochs.push(PerceptionEpoch {
+            epoch: epoch + 1,
+            train_loss: loss_sum / train.len as f64,
+            valid_loss,
+            valid_accuracy,
+            frames_per_s: train.len as f64 / seconds.max(1e-9),
+        });
+        checkpoint(&model, &optim, &report, out)?;
+    }
+    Ok(report)
+}
+
+/// Mean loss and accuracy over the held-out frames (none when there are none).
+fn score<M: Module>(
+    model: &M,
+    valid: &LabelledFrames,
+    config: &PerceptionTrainConfig,
+    loss_fn: &LossFn<M>,
+) -> (Option<f64>, Option<f64>) {
+    if valid.len == 0 {
+        return (None, None);
+    }
+    let device = Backend::from_env()
+        .and_then(|b| b.device())
+        .unwrap_or_else(|_| Device::flex());
+    let ids: Vec<usize> = (0..valid.len).collect();
+    let (mut loss, mut right, mut counted) = (0.0f64, 0usize, 0usize);
+    for chunk in ids.chunks(config.batch_size) {
+        let b = loss_fn(model, valid, chunk, true, &device);
+        loss += b.loss.into_scalar::<f32>() as f64 * chunk.len() as f64;
+        right += b.right;
+        counted += b.counted;
+    }
+    (
+        Some(loss / valid.len as f64),
+        Some(100.0 * right as f64 / counted.max(1) as f64),
+    )
+}
+
+/// Resumes a run `out` holds, if it holds one with this configuration and a finished epoch.
+fn resume<M: Module>(
+    model: &mut M,
+    optim: &mut ModuleOptimizer,
+    report: &mut PerceptionReport,
+    config: &PerceptionTrainConfig,
+    out: &Path,
+) -> Result<(), AgentError> {
+    let files = PerceptionFiles::of(out);
+    if !files.progress.exists() {
+        return Ok(());
+    }
+    let model_error = |path: &Path, e: String| AgentError::Model {
+        path: out.display().to_string(),
+        message: format!("{}: {e}", path.display()),
+    };
+    let saved = std::fs::read_to_string(&files.config)
+        .map_err(|e| model_error(&files.config, e.to_string()))?;
+    if saved != config.to_json() {
+        return Err(AgentError::Model {
+            path: out.display().to_string(),
+            message: "holds a run with another configuration; use a new folder".into(),
+        });
+    }
+    let text = std::fs::read_to_string(&files.progress)
+        .map_err(|e| model_error(&files.progress, e.to_string()))?;
+    let saved_report: PerceptionReport = serde_json::from_str(&text)
+        .map_err(|e| model_error(&files.progress, format!("line {}: {e}", e.line())))?;
+    if saved_report.frames != report.frames || saved_report.frame_size != report.frame_size {
+        return Err(AgentError::Model {
+            path: out.display().to_string(),
+            message: format!(
+                "was trained on {} frames of {:?}, now {} of {:?}; use a new folder",
+                saved_report.frames, saved_report.frame_size, report.frames, report.frame_size
+            ),
+        });
+    }
+    *report = saved_report;
+    *model = model
+        .clone()
+        .try_load_file(&files.model)
+        .map_err(|e| model_error(&files.model, format!("{e:?}")))?;
+    *optim = optim
+        .clone()
+        .load(&files.optimizer)
+        .map_err(|e| model_error(&files.optimizer, format!("{e:?}")))?;
+    Ok(())
+}
+
+/// Weights and optimizer first, progress last (it marks the epoch done).
+fn checkpoint<M: Module>(
+    model: &M,
+    optim: &ModuleOptimizer,
+    report: &PerceptionReport,
+    out: &Path,
+) -> Result<(), AgentError> {
+    let files = PerceptionFiles::of(out);
+    let saving = |e: String| AgentError::Model {
+        path: out.display().to_string(),
+        message: format!("saving: {e}"),
+    };
+    let tmp = files.model.with_extension("bpk.tmp");
+    model
+        .valid()
+        .save_file(&tmp)
+        .map_err(|e| saving(format!("{e:?}")))?;
+    std::fs::rename(&tmp, &files.model).map_err(|e| AgentError::io(&files.model, e))?;
+    let otmp = files.optimizer.with_extension("bpk.tmp");
+    optim.save(&otmp).map_err(|e| saving(format!("{e:?}")))?;
+    std::fs::rename(&otmp, &files.optimizer).map_err(|e| AgentError::io(&files.optimizer, e))?;
+    write_atomic(
+        &files.progress,
+        serde_json::to_string_pretty(report)
+            .expect("report serialises")
+            .as_bytes(),
+    )
+}
