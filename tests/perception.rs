@@ -130,3 +130,112 @@ fn the_expert_acting_through_oracle_masks_chosen_by_class_still_solves_most_epis
     assert!(solved >= 10, "{solved} of 14 solved");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A 112-px encoder (the default shape) trained for one epoch on two toy frames labelled as
+/// coming from 300 × 300 frames: enough to have a model folder.
+fn quick_encoder(dir: &std::path::Path) {
+    use agent::perception::frames::{LabelledFrames, Targets};
+    use agent::perception::training::{PerceptionKind, PerceptionTrainConfig, train_perception};
+    let side = 112;
+    let cells = 7;
+    let frames = LabelledFrames {
+        input_px: side,
+        rgb: (0..2 * 3 * side * side).map(|i| (i % 251) as u8).collect(),
+        labels: vec![0; 2 * agent::perception::MASK_CLASS_NAMES.len() * cells * cells],
+        depth_m: vec![1.0; 2 * cells * cells],
+        targets: Some(Targets::Presence { cells }),
+        frame_size: (300, 300),
+        len: 2,
+    };
+    let config = PerceptionTrainConfig {
+        epochs: 1,
+        batch_size: 2,
+        ..PerceptionTrainConfig::new(PerceptionKind::Encoder)
+    };
+    train_perception(
+        &frames,
+        &LabelledFrames::default(),
+        &config,
+        dir,
+        &mut |_, _| {},
+    )
+    .unwrap();
+}
+
+#[test]
+fn cached_features_are_the_encoders_five_views_per_step_in_mcr_order_and_resume() {
+    use hearth_api::npy::{read_npy_f16, read_npy_u8};
+    let dir = common::temp_dir("features");
+    let (model, data) = (dir.join("encoder"), dir.join("data"));
+    quick_encoder(&model);
+    let d = data.to_str().unwrap();
+    common::hearth_ok(&[
+        "gen",
+        "--split",
+        "train",
+        "--episodes",
+        "2",
+        "--out",
+        d,
+        "--frames",
+    ]);
+    let m = model.to_str().unwrap();
+    let (out, _) = common::hearth_ok(&[
+        "perception",
+        "features",
+        "--model",
+        m,
+        "--data",
+        d,
+        "--split",
+        "train",
+    ]);
+    assert!(out.contains("2 episodes"), "{out}");
+    let episodes = sim::dataset::DatasetDir::new(&data)
+        .episodes("train")
+        .unwrap();
+    let encoder = agent::perception::FeatureEncoder::load(&model).unwrap();
+    for traj in &episodes {
+        let path = traj.with_file_name("features.npy");
+        let (shape, features) = read_npy_f16(&std::fs::read(&path).unwrap(), "f").unwrap();
+        let (_, frames) = read_npy_u8(
+            &std::fs::read(traj.with_file_name("frames.npy")).unwrap(),
+            "r",
+        )
+        .unwrap();
+        let steps = frames.len() / (300 * 300 * 3);
+        assert_eq!(shape, vec![steps, 5, 64, 7, 7], "{}", path.display());
+        // The third view of each step is the egocentric frame the dataset holds.
+        let per_view = 64 * 49;
+        for t in [0, steps - 1] {
+            let view = hearth_api::RgbView {
+                width: 300,
+                height: 300,
+                data: &frames[t * 270_000..(t + 1) * 270_000],
+            };
+            let expected = encoder.encode(&[view]).unwrap();
+            let front = &features[(t * 5 + 2) * per_view..(t * 5 + 3) * per_view];
+            for (a, e) in front.iter().zip(&expected) {
+                assert!(
+                    (a - e).abs() <= 1e-2 * e.abs().max(1.0),
+                    "step {t}: {a} vs {e}"
+                );
+            }
+        }
+    }
+    let (again, _) = common::hearth_ok(&[
+        "perception",
+        "features",
+        "--model",
+        m,
+        "--data",
+        d,
+        "--split",
+        "train",
+    ]);
+    assert!(
+        again.contains("0 episodes"),
+        "a rerun skips what is done: {again}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

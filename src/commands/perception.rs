@@ -25,9 +25,34 @@ pub enum PerceptionCommand {
     Eval(EvalArgs),
     /// Draw a mask model's instances over a frame (PNG), one colour per class, and list them.
     Show(ShowArgs),
+    /// Cache the frozen encoder's features of a split: per episode, `features.npy` (f16,
+    /// `[steps + 1, 5, C, 7, 7]`: the five views (left, up, front, down, right) before each
+    /// action and after the last); resumable: episodes that have it are skipped.
+    Features(FeaturesArgs),
     /// Linear probe of a frozen encoder: which classes a frame shows, from its features, trained
     /// on one split and scored on another, against the same network with random weights.
     Probe(ProbeArgs),
+}
+
+#[derive(Args)]
+pub struct FeaturesArgs {
+    /// The encoder folder.
+    #[arg(long, default_value = "assets/models/encoder")]
+    pub model: PathBuf,
+    /// The dataset folder `hearth gen` wrote.
+    #[arg(long)]
+    pub data: PathBuf,
+    /// The split.
+    #[arg(long)]
+    pub split: String,
+    /// Only the first N episodes.
+    #[arg(long)]
+    pub limit: Option<usize>,
+    /// Worker threads. Default: one per core.
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    #[command(flatten)]
+    pub env: super::EpisodeArgs,
 }
 
 #[derive(Args)]
@@ -141,6 +166,7 @@ pub fn run(cmd: PerceptionCommand) -> anyhow::Result<ExitCode> {
         PerceptionCommand::Eval(a) => run_eval(a),
         PerceptionCommand::Show(a) => run_show(a),
         PerceptionCommand::Probe(a) => run_probe(a),
+        PerceptionCommand::Features(a) => super::features::run(a),
     }
 }
 
