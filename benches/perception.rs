@@ -56,6 +56,39 @@ fn inference(c: &mut Criterion) {
             });
         }
     }
+    // The default encoder's layers through burn's own conv2d + relu, for the fused kernel's gain.
+    let weights: Vec<(Tensor<4>, Tensor<1>)> = [(3, 16), (16, 32), (32, 64), (64, 64)]
+        .into_iter()
+        .map(|(i, o)| {
+            (
+                Tensor::random([o, i, 3, 3], Distribution::Normal(0.0, 0.1), &device),
+                Tensor::zeros([o], &device),
+            )
+        })
+        .collect();
+    for views in [1usize, 5] {
+        let x = input(views, 112, &device);
+        g.throughput(Throughput::Elements(views as u64));
+        g.bench_function(
+            format!("encoder_112px_16-32-64-64_burn_conv2d_{views}views"),
+            |b| {
+                b.iter(|| {
+                    let options = burn::tensor::ops::ConvOptions::new([2, 2], [1, 1], [1, 1], 1);
+                    weights
+                        .iter()
+                        .fold(x.clone(), |x, (w, bias)| {
+                            burn::tensor::activation::relu(burn::tensor::module::conv2d(
+                                x,
+                                w.clone(),
+                                Some(bias.clone()),
+                                options.clone(),
+                            ))
+                        })
+                        .into_data()
+                })
+            },
+        );
+    }
     let masks = MaskPredictor::new(MaskModelConfig::new().init(&device), (300, 300));
     let frame: Vec<u8> = (0..300 * 300 * 3).map(|i| (i * 7 % 251) as u8).collect();
     let view = hearth_api::RgbView {

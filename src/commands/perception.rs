@@ -29,6 +29,9 @@ pub enum PerceptionCommand {
     /// `[steps + 1, 5, C, 7, 7]`: the five views (left, up, front, down, right) before each
     /// action and after the last); resumable: episodes that have it are skipped.
     Features(FeaturesArgs),
+    /// Copy a model folder with its weights in half precision (f16), as shipped in
+    /// assets/models; everything loads it as it loads the f32 original.
+    Compact(CompactArgs),
     /// Linear probe of a frozen encoder: which classes a frame shows, from its features, trained
     /// on one split and scored on another, against the same network with random weights.
     Probe(ProbeArgs),
@@ -53,6 +56,16 @@ pub struct FeaturesArgs {
     pub jobs: Option<usize>,
     #[command(flatten)]
     pub env: super::EpisodeArgs,
+}
+
+#[derive(Args)]
+pub struct CompactArgs {
+    /// The model folder `hearth perception train` wrote.
+    #[arg(long)]
+    pub model: PathBuf,
+    /// Where to write the f16 copy.
+    #[arg(long)]
+    pub out: PathBuf,
 }
 
 #[derive(Args)]
@@ -122,6 +135,10 @@ pub struct TrainArgs {
     /// At most this many training frames.
     #[arg(long, default_value_t = 12_000)]
     pub max_frames: usize,
+    /// Masks: weigh each class's pixels by (median class frequency / its frequency)^P, so
+    /// small objects count (0: every pixel alike).
+    #[arg(long, default_value_t = 0.5)]
+    pub class_weight_power: f64,
 }
 
 #[derive(Args)]
@@ -166,6 +183,14 @@ pub fn run(cmd: PerceptionCommand) -> anyhow::Result<ExitCode> {
         PerceptionCommand::Eval(a) => run_eval(a),
         PerceptionCommand::Show(a) => run_show(a),
         PerceptionCommand::Probe(a) => run_probe(a),
+        PerceptionCommand::Compact(a) => {
+            let (before, after) = agent::perception::compact_perception(&a.model, &a.out)?;
+            println!(
+                "wrote {} (model.bpk: {before} bytes f32 -> {after} bytes f16)",
+                a.out.display()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
         PerceptionCommand::Features(a) => super::features::run(a),
     }
 }
@@ -227,6 +252,7 @@ fn run_train(a: TrainArgs) -> anyhow::Result<ExitCode> {
         learning_rate: a.lr,
         every: a.every,
         max_frames: a.max_frames,
+        class_weight_power: a.class_weight_power,
         ..PerceptionTrainConfig::new(kind)
     };
     let selection = FrameSelection {
@@ -315,6 +341,10 @@ struct PerceptionResults {
     /// Share of the expert's interactions that succeed with the model's masks, percent.
     interaction_success: f64,
     interactions: u64,
+    /// Per action: (sent, succeeded).
+    by_action: std::collections::BTreeMap<String, (u64, u64)>,
+    /// Interactions for which nothing of the target's class was found.
+    class_not_found: u64,
     /// The expert's success rate with the model's masks, percent.
     sr: f64,
     episodes: usize,
@@ -367,6 +397,8 @@ fn run_eval(a: EvalArgs) -> anyhow::Result<ExitCode> {
         mask_iou,
         interaction_success: hearth_api::percent(succeeded as f64, sent as f64),
         interactions: sent,
+        by_action: factory.tally.by_action(),
+        class_not_found: factory.tally.missing(),
         sr: metrics.sr,
         episodes: metrics.episodes,
         by_class,
@@ -381,6 +413,16 @@ fn run_eval(a: EvalArgs) -> anyhow::Result<ExitCode> {
         results.interaction_success,
         results.sr,
         results.episodes
+    );
+    for (action, (sent, ok)) in &results.by_action {
+        println!(
+            "{action:<20} {sent:>5} sent, {:>6.2}% succeed",
+            hearth_api::percent(*ok as f64, *sent as f64)
+        );
+    }
+    println!(
+        "nothing of the target's class found: {} interactions",
+        results.class_not_found
     );
     let mut rows: Vec<_> = results.by_class.iter().collect();
     rows.sort_by(|x, y| y.1.pixels.cmp(&x.1.pixels));

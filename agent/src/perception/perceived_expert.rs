@@ -2,8 +2,9 @@
 //! sent with the mask perception gives for the class of the expert's target, selected as MOCA
 //! does. It measures what perception costs the expert (the interaction-success measure).
 
-use std::sync::Arc;
+use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
 
 use hearth_api::{Action, Agent, AgentFactory, EpisodeInfo, LowAction, Observation, Target};
 
@@ -29,26 +30,37 @@ impl MaskSource {
     }
 }
 
-/// Interactions sent and those the simulator carried out, over every agent of a factory.
+/// Interactions sent and those the simulator carried out, over every agent of a factory, by
+/// action and in all; and how often perception found nothing of the target's class.
 #[derive(Debug, Default)]
 pub struct InteractionTally {
-    sent: AtomicU64,
-    succeeded: AtomicU64,
+    by_action: Mutex<BTreeMap<String, (u64, u64)>>,
+    missing: AtomicU64,
 }
 
 impl InteractionTally {
-    fn record(&self, success: bool) {
-        self.sent.fetch_add(1, Ordering::Relaxed);
-        self.succeeded
-            .fetch_add(u64::from(success), Ordering::Relaxed);
+    fn record(&self, action: &str, success: bool) {
+        let mut map = self.by_action.lock().expect("tally lock");
+        let e = map.entry(action.to_string()).or_default();
+        e.0 += 1;
+        e.1 += u64::from(success);
     }
 
-    /// (sent, succeeded).
+    /// (sent, succeeded) over all actions.
     pub fn counts(&self) -> (u64, u64) {
-        (
-            self.sent.load(Ordering::Relaxed),
-            self.succeeded.load(Ordering::Relaxed),
-        )
+        self.by_action()
+            .values()
+            .fold((0, 0), |(a, b), (s, k)| (a + s, b + k))
+    }
+
+    /// (sent, succeeded) per action name.
+    pub fn by_action(&self) -> BTreeMap<String, (u64, u64)> {
+        self.by_action.lock().expect("tally lock").clone()
+    }
+
+    /// Interactions sent with an empty mask: nothing of the target's class was found.
+    pub fn missing(&self) -> u64 {
+        self.missing.load(Ordering::Relaxed)
     }
 }
 
@@ -84,7 +96,7 @@ impl AgentFactory for PerceivedExpertFactory {
             selector: InstanceSelector::new(),
             subgoal: None,
             tally: self.tally.clone(),
-            awaiting: false,
+            awaiting: None,
         })
     }
 }
@@ -99,8 +111,9 @@ pub struct PerceivedExpert {
     /// The subgoal of the last interaction: selection starts over with each subgoal.
     subgoal: Option<usize>,
     tally: Arc<InteractionTally>,
-    /// Whether the last action was an interaction, whose outcome this observation tells.
-    awaiting: bool,
+    /// The last action's name when it was an interaction, whose outcome this observation
+    /// tells.
+    awaiting: Option<&'static str>,
 }
 
 impl PerceivedExpert {
@@ -138,12 +151,12 @@ impl Agent for PerceivedExpert {
         self.next = episode.start_action;
         self.selector = InstanceSelector::new();
         self.subgoal = None;
-        self.awaiting = false;
+        self.awaiting = None;
     }
 
     fn act(&mut self, obs: &Observation<'_>) -> Action {
-        if std::mem::take(&mut self.awaiting) {
-            self.tally.record(obs.last_success);
+        if let Some(action) = self.awaiting.take() {
+            self.tally.record(action, obs.last_success);
         }
         let Some(a) = self.actions.get(self.next).cloned() else {
             return Action::Done;
@@ -163,12 +176,15 @@ impl Agent for PerceivedExpert {
             .find(|o| &o.id == id)
             .and_then(|o| MaskClass::from_name(&o.object_type));
         let instances = self.instances(obs);
-        self.awaiting = true;
+        self.awaiting = Some(a.action.name());
         let mask = class
             .and_then(|c| self.selector.select(&instances, c))
             .map(|i| i.mask.clone())
             // Nothing of the class in view: an empty mask, which the simulator refuses.
-            .unwrap_or_else(|| hearth_api::Mask::from_bitmap(&[], p.frame.width, p.frame.height));
+            .unwrap_or_else(|| {
+                self.tally.missing.fetch_add(1, Ordering::Relaxed);
+                hearth_api::Mask::from_bitmap(&[], p.frame.width, p.frame.height)
+            });
         a.action.with_target(Target::Mask(mask)).unwrap_or(a.action)
     }
 }

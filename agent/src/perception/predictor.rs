@@ -215,3 +215,54 @@ impl FeatureEncoder {
             .expect("f32 features"))
     }
 }
+
+/// Copies the perception model folder `dir` to `out` with its weights in half precision (f16),
+/// as shipped; [`MaskPredictor::load`] and [`FeatureEncoder::load`] read either. Returns the
+/// weight file's bytes before and after.
+pub fn compact_perception(dir: &Path, out: &Path) -> Result<(u64, u64), AgentError> {
+    use crate::training::compact::CastFloats;
+    use burn::tensor::DType;
+    let files = PerceptionFiles::of(dir);
+    let text =
+        std::fs::read_to_string(&files.config).map_err(|e| AgentError::io(&files.config, e))?;
+    let config: PerceptionTrainConfig =
+        serde_json::from_str(&text).map_err(|e| AgentError::Model {
+            path: dir.display().to_string(),
+            message: format!("{}: line {}: {e}", files.config.display(), e.line()),
+        })?;
+    let (_, _) = read_folder(dir, config.kind)?;
+    std::fs::create_dir_all(out).map_err(|e| AgentError::io(out, e))?;
+    let target = PerceptionFiles::of(out);
+    let tmp = target.model.with_extension("bpk.tmp");
+    let device = Device::flex();
+    let saving = |e: burn::store::RecordError| AgentError::Model {
+        path: out.display().to_string(),
+        message: format!("saving: {e:?}"),
+    };
+    match config.kind {
+        PerceptionKind::Masks => load_weights(config.masks.init(&device), dir)?
+            .map(&mut CastFloats(DType::F16))
+            .save_file(&tmp)
+            .map_err(saving)?,
+        PerceptionKind::Encoder => {
+            load_weights(EncoderTrainer::init(&config.encoder, &device), dir)?
+                .map(&mut CastFloats(DType::F16))
+                .save_file(&tmp)
+                .map_err(saving)?
+        }
+    }
+    std::fs::rename(&tmp, &target.model).map_err(|e| AgentError::io(&target.model, e))?;
+    for name in ["config.json", "progress.json", "learning_curve.png"] {
+        let from = dir.join(name);
+        if from.is_file() && dir != out {
+            let bytes = std::fs::read(&from).map_err(|e| AgentError::io(&from, e))?;
+            crate::training::model_dir::write_atomic(&out.join(name), &bytes)?;
+        }
+    }
+    let size = |p: &Path| {
+        std::fs::metadata(p)
+            .map(|m| m.len())
+            .map_err(|e| AgentError::io(p, e))
+    };
+    Ok((size(&files.model)?, size(&target.model)?))
+}

@@ -26,7 +26,7 @@ impl PerceptionKind {
 /// Everything a perception training run is defined by; saved beside the model as
 /// `config.json`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct PerceptionTrainConfig {
     /// Which network.
     pub kind: PerceptionKind,
@@ -42,6 +42,10 @@ pub struct PerceptionTrainConfig {
     pub every: usize,
     /// At most this many training frames. Default: 12000.
     pub max_frames: usize,
+    /// Masks: each class's pixels weigh `(median class frequency / its frequency)^power` in the
+    /// loss (clamped to 0.1..10), so small objects count; 0 weighs every pixel alike.
+    /// Default: 0.5.
+    pub class_weight_power: f64,
     /// The encoder's shape (kind `encoder`). Default: [`VisualEncoderConfig`]'s.
     pub encoder: VisualEncoderConfig,
     /// The mask model's shape (kind `masks`). Default: [`MaskModelConfig`]'s.
@@ -59,6 +63,7 @@ impl PerceptionTrainConfig {
             seed: 0,
             every: 2,
             max_frames: 12_000,
+            class_weight_power: 0.5,
             encoder: VisualEncoderConfig::new(),
             masks: MaskModelConfig::new(),
         }

@@ -32,13 +32,51 @@ pub struct BatchLoss {
     pub counted: usize,
 }
 
-/// Pixel-wise cross-entropy of the mask model's class grid; accuracy counts object cells.
+/// Per class, the weight of its pixels in [`mask_loss`]: `(median frequency / frequency)^power`
+/// over the classes the frames' grids show (clamped to 0.1..10), 1 for the others.
+pub fn class_weights(frames: &LabelledFrames, power: f64) -> Vec<f32> {
+    let k = MASK_CLASS_NAMES.len();
+    let mut counts = vec![0u64; k];
+    for &l in &frames.labels {
+        counts[(l as usize).min(k - 1)] += 1;
+    }
+    let mut seen: Vec<u64> = counts.iter().copied().filter(|&c| c > 0).collect();
+    seen.sort_unstable();
+    let Some(&median) = seen.get(seen.len() / 2) else {
+        return vec![1.0; k];
+    };
+    counts
+        .iter()
+        .map(|&c| {
+            if c == 0 || power == 0.0 {
+                1.0
+            } else {
+                ((median as f64 / c as f64).powf(power)).clamp(0.1, 10.0) as f32
+            }
+        })
+        .collect()
+}
+
+/// Pixel-wise cross-entropy of the mask model's class grid, each cell weighted by its class's
+/// `weights` entry (none: alike); accuracy counts object cells.
 pub fn mask_loss(
     model: &MaskModel,
     frames: &LabelledFrames,
     ids: &[usize],
     score: bool,
     device: &Device,
+) -> BatchLoss {
+    weighted_mask_loss(model, frames, ids, score, device, None)
+}
+
+/// [`mask_loss`] with class weights ([`class_weights`]).
+pub fn weighted_mask_loss(
+    model: &MaskModel,
+    frames: &LabelledFrames,
+    ids: &[usize],
+    score: bool,
+    device: &Device,
+    weights: Option<&[f32]>,
 ) -> BatchLoss {
     let logits = model.forward(input_batch(frames, ids, device));
     let [b, _, s, _] = logits.dims();
@@ -70,7 +108,16 @@ pub fn mask_loss(
     } else {
         (0, 0)
     };
-    let loss = log_p.gather(1, targets).mean().neg();
+    let picked = log_p.gather(1, targets);
+    let loss = match weights {
+        None => picked.mean().neg(),
+        Some(w) => {
+            let per_cell: Vec<f32> = labels.iter().map(|&l| w[l as usize]).collect();
+            let total: f32 = per_cell.iter().sum();
+            let w = Tensor::<4>::from_data(TensorData::new(per_cell, [b, 1, s, s]), device);
+            (picked * w).sum().neg() / total.max(1e-6)
+        }
+    };
     BatchLoss {
         loss,
         right,

@@ -5,5 +5,7 @@ mod losses;
 mod train;
 
 pub use config::{PerceptionEpoch, PerceptionKind, PerceptionReport, PerceptionTrainConfig};
-pub use losses::{BatchLoss, encoder_loss, input_batch, mask_loss};
+pub use losses::{
+    BatchLoss, class_weights, encoder_loss, input_batch, mask_loss, weighted_mask_loss,
+};
 pub use train::{PerceptionFiles, train_perception};

@@ -9,12 +9,12 @@ use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::Device;
 
 use super::config::{PerceptionEpoch, PerceptionKind, PerceptionReport, PerceptionTrainConfig};
-use super::losses::{BatchLoss, encoder_loss, mask_loss};
+use super::losses::{BatchLoss, class_weights, encoder_loss, weighted_mask_loss};
 use crate::backend::Backend;
 use crate::error::AgentError;
 use crate::optimizer::FusedAdamConfig;
-use crate::perception::EncoderTrainer;
 use crate::perception::frames::LabelledFrames;
+use crate::perception::{EncoderTrainer, MaskModel};
 use crate::rng::SplitMix;
 use crate::training::model_dir::write_atomic;
 
@@ -61,8 +61,13 @@ pub fn train_perception(
     match config.kind {
         PerceptionKind::Masks => {
             let model = config.masks.init(&device);
+            let weights = class_weights(train, config.class_weight_power);
+            let loss =
+                move |m: &MaskModel, f: &LabelledFrames, ids: &[usize], score, d: &Device| {
+                    weighted_mask_loss(m, f, ids, score, d, Some(&weights))
+                };
             fit(
-                model, report, train, valid, config, out, &device, progress, &mask_loss,
+                model, report, train, valid, config, out, &device, progress, &loss,
             )
         }
         PerceptionKind::Encoder => {
