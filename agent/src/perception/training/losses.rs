@@ -181,3 +181,31 @@ pub fn encoder_loss(
         counted,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::perception::frames::Targets;
+
+    #[test]
+    fn rare_classes_weigh_more_within_the_clamp_and_power_zero_weighs_alike() {
+        // Class 0 on 90 cells, class 5 on 9, class 7 on 1.
+        let mut labels = vec![0u8; 90];
+        labels.extend([5u8; 9]);
+        labels.push(7);
+        let frames = LabelledFrames {
+            labels,
+            targets: Some(Targets::ClassGrid { side: 10 }),
+            len: 1,
+            ..LabelledFrames::default()
+        };
+        let w = class_weights(&frames, 0.5);
+        // The median of (1, 9, 90) is 9: class 5 weighs 1, class 0 (9/90)^0.5, class 7 3.
+        assert!((w[5] - 1.0).abs() < 1e-6);
+        assert!((w[0] - (0.1f32).sqrt()).abs() < 1e-6);
+        assert!((w[7] - 3.0).abs() < 1e-6);
+        assert_eq!(w[9], 1.0, "a class never seen keeps weight 1");
+        assert!(class_weights(&frames, 4.0).iter().all(|&v| (0.1..=10.0).contains(&v)));
+        assert!(class_weights(&frames, 0.0).iter().all(|&v| v == 1.0));
+    }
+}
