@@ -239,3 +239,39 @@ fn cached_features_are_the_encoders_five_views_per_step_in_mcr_order_and_resume(
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_shipped_models_load_and_the_mask_model_finds_the_mugs_on_a_rendered_table() {
+    let repo = common::repo();
+    let masks = agent::perception::MaskPredictor::load(&repo.join("assets/models/masks")).unwrap();
+    let encoder =
+        agent::perception::FeatureEncoder::load(&repo.join("assets/models/encoder")).unwrap();
+    let mut env = two_mugs();
+    let frame = env.frame().unwrap().clone();
+    assert_eq!(
+        encoder.encode(&[frame.rgb_view()]).unwrap().len(),
+        64 * 7 * 7
+    );
+    let found = masks.instances(&frame.rgb_view()).unwrap();
+    let mug = MaskClass::from_name("Mug").unwrap();
+    let truth: Vec<u8> = ["Mug_1", "Mug_2"]
+        .iter()
+        .map(|id| env.entity_index(id).unwrap())
+        .fold(vec![0u8; frame.instance.len()], |mut bits, i| {
+            let m = frame.entity_mask(i).to_bitmap();
+            bits.iter_mut().zip(m).for_each(|(b, v)| *b |= v);
+            bits
+        });
+    let hit = found.iter().filter(|i| i.class == mug).any(|i| {
+        let bits = i.mask.to_bitmap();
+        bits.iter().zip(&truth).any(|(a, b)| *a != 0 && *b != 0)
+    });
+    assert!(
+        hit,
+        "no Mug instance on the mugs: {:?}",
+        found
+            .iter()
+            .map(|i| (i.class.name(), i.pixels()))
+            .collect::<Vec<_>>()
+    );
+}

@@ -205,7 +205,11 @@ mod tests {
         assert!((w[0] - (0.1f32).sqrt()).abs() < 1e-6);
         assert!((w[7] - 3.0).abs() < 1e-6);
         assert_eq!(w[9], 1.0, "a class never seen keeps weight 1");
-        assert!(class_weights(&frames, 4.0).iter().all(|&v| (0.1..=10.0).contains(&v)));
+        assert!(
+            class_weights(&frames, 4.0)
+                .iter()
+                .all(|&v| (0.1..=10.0).contains(&v))
+        );
         assert!(class_weights(&frames, 0.0).iter().all(|&v| v == 1.0));
     }
 }
