@@ -10,6 +10,7 @@ pub mod conv;
 pub mod encoder;
 pub mod error;
 pub mod examples;
+mod flex_buffers;
 pub mod lstm;
 mod matmul;
 pub mod optimizer;

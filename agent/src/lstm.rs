@@ -12,11 +12,11 @@ use burn::backend::autodiff::checkpoint::base::Checkpointer;
 use burn::backend::autodiff::checkpoint::strategy::CheckpointStrategy;
 use burn::backend::autodiff::grads::Gradients;
 use burn::backend::autodiff::ops::{Backward, Ops, OpsKind};
-use burn::backend::ops::FloatTensorOps;
-use burn::backend::tensor::{Device as BackendDevice, FloatTensor};
+use burn::backend::tensor::FloatTensor;
 use burn::backend::{Backend, Dispatch, Flex, backend_extension};
-use burn::tensor::{Device, Shape, Tensor, TensorData};
+use burn::tensor::{Device, Shape, Tensor};
 
+use crate::flex_buffers::{floats, tensor};
 use crate::matmul::{matmul, matmul_rows, transpose};
 
 /// A bidirectional (or one-way) LSTM layer: the input projection of every step and the whole
@@ -180,16 +180,6 @@ struct Grads {
     w_in: Vec<f32>,
     bias: Vec<f32>,
     w_rec: Vec<f32>,
-}
-
-fn floats(t: FloatTensor<Flex>) -> Vec<f32> {
-    t.into_data()
-        .try_into_vec::<f32>()
-        .expect("fused_lstm reads f32 tensors")
-}
-
-fn tensor(values: Vec<f32>, shape: Shape, device: &BackendDevice<Flex>) -> FloatTensor<Flex> {
-    Flex::float_from_data(TensorData::new(values, shape), device)
 }
 
 /// `work(d)` for every direction `d`, each on its own thread, the results in direction order.

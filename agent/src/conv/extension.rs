@@ -9,12 +9,12 @@ use burn::backend::autodiff::checkpoint::base::Checkpointer;
 use burn::backend::autodiff::checkpoint::strategy::CheckpointStrategy;
 use burn::backend::autodiff::grads::Gradients;
 use burn::backend::autodiff::ops::{Backward, Ops, OpsKind};
-use burn::backend::ops::FloatTensorOps;
-use burn::backend::tensor::{Device as BackendDevice, FloatTensor};
+use burn::backend::tensor::FloatTensor;
 use burn::backend::{Backend, Dispatch, Flex, backend_extension};
-use burn::tensor::{Shape, Tensor, TensorData};
+use burn::tensor::{Shape, Tensor};
 
 use super::kernel::{self, ConvDims};
+use crate::flex_buffers::{floats, tensor};
 
 /// A 2-D convolution with a square kernel, its bias and an optional ReLU, in one operation.
 #[backend_extension(Flex, Autodiff)]
@@ -62,16 +62,6 @@ pub fn fused_conv2d(
         padding,
         relu,
     ))
-}
-
-fn floats(t: FloatTensor<Flex>) -> Vec<f32> {
-    t.into_data()
-        .try_into_vec::<f32>()
-        .expect("fused_conv2d reads f32 tensors")
-}
-
-fn tensor(values: Vec<f32>, shape: Shape, device: &BackendDevice<Flex>) -> FloatTensor<Flex> {
-    Flex::float_from_data(TensorData::new(values, shape), device)
 }
 
 fn dims_of(x: &Shape, weight: &Shape, bias: &Shape, stride: usize, padding: usize) -> ConvDims {
