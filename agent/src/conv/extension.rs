@@ -97,6 +97,8 @@ struct Trace {
     y: Vec<f32>,
 }
 
+/// The forward pass on flex tensors: the output tensor, and the trace the backward pass needs
+/// when `traced` (otherwise the output is not copied for it).
 fn run_forward(
     x: FloatTensor<Flex>,
     weight: FloatTensor<Flex>,
@@ -104,12 +106,16 @@ fn run_forward(
     stride: usize,
     padding: usize,
     relu: bool,
-) -> (Trace, FloatTensor<Flex>) {
+    traced: bool,
+) -> (Option<Trace>, FloatTensor<Flex>) {
     let device = x.device();
     let dims = dims_of(&x.shape(), &weight.shape(), &bias.shape(), stride, padding);
     let (x, weight, bias) = (floats(x), floats(weight), floats(bias));
     let y = kernel::forward(&x, &weight, &bias, &dims, relu);
     let shape = Shape::new([dims.batch, dims.c_out, dims.oh(), dims.ow()]);
+    if !traced {
+        return (None, tensor(y, shape, &device));
+    }
     let out = tensor(y.clone(), shape, &device);
     let trace = Trace {
         dims,
@@ -118,7 +124,7 @@ fn run_forward(
         weight,
         y,
     };
-    (trace, out)
+    (Some(trace), out)
 }
 
 impl FusedConvBackend for Flex {
@@ -130,7 +136,7 @@ impl FusedConvBackend for Flex {
         padding: usize,
         relu: bool,
     ) -> FloatTensor<Self> {
-        run_forward(x, weight, bias, stride, padding, relu).1
+        run_forward(x, weight, bias, stride, padding, relu, false).1
     }
 }
 
@@ -187,17 +193,19 @@ impl<C: CheckpointStrategy> FusedConvBackend for Autodiff<Flex, C> {
             .prepare::<C>([x.node(), weight.node(), bias.node()])
             .compute_bound()
             .stateful();
-        let (trace, out) = run_forward(
+        let (x, weight, bias) = (
             x.into_primitive(),
             weight.into_primitive(),
             bias.into_primitive(),
-            stride,
-            padding,
-            relu,
         );
         match prep {
-            OpsKind::Tracked(prep) => prep.finish(Arc::new(trace), out),
-            OpsKind::UnTracked(prep) => prep.finish(out),
+            OpsKind::Tracked(prep) => {
+                let (trace, out) = run_forward(x, weight, bias, stride, padding, relu, true);
+                prep.finish(Arc::new(trace.expect("a traced forward pass")), out)
+            }
+            OpsKind::UnTracked(prep) => {
+                prep.finish(run_forward(x, weight, bias, stride, padding, relu, false).1)
+            }
         }
     }
 }
