@@ -40,6 +40,9 @@ enum Command {
     /// Train, score and look at the agent's perception: the visual encoder and the mask model.
     #[command(subcommand)]
     Perception(commands::perception::PerceptionCommand),
+    /// Train MCR-Agent's policies by imitation on a dataset's demonstrations.
+    #[command(subcommand)]
+    Train(commands::train::TrainCommand),
 }
 
 fn main() -> ExitCode {
@@ -69,6 +72,7 @@ fn main() -> ExitCode {
         Command::Replay(args) => commands::replay::run(args),
         Command::Lang(cmd) => commands::lang::run(cmd),
         Command::Perception(cmd) => commands::perception::run(cmd),
+        Command::Train(cmd) => commands::train::run(cmd),
     };
     match result {
         Ok(code) => code,

@@ -109,6 +109,17 @@ impl LanguageEncoder {
     /// - tokens: `[batch, time]`
     /// - output: `[batch, 2 * hidden]`
     pub fn forward(&self, tokens: Tensor<2, Int>) -> Tensor<2> {
+        self.encode(tokens).1
+    }
+
+    /// The BiLSTM's state at every token and their attention-pooled summary (what the
+    /// policies' attention reads, and what [`LanguageEncoder::forward`] returns).
+    ///
+    /// # Shapes
+    ///
+    /// - tokens: `[batch, time]`
+    /// - output: (`[batch, time, 2 * hidden]`, `[batch, 2 * hidden]`)
+    pub fn encode(&self, tokens: Tensor<2, Int>) -> (Tensor<3>, Tensor<2>) {
         let [batch, time] = tokens.dims();
         let fused = supports_fused(&tokens.device());
         let x = self.embed.forward(tokens);
@@ -119,9 +130,15 @@ impl LanguageEncoder {
         };
         let weights = softmax(self.attention.forward(states.clone()), 1); // [batch, time, 1]
         debug_assert_eq!(weights.dims(), [batch, time, 1]);
-        (states * weights)
+        let pooled = (states.clone() * weights)
             .sum_dim(1)
-            .reshape([batch, 2 * self.hidden])
+            .reshape([batch, 2 * self.hidden]);
+        (states, pooled)
+    }
+
+    /// Width of a token state: both directions' hidden units.
+    pub fn output_dim(&self) -> usize {
+        2 * self.hidden
     }
 
     /// The BiLSTM's states through [`fused_lstm`]: both directions' input projections and

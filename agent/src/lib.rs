@@ -13,6 +13,7 @@ pub mod examples;
 mod flex_buffers;
 pub mod lstm;
 mod matmul;
+pub mod mcr;
 pub mod optimizer;
 pub mod perception;
 mod rng;

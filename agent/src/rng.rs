@@ -1,6 +1,7 @@
 //! A small seeded generator for batch order.
 
 /// SplitMix64, for batch order.
+#[derive(Clone, Debug)]
 pub(crate) struct SplitMix(pub(crate) u64);
 
 impl SplitMix {

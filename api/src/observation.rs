@@ -17,6 +17,9 @@ pub struct EpisodeInfo<'a> {
     /// Index of the demonstration's action the agent takes over at (0 for whole episodes; the
     /// first action of a subgoal when the expert led up to it).
     pub start_action: usize,
+    /// Index of the subgoal (and of its instruction) the agent takes over at: 0 for whole
+    /// episodes; in ALFRED's per-subgoal evaluation, the subgoal the expert led up to.
+    pub start_subgoal: usize,
 }
 
 /// What an agent perceives at one step. Everything outside `privileged` is what a robot's

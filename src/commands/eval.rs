@@ -30,6 +30,25 @@ pub enum AgentKind {
     ExpertOracleMasks,
     /// As expert-oracle-masks, with the instances of the mask model `--masks` names.
     ExpertModelMasks,
+    /// MCR-Agent (`--mcr` policies, `--encoder` features, the shipped PCC and OEM; masks from
+    /// `--perception`), from the colour views alone.
+    Mcr,
+}
+
+/// Where MCR-Agent's masks come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Perception {
+    /// The mask model `--masks` names, on the colour frame.
+    Learned,
+    /// The ground truth's instances (the upper bound; results are named `mcr+oracle-masks`).
+    Oracle,
+}
+
+/// Which annotations an evaluation gives the agent.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Annotations {
+    First,
+    All,
 }
 
 #[derive(Args)]
@@ -64,29 +83,130 @@ pub struct EvalArgs {
     pub seed: u64,
     #[command(flatten)]
     pub env: super::EpisodeArgs,
+    /// Which annotations of each episode the agent is given: `all` runs every (episode,
+    /// annotation) pair as ALFRED does (task ids get `_ann<k>`), `first` only the first.
+    /// Default: all for MCR-Agent (it reads the language), first for the others.
+    #[arg(long)]
+    pub annotations: Option<Annotations>,
+    /// Most actions per episode (ALFRED: 1000).
+    #[arg(long, default_value_t = 1000)]
+    pub max_steps: usize,
     /// Exit with status 1 when the success rate (percent) is below this (for CI gates).
     #[arg(long)]
     pub min_sr: Option<f64>,
-    /// The mask model of `--agent expert-model-masks` (a `hearth perception train masks`
-    /// folder).
-    #[arg(long, default_value = "assets/models/masks")]
-    pub masks: PathBuf,
+    /// The mask model of `--agent expert-model-masks` and `mcr` (a `hearth perception train
+    /// masks` folder). Default: the shipped `models/masks` of the assets folder.
+    #[arg(long)]
+    pub masks: Option<PathBuf>,
+    /// MCR-Agent's policies (a `hearth train mcr` folder). Default: the shipped `models/mcr`.
+    #[arg(long)]
+    pub mcr: Option<PathBuf>,
+    /// The visual encoder MCR-Agent's policies were trained on. Default: `models/encoder`.
+    #[arg(long)]
+    pub encoder: Option<PathBuf>,
+    /// The policy composition controller (a `hearth lang train` folder). Default:
+    /// `models/pcc-hearth`, trained on Hearth's instructions (`models/pcc` was trained on
+    /// ALFRED's).
+    #[arg(long)]
+    pub pcc: Option<PathBuf>,
+    /// The object encoding module. Default: `models/oem-hearth` (ALFRED's: `models/oem`).
+    #[arg(long)]
+    pub oem: Option<PathBuf>,
+    /// MCR-Agent's perception.
+    #[arg(long, value_enum, default_value = "learned")]
+    pub perception: Perception,
+    /// MCR-Agent without its loop escape module (the w/o LEM ablation).
+    #[arg(long)]
+    pub no_loop_escape: bool,
+    /// MCR-Agent without obstruction evasion.
+    #[arg(long)]
+    pub no_obstruction_evasion: bool,
+}
+
+impl EvalArgs {
+    /// The arguments of a run of `agent` on `split` with every option at its default (for
+    /// commands that evaluate as part of their work).
+    pub fn defaults(
+        agent: AgentKind,
+        data: PathBuf,
+        split: String,
+        env: super::EpisodeArgs,
+    ) -> EvalArgs {
+        EvalArgs {
+            agent,
+            data,
+            split,
+            out: None,
+            save_frames: None,
+            limit: None,
+            no_subgoals: false,
+            jobs: None,
+            seed: 0,
+            env,
+            min_sr: None,
+            max_steps: EvalLimits::default().max_steps,
+            annotations: None,
+            masks: None,
+            mcr: None,
+            encoder: None,
+            pcc: None,
+            oem: None,
+            perception: Perception::Learned,
+            no_loop_escape: false,
+            no_obstruction_evasion: false,
+        }
+    }
+}
+
+/// A model folder: the one given, else `models/<name>` of the assets folder (see
+/// `sim::install_dirs`).
+pub fn model_dir(given: &Option<PathBuf>, name: &str) -> PathBuf {
+    given
+        .clone()
+        .unwrap_or_else(|| sim::install_dirs::default_assets_dir().join("models").join(name))
 }
 
 /// `--agent`'s factory: agents are made once per worker and reset for every episode.
-fn factory(args: &EvalArgs) -> anyhow::Result<Box<dyn AgentFactory>> {
+pub fn factory(args: &EvalArgs) -> anyhow::Result<Box<dyn AgentFactory>> {
     use agent::perception::{MaskPredictor, MaskSource, PerceivedExpertFactory};
     Ok(match args.agent {
         AgentKind::Expert => Box::new(ExpertFactory),
         AgentKind::Random => Box::new(RandomFactory { seed: args.seed }),
         AgentKind::ExpertOracleMasks => Box::new(PerceivedExpertFactory::new(MaskSource::Oracle)),
         AgentKind::ExpertModelMasks => {
-            let model = MaskPredictor::load(&args.masks)?;
+            let model = MaskPredictor::load(&model_dir(&args.masks, "masks"))?;
             Box::new(PerceivedExpertFactory::new(MaskSource::Model(Arc::new(
                 model,
             ))))
         }
+        AgentKind::Mcr => Box::new(mcr_factory(args)?),
     })
+}
+
+/// MCR-Agent's models, as `args` names them.
+pub fn mcr_factory(args: &EvalArgs) -> anyhow::Result<agent::mcr::McrFactory> {
+    use agent::mcr::{McrAgentConfig, McrFactory, McrModels, McrPolicies};
+    use agent::perception::{FeatureEncoder, MaskPredictor, MaskSource};
+    let masks = match args.perception {
+        Perception::Oracle => MaskSource::Oracle,
+        Perception::Learned => {
+            MaskSource::Model(Arc::new(MaskPredictor::load(&model_dir(&args.masks, "masks"))?))
+        }
+    };
+    let models = McrModels {
+        policies: McrPolicies::load(&model_dir(&args.mcr, "mcr"))?,
+        encoder: FeatureEncoder::load(&model_dir(&args.encoder, "encoder"))?,
+        masks,
+        pcc: agent::LanguageModel::load(&model_dir(&args.pcc, "pcc-hearth"))?,
+        oem: agent::LanguageModel::load(&model_dir(&args.oem, "oem-hearth"))?,
+    };
+    let config = McrAgentConfig {
+        loop_window: if args.no_loop_escape { 0 } else { 10 },
+        obstruction_evasion: !args.no_obstruction_evasion,
+        seed: args.seed,
+        ..McrAgentConfig::default()
+    };
+    Ok(McrFactory::new(models, config))
 }
 
 pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {
@@ -141,7 +261,10 @@ pub fn evaluate(args: &EvalArgs, factory: &dyn AgentFactory) -> anyhow::Result<S
     let started = Instant::now();
     let options = EvalOptions {
         jobs,
-        limits: EvalLimits::default(),
+        limits: EvalLimits {
+            max_steps: args.max_steps,
+            ..EvalLimits::default()
+        },
         subgoals: !args.no_subgoals,
     };
     let results = evaluate_episodes(&trajs, &scenes, &config, factory, &options, &hooks)?;
@@ -188,12 +311,34 @@ fn load_episodes(args: &EvalArgs, pool: &rayon::ThreadPool) -> anyhow::Result<Ve
     if let Some(n) = args.limit {
         paths.truncate(n);
     }
-    Ok(pool.install(|| {
+    let trajs: Vec<TrajData> = pool.install(|| {
         paths
             .par_iter()
             .map(|p| TrajData::load(p))
             .collect::<Result<_, _>>()
-    })?)
+    })?;
+    let reads_language = matches!(args.agent, AgentKind::Mcr);
+    let all = args.annotations.unwrap_or(if reads_language {
+        Annotations::All
+    } else {
+        Annotations::First
+    }) == Annotations::All;
+    Ok(if all { per_annotation(trajs) } else { trajs })
+}
+
+/// Every (episode, annotation) pair as an episode of its own, with that annotation alone and
+/// the task id `<task_id>_ann<k>`.
+fn per_annotation(trajs: Vec<TrajData>) -> Vec<TrajData> {
+    let mut out = Vec::new();
+    for t in trajs {
+        for (k, ann) in t.turk_annotations.anns.iter().enumerate() {
+            let mut one = t.clone();
+            one.task_id = format!("{}_ann{k}", t.task_id);
+            one.turk_annotations.anns = vec![ann.clone()];
+            out.push(one);
+        }
+    }
+    out
 }
 
 /// Around each episode: resume from `<out>.parts/`, save frames, keep results, the progress bar.

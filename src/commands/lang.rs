@@ -9,7 +9,7 @@ use agent::{
 };
 use anyhow::Context;
 use clap::{Args, Subcommand};
-use sim::output::{RgbImage, write_atomic, write_png};
+use sim::output::{RgbImage, Series, line_chart, stacked, write_atomic, write_png};
 
 #[derive(Subcommand)]
 pub enum LangCommand {
@@ -155,7 +155,7 @@ fn run_train(a: TrainArgs) -> anyhow::Result<ExitCode> {
             e.epoch, e.train_loss, e.train_accuracy, v, e.examples_per_s
         );
     }
-    write_png(&a.out.join("learning_curve.png"), &learning_curve(&report))
+    write_png(&a.out.join("learning_curve.png"), &learning_curve(&report, a.module))
         .context("learning curve")?;
     println!(
         "wrote {} (model.bpk, vocab.json, classes.json, config.json, progress.json, learning_curve.png)",
@@ -201,64 +201,28 @@ fn run_eval(a: EvalArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Loss (red, scaled to its highest epoch) and train (blue) and held-out (green) accuracy per epoch.
-fn learning_curve(report: &agent::TrainReport) -> RgbImage {
-    let (w, h, pad) = (480i32, 300i32, 30i32);
-    let mut img = RgbImage::filled(w as u32, h as u32, [255, 255, 255]);
-    for x in pad..w - pad {
-        img.put(x, h - pad, [0, 0, 0]);
-    }
-    for y in pad..h - pad {
-        img.put(pad, y, [0, 0, 0]);
-    }
-    let n = report.epochs.len().max(2) - 1;
-    let max_loss = report
-        .epochs
-        .iter()
-        .map(|e| e.train_loss)
-        .fold(1e-9, f64::max);
-    let point = |k: usize, v: f64| {
-        (
-            pad + ((w - 2 * pad) as f64 * k as f64 / n as f64) as i32,
-            h - pad - ((h - 2 * pad) as f64 * v.clamp(0.0, 1.0)) as i32,
-        )
-    };
-    // Each curve as one value (0..1, or none where an epoch has no validation score) per epoch.
-    let curve = |value: &dyn Fn(&agent::training::EpochStats) -> Option<f64>| {
-        report.epochs.iter().map(value).collect::<Vec<_>>()
-    };
-    let loss = curve(&|e| Some(e.train_loss / max_loss));
-    let train = curve(&|e| Some(e.train_accuracy / 100.0));
-    let valid = curve(&|e| e.valid_accuracy.map(|v| v / 100.0));
-    let series = [
-        (loss, [220, 40, 40]),
-        (train, [40, 80, 220]),
-        (valid, [30, 160, 60]),
+/// Loss per epoch above; train and held-out accuracy below.
+fn learning_curve(report: &agent::TrainReport, module: LangModule) -> RgbImage {
+    let loss = vec![Series {
+        name: "train loss".into(),
+        colour: [220, 40, 40],
+        values: report.epochs.iter().map(|e| Some(e.train_loss)).collect(),
+    }];
+    let accuracy = vec![
+        Series {
+            name: "train".into(),
+            colour: [40, 80, 220],
+            values: report.epochs.iter().map(|e| Some(e.train_accuracy)).collect(),
+        },
+        Series {
+            name: "held out".into(),
+            colour: [30, 160, 60],
+            values: report.epochs.iter().map(|e| e.valid_accuracy).collect(),
+        },
     ];
-    for (value, colour) in &series {
-        let pts: Vec<(i32, i32)> = value
-            .iter()
-            .enumerate()
-            .filter_map(|(k, v)| v.map(|v| point(k, v)))
-            .collect();
-        for p in &pts {
-            for dx in -2..=2 {
-                for dy in -2..=2 {
-                    img.put(p.0 + dx, p.1 + dy, *colour);
-                }
-            }
-        }
-        for pair in pts.windows(2) {
-            let ((x0, y0), (x1, y1)) = (pair[0], pair[1]);
-            let steps = (x1 - x0).abs().max((y1 - y0).abs()).max(1);
-            for s in 0..=steps {
-                img.put(
-                    x0 + (x1 - x0) * s / steps,
-                    y0 + (y1 - y0) * s / steps,
-                    *colour,
-                );
-            }
-        }
-    }
-    img
+    let title = format!("hearth lang train {module:?}").to_lowercase();
+    stacked(&[
+        line_chart(&title, "epoch", "loss", &loss),
+        line_chart(&title, "epoch", "accuracy %", &accuracy),
+    ])
 }

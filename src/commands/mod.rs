@@ -12,6 +12,7 @@ pub mod play;
 pub mod replay;
 pub mod run;
 pub mod scene;
+pub mod train;
 
 use std::path::{Path, PathBuf};
 

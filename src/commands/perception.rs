@@ -376,18 +376,16 @@ fn run_eval(a: EvalArgs) -> anyhow::Result<ExitCode> {
     let mask_iou = by_class.values().map(|c| c.iou).sum::<f64>() / by_class.len().max(1) as f64;
     let factory = PerceivedExpertFactory::new(MaskSource::Model(predictor));
     let eval_args = super::eval::EvalArgs {
-        agent: super::eval::AgentKind::ExpertModelMasks,
-        data: a.data.clone(),
-        split: a.split.clone(),
-        out: None,
-        save_frames: None,
         limit: a.limit,
         no_subgoals: true,
         jobs: a.jobs,
-        seed: 0,
-        env: a.env.clone(),
-        min_sr: None,
-        masks: a.model.clone(),
+        masks: Some(a.model.clone()),
+        ..super::eval::EvalArgs::defaults(
+            super::eval::AgentKind::ExpertModelMasks,
+            a.data.clone(),
+            a.split.clone(),
+            a.env.clone(),
+        )
     };
     let metrics = super::eval::evaluate(&eval_args, &factory)?;
     let (sent, succeeded) = factory.tally.counts();

@@ -74,20 +74,35 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     // 3. The expert, closed-loop, under ALFRED's limits.
     let results = args.out.join("results.json");
     super::eval::run(super::eval::EvalArgs {
-        agent: super::eval::AgentKind::Expert,
-        data: data.clone(),
-        split: args.split.clone(),
         out: Some(results.clone()),
-        save_frames: None,
-        limit: None,
-        no_subgoals: false,
         jobs: args.jobs,
-        seed: 0,
-        env: episode_args(),
-        min_sr: None,
-        masks: "assets/models/masks".into(),
+        ..super::eval::EvalArgs::defaults(
+            super::eval::AgentKind::Expert,
+            data.clone(),
+            args.split.clone(),
+            episode_args(),
+        )
     })?;
-    // 4. One episode to look at.
+    // 4. The random agent and the shipped MCR-Agent on the same episodes (whole episodes, the
+    //    first annotation), and the three side by side.
+    let expert: SplitMetrics = serde_json::from_str(&std::fs::read_to_string(&results)?)?;
+    let mut rows = vec![expert];
+    for (kind, file) in [
+        (super::eval::AgentKind::Random, "results_random.json"),
+        (super::eval::AgentKind::Mcr, "results_mcr.json"),
+    ] {
+        let eval_args = super::eval::EvalArgs {
+            out: Some(args.out.join(file)),
+            jobs: args.jobs,
+            no_subgoals: true,
+            annotations: Some(super::eval::Annotations::First),
+            ..super::eval::EvalArgs::defaults(kind, data.clone(), args.split.clone(), episode_args())
+        };
+        let factory = super::eval::factory(&eval_args)?;
+        rows.push(super::eval::evaluate(&eval_args, factory.as_ref())?);
+    }
+    print_agents(&rows);
+    // 5. One episode to look at.
     let gif = args.out.join("episode.gif");
     let first = DatasetDir::new(&data)
         .episodes(&args.split)?
@@ -115,10 +130,24 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         gif.display(),
         images.len()
     );
-    let metrics: SplitMetrics = serde_json::from_str(&std::fs::read_to_string(&results)?)?;
-    Ok(if metrics.sr == 100.0 {
+    Ok(if rows[0].sr == 100.0 {
         ExitCode::SUCCESS
     } else {
         ExitCode::FAILURE
     })
+}
+
+/// The agents' overall scores, one row each.
+fn print_agents(rows: &[SplitMetrics]) {
+    println!();
+    println!(
+        "{:<20} {:>8} {:>7} {:>7} {:>7} {:>7}",
+        "agent", "episodes", "SR", "GC", "PLWSR", "PLWGC"
+    );
+    for m in rows {
+        println!(
+            "{:<20} {:>8} {:>7.2} {:>7.2} {:>7.2} {:>7.2}",
+            m.agent, m.episodes, m.sr, m.gc, m.plwsr, m.plwgc
+        );
+    }
 }

@@ -13,6 +13,7 @@ use super::training::{PerceptionFiles, PerceptionKind, PerceptionReport, Percept
 use super::{EncoderTrainer, Instance, MaskModel, VisualEncoder, instances_from_probabilities};
 use crate::backend::Backend;
 use crate::error::AgentError;
+use crate::training::checkpoint::load_weights;
 
 /// Regions smaller than this many output cells are not instances.
 pub const MIN_INSTANCE_CELLS: usize = 2;
@@ -45,18 +46,6 @@ fn read_folder(
     Ok((config, report))
 }
 
-/// Loads `dir`'s weights (f32 or f16) into `module`.
-fn load_weights<M: Module>(module: M, dir: &Path) -> Result<M, AgentError> {
-    let path = PerceptionFiles::of(dir).model;
-    let error = |e: burn::store::RecordError| AgentError::Model {
-        path: dir.display().to_string(),
-        message: format!("{}: {e:?}", path.display()),
-    };
-    let record = burn::store::ModuleRecord::load(&path).map_err(error)?;
-    module
-        .try_load_record(record.cast_to_module_dtype())
-        .map_err(error)
-}
 
 /// Refuses a view of another size than the model was trained on.
 fn check_view(view: &RgbView<'_>, frame_size: (usize, usize)) -> Result<(), AgentError> {
@@ -220,8 +209,7 @@ impl FeatureEncoder {
 /// as shipped; [`MaskPredictor::load`] and [`FeatureEncoder::load`] read either. Returns the
 /// weight file's bytes before and after.
 pub fn compact_perception(dir: &Path, out: &Path) -> Result<(u64, u64), AgentError> {
-    use crate::training::compact::CastFloats;
-    use burn::tensor::DType;
+    use crate::training::compact::save_half;
     let files = PerceptionFiles::of(dir);
     let text =
         std::fs::read_to_string(&files.config).map_err(|e| AgentError::io(&files.config, e))?;
@@ -231,38 +219,17 @@ pub fn compact_perception(dir: &Path, out: &Path) -> Result<(u64, u64), AgentErr
             message: format!("{}: line {}: {e}", files.config.display(), e.line()),
         })?;
     let (_, _) = read_folder(dir, config.kind)?;
-    std::fs::create_dir_all(out).map_err(|e| AgentError::io(out, e))?;
-    let target = PerceptionFiles::of(out);
-    let tmp = target.model.with_extension("bpk.tmp");
     let device = Device::flex();
-    let saving = |e: burn::store::RecordError| AgentError::Model {
-        path: out.display().to_string(),
-        message: format!("saving: {e:?}"),
-    };
+    let names = ["config.json", "progress.json", "learning_curve.png"];
     match config.kind {
-        PerceptionKind::Masks => load_weights(config.masks.init(&device), dir)?
-            .map(&mut CastFloats(DType::F16))
-            .save_file(&tmp)
-            .map_err(saving)?,
-        PerceptionKind::Encoder => {
-            load_weights(EncoderTrainer::init(&config.encoder, &device), dir)?
-                .map(&mut CastFloats(DType::F16))
-                .save_file(&tmp)
-                .map_err(saving)?
+        PerceptionKind::Masks => {
+            save_half(load_weights(config.masks.init(&device), dir)?, dir, out, &names)
         }
+        PerceptionKind::Encoder => save_half(
+            load_weights(EncoderTrainer::init(&config.encoder, &device), dir)?,
+            dir,
+            out,
+            &names,
+        ),
     }
-    std::fs::rename(&tmp, &target.model).map_err(|e| AgentError::io(&target.model, e))?;
-    for name in ["config.json", "progress.json", "learning_curve.png"] {
-        let from = dir.join(name);
-        if from.is_file() && dir != out {
-            let bytes = std::fs::read(&from).map_err(|e| AgentError::io(&from, e))?;
-            crate::training::model_dir::write_atomic(&out.join(name), &bytes)?;
-        }
-    }
-    let size = |p: &Path| {
-        std::fs::metadata(p)
-            .map(|m| m.len())
-            .map_err(|e| AgentError::io(p, e))
-    };
-    Ok((size(&files.model)?, size(&target.model)?))
 }

@@ -1,6 +1,7 @@
 //! Training, evaluating, loading and compacting the language modules.
 
 mod batches;
+pub mod checkpoint;
 pub(crate) mod compact;
 mod config;
 mod evaluate;

@@ -36,15 +36,17 @@ impl Default for EvalLimits {
     }
 }
 
-/// Tells `agent` the episode (its first annotation), taking over at demonstration action
-/// `start_action`; privileged agents also get the demonstration.
-fn reset_agent(agent: &mut dyn Agent, traj: &TrajData, demo: &Demonstration, start_action: usize) {
+/// Tells `agent` the episode (its first annotation), taking over at subgoal `start_subgoal`
+/// (the demonstration's first action of it); privileged agents also get the demonstration.
+fn reset_agent(agent: &mut dyn Agent, traj: &TrajData, demo: &Demonstration, start_subgoal: usize) {
+    let start_action = demo.first_action_of(start_subgoal);
     let ann = traj.turk_annotations.anns.first();
     agent.reset(&EpisodeInfo {
         goal: ann.map(|a| a.task_desc.as_str()).unwrap_or(""),
         instructions: ann.map(|a| a.high_descs.as_slice()).unwrap_or(&[]),
         demonstration: agent.privileged().then_some(demo),
         start_action,
+        start_subgoal,
     });
 }
 
@@ -118,6 +120,9 @@ fn control(
             };
         }
         let r = env.step(&action);
+        if std::env::var_os("HEARTH_MCR_TRACE").is_some() && !r.success {
+            eprintln!("FAIL {} {}", action.name(), r.error.clone().unwrap_or_default());
+        }
         steps += 1;
         last_success = r.success;
         if !r.success {
@@ -202,7 +207,7 @@ pub fn run_subgoal(
             });
         }
     }
-    reset_agent(agent, traj, demo, first);
+    reset_agent(agent, traj, demo, k);
     let subgoal = &demo.subgoals[k];
     let c = control(env, agent, limits, None, &|env: &mut Env| {
         subgoal_done(subgoal, &env.observe())

@@ -132,6 +132,24 @@ pub fn line_chart(title: &str, x_label: &str, y_label: &str, series: &[Series]) 
     img
 }
 
+/// Charts one above the other in one picture (for curves in different units: loss above,
+/// accuracy below).
+pub fn stacked(charts: &[RgbImage]) -> RgbImage {
+    let width = charts.iter().map(|c| c.width).max().unwrap_or(1);
+    let height = charts.iter().map(|c| c.height).sum::<u32>().max(1);
+    let mut out = RgbImage::filled(width, height, [255, 255, 255]);
+    let mut top = 0usize;
+    for c in charts {
+        for y in 0..c.height as usize {
+            let row = &c.pixels[y * c.width as usize * 3..(y + 1) * c.width as usize * 3];
+            let at = ((top + y) * width as usize) * 3;
+            out.pixels[at..at + row.len()].copy_from_slice(row);
+        }
+        top += c.height as usize;
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -5,7 +5,7 @@ mod files;
 mod image;
 mod map;
 
-pub use chart::{Series, line_chart};
+pub use chart::{Series, line_chart, stacked};
 pub use files::{encode_gif, encode_png, read_png, write_atomic, write_png};
 pub use image::{RgbImage, depth_image, instance_colour, instance_image, rgb_image};
 pub use map::{authored_map, top_down_map};

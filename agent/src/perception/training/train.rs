@@ -16,26 +16,11 @@ use crate::optimizer::FusedAdamConfig;
 use crate::perception::frames::LabelledFrames;
 use crate::perception::{EncoderTrainer, MaskModel};
 use crate::rng::SplitMix;
+use crate::training::checkpoint::{self, checkpoint};
 use crate::training::model_dir::write_atomic;
 
 /// The files of a perception model folder.
-pub struct PerceptionFiles {
-    pub config: std::path::PathBuf,
-    pub model: std::path::PathBuf,
-    pub optimizer: std::path::PathBuf,
-    pub progress: std::path::PathBuf,
-}
-
-impl PerceptionFiles {
-    pub fn of(dir: &Path) -> PerceptionFiles {
-        PerceptionFiles {
-            config: dir.join("config.json"),
-            model: dir.join("model.bpk"),
-            optimizer: dir.join("optimizer.bpk"),
-            progress: dir.join("progress.json"),
-        }
-    }
-}
+pub use crate::training::checkpoint::RunFiles as PerceptionFiles;
 
 /// Trains the network `config.kind` names on `train` (scoring `valid` after each epoch) into
 /// `out`, resuming a run `out` holds. `progress(done, total)` counts batches.
@@ -161,7 +146,8 @@ fn score<M: Module>(
     )
 }
 
-/// Resumes a run `out` holds, if it holds one with this configuration and a finished epoch.
+/// Resumes a run `out` holds, if it holds one with this configuration and a finished epoch
+/// on the same frames.
 fn resume<M: Module>(
     model: &mut M,
     optim: &mut ModuleOptimizer,
@@ -169,72 +155,24 @@ fn resume<M: Module>(
     config: &PerceptionTrainConfig,
     out: &Path,
 ) -> Result<(), AgentError> {
-    let files = PerceptionFiles::of(out);
-    if !files.progress.exists() {
+    let Some(saved) = checkpoint::resume::<M, PerceptionReport>(
+        model,
+        optim,
+        &|saved| saved == config.to_json(),
+        out,
+    )?
+    else {
         return Ok(());
-    }
-    let model_error = |path: &Path, e: String| AgentError::Model {
-        path: out.display().to_string(),
-        message: format!("{}: {e}", path.display()),
     };
-    let saved = std::fs::read_to_string(&files.config)
-        .map_err(|e| model_error(&files.config, e.to_string()))?;
-    if saved != config.to_json() {
-        return Err(AgentError::Model {
-            path: out.display().to_string(),
-            message: "holds a run with another configuration; use a new folder".into(),
-        });
-    }
-    let text = std::fs::read_to_string(&files.progress)
-        .map_err(|e| model_error(&files.progress, e.to_string()))?;
-    let saved_report: PerceptionReport = serde_json::from_str(&text)
-        .map_err(|e| model_error(&files.progress, format!("line {}: {e}", e.line())))?;
-    if saved_report.frames != report.frames || saved_report.frame_size != report.frame_size {
+    if saved.frames != report.frames || saved.frame_size != report.frame_size {
         return Err(AgentError::Model {
             path: out.display().to_string(),
             message: format!(
                 "was trained on {} frames of {:?}, now {} of {:?}; use a new folder",
-                saved_report.frames, saved_report.frame_size, report.frames, report.frame_size
+                saved.frames, saved.frame_size, report.frames, report.frame_size
             ),
         });
     }
-    *report = saved_report;
-    *model = model
-        .clone()
-        .try_load_file(&files.model)
-        .map_err(|e| model_error(&files.model, format!("{e:?}")))?;
-    *optim = optim
-        .clone()
-        .load(&files.optimizer)
-        .map_err(|e| model_error(&files.optimizer, format!("{e:?}")))?;
+    *report = saved;
     Ok(())
-}
-
-/// Weights and optimizer first, progress last (it marks the epoch done).
-fn checkpoint<M: Module>(
-    model: &M,
-    optim: &ModuleOptimizer,
-    report: &PerceptionReport,
-    out: &Path,
-) -> Result<(), AgentError> {
-    let files = PerceptionFiles::of(out);
-    let saving = |e: String| AgentError::Model {
-        path: out.display().to_string(),
-        message: format!("saving: {e}"),
-    };
-    let tmp = files.model.with_extension("bpk.tmp");
-    model
-        .valid()
-        .save_file(&tmp)
-        .map_err(|e| saving(format!("{e:?}")))?;
-    std::fs::rename(&tmp, &files.model).map_err(|e| AgentError::io(&files.model, e))?;
-    let otmp = files.optimizer.with_extension("bpk.tmp");
-    optim.save(&otmp).map_err(|e| saving(format!("{e:?}")))?;
-    std::fs::rename(&otmp, &files.optimizer).map_err(|e| AgentError::io(&files.optimizer, e))?;
-    write_atomic(
-        &files.progress,
-        serde_json::to_string_pretty(report)
-            .expect("report serialises")
-            .as_bytes(),
-    )
 }

@@ -1,0 +1,101 @@
+//! The master policy (navigation): the subtask's language, the five surround views and the
+//! object encoding module's target class into the shared decoder; logits over navigation and
+//! `Manipulate`, and the subgoal and progress monitors.
+
+use burn::config::Config;
+use burn::module::Module;
+use burn::nn::{Embedding, EmbeddingConfig, Linear, LinearConfig};
+use burn::tensor::activation::sigmoid;
+use burn::tensor::{Device, Int, Tensor};
+
+use super::core::{CoreStep, PolicyCore, PolicyCoreConfig};
+use super::language::LanguageMemory;
+use super::lstm_cell::CellState;
+use crate::perception::MaskClass;
+
+/// Sizes of the master policy: the decoder's (with `views` 5 and `extra_dim` the object
+/// embedding's width).
+#[derive(Config, Debug)]
+pub struct MasterPolicyConfig {
+    pub core: PolicyCoreConfig,
+}
+
+/// Navigation policy.
+#[derive(Module, Debug)]
+pub struct MasterPolicy {
+    pub core: PolicyCore,
+    object_embed: Embedding,
+    subgoal_head: Linear,
+    progress_head: Linear,
+}
+
+/// One step's outputs.
+#[derive(Clone, Debug)]
+pub struct MasterStep {
+    pub logits: Tensor<2>,
+    /// Predicted share of the subgoals done: `[batch, 1]`, in 0..1.
+    pub subgoal: Tensor<2>,
+    /// Predicted share of the segment's steps done: `[batch, 1]`, in 0..1.
+    pub progress: Tensor<2>,
+    pub state: CellState,
+}
+
+impl MasterPolicyConfig {
+    /// The default sizes for a vocabulary of `vocab_size` words.
+    pub fn for_vocab(vocab_size: usize) -> MasterPolicyConfig {
+        MasterPolicyConfig::new(
+            PolicyCoreConfig::new(vocab_size)
+                .with_views(5)
+                .with_extra_dim(64),
+        )
+    }
+
+    /// A fresh policy on `device`.
+    pub fn init(&self, device: &Device) -> MasterPolicy {
+        let context = self.core.context_dim();
+        MasterPolicy {
+            core: self.core.init(device),
+            object_embed: EmbeddingConfig::new(MaskClass::COUNT, self.core.extra_dim.max(1))
+                .init(device),
+            subgoal_head: LinearConfig::new(context, 1).init(device),
+            progress_head: LinearConfig::new(context, 1).init(device),
+        }
+    }
+}
+
+impl MasterPolicy {
+    /// One step.
+    ///
+    /// # Shapes
+    ///
+    /// - cells: `[batch, 5 * 49, channels]`
+    /// - previous, object: `[batch]`
+    pub fn step(
+        &self,
+        memory: &LanguageMemory,
+        state: CellState,
+        cells: Tensor<3>,
+        previous: Tensor<1, Int>,
+        object: Tensor<1, Int>,
+    ) -> MasterStep {
+        let [batch] = object.dims();
+        let width = self.object_embed.weight.dims()[1];
+        let object = self
+            .object_embed
+            .forward(object.reshape([batch, 1]))
+            .reshape([batch, width]);
+        let CoreStep {
+            logits,
+            context,
+            state,
+        } = self
+            .core
+            .step(memory, state, cells, previous, Some(object));
+        MasterStep {
+            logits,
+            subgoal: sigmoid(self.subgoal_head.forward(context.clone())),
+            progress: sigmoid(self.progress_head.forward(context)),
+            state,
+        }
+    }
+}

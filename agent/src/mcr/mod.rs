@@ -1,0 +1,45 @@
+//! MCR-Agent's multi-level policy: the master (navigation) policy over five views, seven
+//! interaction policies, their shared decoder and layers, the training sequences cut from
+//! demonstrations, imitation training, and the agent that runs them closed-loop.
+
+mod actions;
+mod agent;
+mod attention;
+mod config;
+mod core;
+mod data;
+mod dynamic_filters;
+mod features;
+mod interaction;
+mod language;
+mod loop_escape;
+mod losses;
+mod lstm_cell;
+mod master;
+mod module;
+mod obstruction;
+mod plan;
+mod policies;
+mod sequences;
+mod train;
+
+pub use actions::PolicyAction;
+pub use agent::{McrAgent, McrAgentConfig, McrFactory, McrModels, panorama};
+pub use attention::{TokenAttention, TokenAttentionConfig};
+pub use config::{McrEpoch, McrReport, McrTrainConfig, PolicySizes};
+pub use core::{CoreStep, PolicyCore, PolicyCoreConfig};
+pub use data::{FEATURES_FILE, PolicyData};
+pub use dynamic_filters::{DynamicFilters, DynamicFiltersConfig};
+pub use features::{FRONT_VIEW, FeatureStore, channels_last};
+pub use interaction::{InteractionPolicy, InteractionPolicyConfig, InteractionStep};
+pub use language::{LanguageMemory, encode_instructions};
+pub use loop_escape::{LoopEscape, unchanged};
+pub use losses::{SequenceLoss, allowed, interaction_loss, master_loss};
+pub use lstm_cell::{CellState, LstmCell, LstmCellConfig};
+pub use master::{MasterPolicy, MasterPolicyConfig, MasterStep};
+pub use module::PolicyModule;
+pub use obstruction::Obstructions;
+pub use policies::{LoadedPolicy, McrPolicies};
+pub use plan::{Segment, segments, subtask_text};
+pub use sequences::{Sequence, class_of_object, episode_sequences};
+pub use train::{VOCAB_FILE, tokenize, train_policy};

@@ -1,0 +1,139 @@
+//! Trained policies loaded from a `hearth train mcr` folder for inference: the master policy
+//! from `nav/`, the interaction policies from `pickup/` … `toggle/`.
+
+use std::path::Path;
+
+use burn::module::Module;
+use burn::tensor::Device;
+use hearth_api::SubgoalKind;
+
+use super::config::{McrReport, McrTrainConfig};
+use super::interaction::{InteractionPolicy, InteractionPolicyConfig};
+use super::master::{MasterPolicy, MasterPolicyConfig};
+use super::module::PolicyModule;
+use super::train::VOCAB_FILE;
+use crate::backend::Backend;
+use crate::error::AgentError;
+use crate::tokenizer::Tokenizer;
+use crate::training::checkpoint::{RunFiles, load_weights};
+use crate::training::compact::save_half;
+use crate::training::model_dir::read_json;
+
+/// One trained policy with its vocabulary and run configuration.
+#[derive(Debug)]
+pub struct LoadedPolicy<M> {
+    pub model: M,
+    pub tokenizer: Tokenizer,
+    pub config: McrTrainConfig,
+    /// Features' channels and cells the policy reads.
+    pub shape: (usize, usize),
+}
+
+impl<M> LoadedPolicy<M> {
+    /// An instruction's token ids, cut as in training.
+    pub fn tokens(&self, text: &str) -> Vec<usize> {
+        let mut ids = self.tokenizer.encode(text);
+        ids.truncate(self.config.max_tokens);
+        ids
+    }
+}
+
+/// The master policy and the seven interaction policies.
+#[derive(Debug)]
+pub struct McrPolicies {
+    pub master: LoadedPolicy<MasterPolicy>,
+    /// In [`SubgoalKind::interactions`] order.
+    pub interactions: Vec<LoadedPolicy<InteractionPolicy>>,
+    pub device: Device,
+}
+
+impl McrPolicies {
+    /// Loads every policy of `dir`; a missing or corrupt one is refused, naming its folder.
+    pub fn load(dir: &Path) -> Result<McrPolicies, AgentError> {
+        let device = Backend::from_env()?.device()?;
+        let master = load_policy(dir, PolicyModule::Nav, &device, |c| {
+            MasterPolicyConfig::new(c).init(&device).valid()
+        })?;
+        let interactions = SubgoalKind::interactions()
+            .iter()
+            .map(|&k| {
+                load_policy(dir, PolicyModule::of_kind(k), &device, |c| {
+                    InteractionPolicyConfig::new(c).init(&device).valid()
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(McrPolicies {
+            master,
+            interactions,
+            device,
+        })
+    }
+
+    /// Copies the policies folder `dir` to `out` with every weight in half precision (f16), as
+    /// shipped; [`McrPolicies::load`] reads either. Returns the weights' bytes before and after.
+    pub fn compact(dir: &Path, out: &Path) -> Result<(u64, u64), AgentError> {
+        let device = Device::flex();
+        let names = ["config.json", VOCAB_FILE, "progress.json", "learning_curve.png"];
+        let mut total = (0, 0);
+        for module in PolicyModule::ALL {
+            let (from, to) = (dir.join(module.name()), out.join(module.name()));
+            let sizes = if module == PolicyModule::Nav {
+                let p = load_policy(dir, module, &device, |c| MasterPolicyConfig::new(c).init(&device))?;
+                save_half(p.model, &from, &to, &names)?
+            } else {
+                let p = load_policy(dir, module, &device, |c| InteractionPolicyConfig::new(c).init(&device))?;
+                save_half(p.model, &from, &to, &names)?
+            };
+            total = (total.0 + sizes.0, total.1 + sizes.1);
+        }
+        let curve = dir.join("closed_loop.png");
+        if curve.is_file() && dir != out {
+            std::fs::copy(&curve, out.join("closed_loop.png")).map_err(|e| AgentError::io(&curve, e))?;
+        }
+        Ok(total)
+    }
+
+    /// The interaction policy of `kind`; `None` for navigation.
+    pub fn interaction(&self, kind: SubgoalKind) -> Option<&LoadedPolicy<InteractionPolicy>> {
+        kind.interaction_index().map(|i| &self.interactions[i])
+    }
+}
+
+fn load_policy<M: Module>(
+    dir: &Path,
+    module: PolicyModule,
+    _device: &Device,
+    init: impl Fn(super::core::PolicyCoreConfig) -> M,
+) -> Result<LoadedPolicy<M>, AgentError> {
+    let folder = dir.join(module.name());
+    let files = RunFiles::of(&folder);
+    if !files.model.exists() {
+        return Err(AgentError::Model {
+            path: folder.display().to_string(),
+            message: format!(
+                "no trained {module} policy (run `hearth train mcr --module {module} --out {}`)",
+                dir.display()
+            ),
+        });
+    }
+    let config: McrTrainConfig = read_json(&files.config, &folder)?;
+    if config.module != module {
+        return Err(AgentError::Model {
+            path: folder.display().to_string(),
+            message: format!("holds the {} policy, not {module}", config.module),
+        });
+    }
+    let report: McrReport = read_json(&files.progress, &folder)?;
+    let words: Vec<String> = read_json(&folder.join(VOCAB_FILE), &folder)?;
+    let tokenizer = Tokenizer::from_words(words);
+    let core = config
+        .sizes
+        .core(module, tokenizer.len(), report.channels, report.cells);
+    let model = load_weights(init(core), &folder)?;
+    Ok(LoadedPolicy {
+        model,
+        tokenizer,
+        config,
+        shape: (report.channels, report.cells),
+    })
+}

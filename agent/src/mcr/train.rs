@@ -1,0 +1,204 @@
+//! Training one policy by imitation: a vocabulary from the training instructions, seeded
+//! batches of sequences, Adam with MCR-Agent's step decay, a checkpoint per epoch (weights,
+//! optimizer, progress; atomic), resumable from the last finished epoch.
+
+use std::path::Path;
+use std::time::Instant;
+
+use burn::module::Module;
+use burn::optim::{GradientsParams, ModuleOptimizer};
+use burn::tensor::Device;
+
+use super::config::{McrEpoch, McrReport, McrTrainConfig};
+use super::data::PolicyData;
+use super::interaction::InteractionPolicyConfig;
+use super::losses::{SequenceLoss, interaction_loss, master_loss};
+use super::master::{MasterPolicy, MasterPolicyConfig};
+use super::module::PolicyModule;
+use crate::backend::Backend;
+use crate::error::AgentError;
+use crate::optimizer::FusedAdamConfig;
+use crate::rng::SplitMix;
+use crate::tokenizer::Tokenizer;
+use crate::training::checkpoint::{RunFiles, checkpoint, resume};
+use crate::training::model_dir::{read_json, write_atomic};
+
+/// The vocabulary file of a policy folder.
+pub const VOCAB_FILE: &str = "vocab.json";
+
+/// Token ids of every sequence's instruction, cut to `max_tokens`.
+pub fn tokenize(tokenizer: &Tokenizer, data: &PolicyData, max_tokens: usize) -> Vec<Vec<usize>> {
+    data.sequences
+        .iter()
+        .map(|s| {
+            let mut ids = tokenizer.encode(&s.text);
+            ids.truncate(max_tokens);
+            ids
+        })
+        .collect()
+}
+
+/// The vocabulary of a run: the one `out` holds when resuming, else built from `train`.
+fn vocabulary(train: &PolicyData, config: &McrTrainConfig, out: &Path) -> Result<Tokenizer, AgentError> {
+    let built = Tokenizer::build(train.sequences.iter().map(|s| s.text.as_str()), config.min_count);
+    let path = out.join(VOCAB_FILE);
+    if RunFiles::of(out).progress.exists() {
+        let words: Vec<String> = read_json(&path, out)?;
+        if words != built.decode(&(0..built.len()).collect::<Vec<_>>()) {
+            return Err(AgentError::Model {
+                path: out.display().to_string(),
+                message: "holds a run on other instructions (its vocabulary differs); use a new folder".into(),
+            });
+        }
+    }
+    let words: Vec<&str> = built.decode(&(0..built.len()).collect::<Vec<_>>());
+    write_atomic(&path, serde_json::to_string(&words).expect("words").as_bytes())?;
+    Ok(built)
+}
+
+/// Trains `config.module` on `train` (scoring `valid` after each epoch) into `out`, resuming a
+/// run `out` holds. `progress(done, total)` counts batches.
+pub fn train_policy(
+    train: &PolicyData,
+    valid: &PolicyData,
+    config: &McrTrainConfig,
+    out: &Path,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<McrReport, AgentError> {
+    if train.sequences.is_empty() {
+        return Err(AgentError::Invalid(format!(
+            "no training sequences for the {} policy",
+            config.module
+        )));
+    }
+    crate::training::train::keep_freed_memory();
+    std::fs::create_dir_all(out).map_err(|e| AgentError::io(out, e))?;
+    let tokenizer = vocabulary(train, config, out)?;
+    let tokens = (
+        tokenize(&tokenizer, train, config.max_tokens),
+        tokenize(&tokenizer, valid, config.max_tokens),
+    );
+    let device = Backend::from_env()?.device()?.autodiff();
+    device.seed(config.seed);
+    let (channels, cells) = train.features.shape();
+    let report = McrReport {
+        module: config.module,
+        channels,
+        cells,
+        sequences: train.sequences.len(),
+        steps: train.sequences.iter().map(|s| s.len()).sum(),
+        epochs: Vec::new(),
+    };
+    let core = config.sizes.core(config.module, tokenizer.len(), channels, cells);
+    let run = Run { train, valid, tokens: &tokens, config, out };
+    if config.module == PolicyModule::Nav {
+        let model = MasterPolicyConfig::new(core).init(&device);
+        let aux = (config.subgoal_aux, config.progress_aux);
+        let loss = move |m: &MasterPolicy, d: &PolicyData, ids: &[usize], t: &[Vec<usize>], score, dev: &Device| {
+            master_loss(m, d, ids, t, aux, score, dev)
+        };
+        run.fit(model, report, &device, progress, &loss)
+    } else {
+        let model = InteractionPolicyConfig::new(core).init(&device);
+        run.fit(model, report, &device, progress, &interaction_loss)
+    }
+}
+
+type LossFn<M> = dyn Fn(&M, &PolicyData, &[usize], &[Vec<usize>], bool, &Device) -> SequenceLoss;
+
+/// One run's data and destination.
+struct Run<'a> {
+    train: &'a PolicyData,
+    valid: &'a PolicyData,
+    tokens: &'a (Vec<Vec<usize>>, Vec<Vec<usize>>),
+    config: &'a McrTrainConfig,
+    out: &'a Path,
+}
+
+impl Run<'_> {
+    /// The epochs left, checkpointing after each.
+    fn fit<M: Module>(
+        &self,
+        mut model: M,
+        mut report: McrReport,
+        device: &Device,
+        progress: &mut dyn FnMut(usize, usize),
+        loss_fn: &LossFn<M>,
+    ) -> Result<McrReport, AgentError> {
+        let config = self.config;
+        let mut optim: ModuleOptimizer = FusedAdamConfig::new().init();
+        // A run may be continued for more epochs: everything else must match.
+        let same_run = |saved: &str| {
+            serde_json::from_str::<McrTrainConfig>(saved)
+                .is_ok_and(|s| McrTrainConfig { epochs: config.epochs, ..s } == *config)
+        };
+        if let Some(saved) = resume::<M, McrReport>(&mut model, &mut optim, &same_run, self.out)? {
+            if saved.sequences != report.sequences || saved.steps != report.steps {
+                return Err(AgentError::Model {
+                    path: self.out.display().to_string(),
+                    message: format!(
+                        "was trained on {} sequences ({} steps), now {} ({}); use a new folder",
+                        saved.sequences, saved.steps, report.sequences, report.steps
+                    ),
+                });
+            }
+            report = saved;
+        }
+        write_atomic(&RunFiles::of(self.out).config, config.to_json().as_bytes())?;
+        let n = self.train.sequences.len();
+        let batches = n.div_ceil(config.batch_size);
+        for epoch in report.epochs.len()..config.epochs {
+            let mut order: Vec<usize> = (0..n).collect();
+            SplitMix(config.seed ^ (epoch as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15))
+                .shuffle(&mut order);
+            let started = Instant::now();
+            let mut loss_sum = 0.0f64;
+            let lr = config.learning_rate_at(epoch);
+            for (k, ids) in order.chunks(config.batch_size).enumerate() {
+                let batch = loss_fn(&model, self.train, ids, &self.tokens.0, false, device);
+                loss_sum += batch.loss.clone().into_scalar::<f32>() as f64 * ids.len() as f64;
+                let grads = GradientsParams::from_grads(batch.loss.backward(), &model);
+                model = optim.step(lr, model, grads);
+                progress(epoch * batches + k + 1, config.epochs * batches);
+            }
+            let seconds = started.elapsed().as_secs_f64();
+            let scored = self.score(&model, loss_fn);
+            report.epochs.push(McrEpoch {
+                epoch: epoch + 1,
+                train_loss: loss_sum / n as f64,
+                valid_loss: scored.map(|s| s.0),
+                valid_action_accuracy: scored.map(|s| s.1),
+                valid_class_accuracy: scored.and_then(|s| s.2),
+                sequences_per_s: n as f64 / seconds.max(1e-9),
+            });
+            checkpoint(&model, &optim, &report, self.out)?;
+        }
+        Ok(report)
+    }
+
+    /// Held-out (loss, action accuracy, class accuracy), without dropout; `None` without
+    /// held-out sequences.
+    fn score<M: Module>(&self, model: &M, loss_fn: &LossFn<M>) -> Option<(f64, f64, Option<f64>)> {
+        let n = self.valid.sequences.len();
+        if n == 0 {
+            return None;
+        }
+        // The inner device tracks no gradients, which also turns dropout off.
+        let model = model.valid();
+        let device = Backend::from_env().and_then(|b| b.device()).ok()?;
+        let (mut loss, mut actions, mut classes) = (0.0f64, (0, 0), (0, 0));
+        let ids: Vec<usize> = (0..n).collect();
+        for chunk in ids.chunks(self.config.batch_size.max(32)) {
+            let b = loss_fn(&model, self.valid, chunk, &self.tokens.1, true, &device);
+            loss += b.loss.into_scalar::<f32>() as f64 * chunk.len() as f64;
+            actions = (actions.0 + b.actions.0, actions.1 + b.actions.1);
+            classes = (classes.0 + b.classes.0, classes.1 + b.classes.1);
+        }
+        let pct = |(r, c): (usize, usize)| 100.0 * r as f64 / c.max(1) as f64;
+        Some((
+            loss / n as f64,
+            pct(actions),
+            (classes.1 > 0).then(|| pct(classes)),
+        ))
+    }
+}

@@ -1,0 +1,159 @@
+//! MCR-Agent's policies learn: a tiny master policy and a tiny interaction policy, trained for
+//! seconds on toy sequences whose right action depends on the instruction and the views, beat
+//! their untrained selves on held-out sequences; a run resumes from its checkpoint.
+
+use agent::mcr::{
+    InteractionPolicyConfig, MasterPolicyConfig, McrReport, McrTrainConfig,
+    PolicyAction, PolicyData, PolicyModule, PolicySizes, Sequence, interaction_loss, master_loss,
+    tokenize, train_policy,
+};
+use agent::perception::MaskClass;
+use agent::tokenizer::Tokenizer;
+use burn::tensor::Device;
+use hearth_api::Verb;
+
+const CHANNELS: usize = 4;
+const CELLS: usize = 4;
+
+fn tiny_sizes() -> PolicySizes {
+    PolicySizes {
+        embed_dim: 8,
+        lang_hidden: 8,
+        hidden: 24,
+        action_dim: 8,
+        object_dim: 8,
+        vis_dropout: 0.0,
+        hstate_dropout: 0.0,
+    }
+}
+
+/// Toy navigation: "turn left/right to the X" says which way to rotate until the front view's
+/// channel 0 lights up, where the target is `Manipulate`.
+fn nav_toy(first: u64, n: usize) -> PolicyData {
+    let mut data = PolicyData::empty();
+    for k in 0..n as u64 {
+        let seed = first + k;
+        let left = seed % 2 == 0;
+        let steps = 2 + (seed % 3) as usize;
+        let mut values = vec![0.0f32; (steps + 1) * 5 * CHANNELS * CELLS];
+        // The target appears in the front view (view 2) at the last step.
+        for p in 0..CELLS {
+            values[((steps * 5 + 2) * CHANNELS) * CELLS + p] = 1.0;
+        }
+        let e = data.insert_features(steps + 1, CHANNELS, CELLS, &values).unwrap();
+        let turn = if left { PolicyAction::RotateLeft } else { PolicyAction::RotateRight };
+        let mut actions = vec![turn; steps];
+        actions.push(PolicyAction::Manipulate);
+        let len = actions.len();
+        data.sequences.push(Sequence {
+            episode: e,
+            frames: (0..len).collect(),
+            classes: vec![None; len],
+            text: format!("turn {} to the table", if left { "left" } else { "right" }),
+            object: MaskClass::from_name("Mug").unwrap(),
+            subgoal: vec![0.5; len],
+            progress: (1..=len).map(|t| t as f32 / len as f32).collect(),
+            actions,
+        });
+    }
+    data
+}
+
+/// Toy pickup: pick up what the front view shows (channel 1: an apple, channel 2: a mug), then
+/// stop.
+fn pickup_toy(first: u64, n: usize) -> PolicyData {
+    let mut data = PolicyData::empty();
+    for k in 0..n as u64 {
+        let apple = (first + k) % 2 == 0;
+        let mut values = vec![0.0f32; 2 * 5 * CHANNELS * CELLS];
+        let ch = if apple { 1 } else { 2 };
+        for row in 0..2 {
+            for p in 0..CELLS {
+                values[((row * 5 + 2) * CHANNELS + ch) * CELLS + p] = 1.0;
+            }
+        }
+        let e = data.insert_features(2, CHANNELS, CELLS, &values).unwrap();
+        let class = MaskClass::from_name(if apple { "Apple" } else { "Mug" }).unwrap();
+        data.sequences.push(Sequence {
+            episode: e,
+            frames: vec![0, 1],
+            actions: vec![PolicyAction::Interact(Verb::PickupObject), PolicyAction::Stop],
+            classes: vec![Some(class), None],
+            text: "pick up the thing in front of you".into(),
+            object: MaskClass::BACKGROUND,
+            subgoal: vec![0.0; 2],
+            progress: vec![0.5, 1.0],
+        });
+    }
+    data
+}
+
+fn config(module: PolicyModule) -> McrTrainConfig {
+    McrTrainConfig {
+        epochs: 25,
+        batch_size: 8,
+        learning_rate: 0.01,
+        min_count: 1,
+        sizes: tiny_sizes(),
+        ..McrTrainConfig::for_module(module)
+    }
+}
+
+fn vocab(data: &PolicyData) -> Tokenizer {
+    Tokenizer::build(data.sequences.iter().map(|s| s.text.as_str()), 1)
+}
+
+#[test]
+fn a_tiny_master_policy_learns_which_way_to_turn_and_when_to_hand_over() {
+    let (train, valid) = (nav_toy(0, 48), nav_toy(1000, 16));
+    let config = config(PolicyModule::Nav);
+    let device = Device::flex();
+    let tokenizer = vocab(&train);
+    let untrained = MasterPolicyConfig::new(config.sizes.core(PolicyModule::Nav, tokenizer.len(), CHANNELS, CELLS))
+        .init(&device);
+    let ids: Vec<usize> = (0..valid.sequences.len()).collect();
+    let tokens = tokenize(&tokenizer, &valid, 80);
+    let before = master_loss(&untrained, &valid, &ids, &tokens, (0.2, 0.2), true, &device);
+    let before = 100.0 * before.actions.0 as f64 / before.actions.1 as f64;
+    let dir = tempdir("nav");
+    let report = train_policy(&train, &valid, &config, &dir, &mut |_, _| {}).unwrap();
+    let after = report.epochs.last().unwrap().valid_action_accuracy.unwrap();
+    assert!(after >= 95.0 && after > before + 30.0, "untrained {before:.1}%, trained {after:.1}%");
+
+    // The finished run resumes as done: no epoch is trained again.
+    let again = train_policy(&train, &valid, &config, &dir, &mut |_, _| panic!("retrained")).unwrap();
+    assert_eq!(again.epochs.len(), config.epochs);
+    let saved: McrReport =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("progress.json")).unwrap()).unwrap();
+    assert_eq!(saved.channels, CHANNELS);
+    // Another configuration in the same folder is refused.
+    let other = McrTrainConfig { seed: 9, ..config };
+    let e = train_policy(&train, &valid, &other, &dir, &mut |_, _| {}).unwrap_err().to_string();
+    assert!(e.contains("another configuration"), "{e}");
+}
+
+#[test]
+fn a_tiny_interaction_policy_learns_the_class_it_sees_and_to_stop() {
+    let (train, valid) = (pickup_toy(0, 32), pickup_toy(500, 16));
+    let config = config(PolicyModule::Pickup);
+    let device = Device::flex();
+    let tokenizer = vocab(&train);
+    let untrained = InteractionPolicyConfig::new(config.sizes.core(PolicyModule::Pickup, tokenizer.len(), CHANNELS, CELLS))
+        .init(&device);
+    let ids: Vec<usize> = (0..valid.sequences.len()).collect();
+    let tokens = tokenize(&tokenizer, &valid, 80);
+    let before = interaction_loss(&untrained, &valid, &ids, &tokens, true, &device);
+    let pct = |(r, c): (usize, usize)| 100.0 * r as f64 / c as f64;
+    let (actions_before, classes_before) = (pct(before.actions), pct(before.classes));
+    let report = train_policy(&train, &valid, &config, &tempdir("pickup"), &mut |_, _| {}).unwrap();
+    let last = report.epochs.last().unwrap();
+    let (actions, classes) = (last.valid_action_accuracy.unwrap(), last.valid_class_accuracy.unwrap());
+    assert!(actions >= 95.0 && actions > actions_before, "actions: untrained {actions_before:.1}%, trained {actions:.1}%");
+    assert!(classes >= 95.0 && classes > classes_before + 40.0, "classes: untrained {classes_before:.1}%, trained {classes:.1}%");
+}
+
+fn tempdir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("hearth-mcr-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
