@@ -193,8 +193,17 @@ pub fn mcr_factory(args: &EvalArgs) -> anyhow::Result<agent::mcr::McrFactory> {
             MaskSource::Model(Arc::new(MaskPredictor::load(&model_dir(&args.masks, "masks"))?))
         }
     };
+    let policies = McrPolicies::load(&model_dir(&args.mcr, "mcr"))?;
+    let missing = policies.missing();
+    if !missing.is_empty() {
+        let names: Vec<&str> = missing.iter().map(|m| m.name()).collect();
+        eprintln!(
+            "note: no {} policy in the policies' folder: those subgoals fail",
+            names.join(", ")
+        );
+    }
     let models = McrModels {
-        policies: McrPolicies::load(&model_dir(&args.mcr, "mcr"))?,
+        policies,
         encoder: FeatureEncoder::load(&model_dir(&args.encoder, "encoder"))?,
         masks,
         pcc: agent::LanguageModel::load(&model_dir(&args.pcc, "pcc-hearth"))?,

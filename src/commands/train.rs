@@ -127,10 +127,29 @@ fn run_mcr(a: McrArgs) -> anyhow::Result<ExitCode> {
     for (m, d) in modules.iter().zip(&train) {
         eprintln!("{m}: {} training sequences of {}", d.sequences.len(), a.split);
     }
+    // With --module all, a policy whose subgoals the data never has is left out (the agent
+    // fails those subgoals); asked for by name, it is an error.
+    let keep: Vec<bool> = modules
+        .iter()
+        .zip(&train)
+        .map(|(m, d)| {
+            let empty = d.sequences.is_empty() && modules.len() > 1 && *m != PolicyModule::Nav;
+            if empty {
+                eprintln!("{m}: no such subgoals in {}: not trained", a.split);
+            }
+            !empty
+        })
+        .collect();
     // Round by round, every policy one epoch further, so that the whole agent can be scored
     // closed-loop as it learns.
     for epoch in 1..=a.epochs {
-        for ((&module, t), v) in modules.iter().zip(&train).zip(&valid) {
+        for (((&module, t), v), _) in modules
+            .iter()
+            .zip(&train)
+            .zip(&valid)
+            .zip(&keep)
+            .filter(|(_, k)| **k)
+        {
             let report = train_one(&a, module, t, v, epoch)
                 .with_context(|| format!("the {module} policy"))?;
             if epoch == a.epochs {

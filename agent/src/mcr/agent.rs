@@ -221,6 +221,16 @@ impl McrAgent {
         Some(())
     }
 
+    /// Starts subgoal `j`'s interaction policy; without one (the policies' folder lacks it),
+    /// the hand-over fails. Whether it started.
+    fn begin_or_fail(&mut self, j: usize) -> bool {
+        let started = self.begin_interaction(j).is_some();
+        if !started {
+            self.fail();
+        }
+        started
+    }
+
     /// A failed interaction: back to navigating the same segment.
     fn fail(&mut self) {
         self.fails += 1;
@@ -345,7 +355,7 @@ impl McrAgent {
                         let next = j + 1;
                         self.next_interaction = next;
                         if next < self.plan[self.segment].interactions().end {
-                            self.begin_interaction(next);
+                            self.begin_or_fail(next);
                         } else {
                             self.begin_segment(self.segment + 1);
                         }
@@ -365,8 +375,11 @@ impl McrAgent {
             }
             let seg = self.plan[self.segment].clone();
             if !seg.navigate {
-                let first = seg.interactions().start;
-                self.begin_interaction(first);
+                let first = self.next_interaction.max(seg.interactions().start);
+                if !self.begin_or_fail(first) {
+                    // Nothing to act with here: move on rather than fail forever.
+                    self.begin_segment(self.segment + 1);
+                }
                 continue;
             }
             if self.cooldown > 0 {
@@ -376,7 +389,7 @@ impl McrAgent {
                 PolicyAction::Manipulate => {
                     let first = self.next_interaction.max(seg.interactions().start);
                     if first < seg.subgoals.end {
-                        self.begin_interaction(first);
+                        self.begin_or_fail(first);
                     } else {
                         self.begin_segment(self.segment + 1);
                     }
@@ -513,12 +526,12 @@ mod tests {
             .iter()
             .map(|&k| {
                 let m = PolicyModule::of_kind(k);
-                LoadedPolicy {
+                Some(LoadedPolicy {
                     model: InteractionPolicyConfig::new(core(m)).init(&device),
                     tokenizer: tokenizer.clone(),
                     config: config(m),
                     shape: (64, 49),
-                }
+                })
             })
             .collect();
         Arc::new(McrModels {

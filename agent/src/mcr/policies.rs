@@ -42,8 +42,9 @@ impl<M> LoadedPolicy<M> {
 #[derive(Debug)]
 pub struct McrPolicies {
     pub master: LoadedPolicy<MasterPolicy>,
-    /// In [`SubgoalKind::interactions`] order.
-    pub interactions: Vec<LoadedPolicy<InteractionPolicy>>,
+    /// In [`SubgoalKind::interactions`] order; `None` where the folder has no such policy (its
+    /// training data had no subgoal of that type): the agent then fails those subgoals.
+    pub interactions: Vec<Option<LoadedPolicy<InteractionPolicy>>>,
     pub device: Device,
 }
 
@@ -57,9 +58,14 @@ impl McrPolicies {
         let interactions = SubgoalKind::interactions()
             .iter()
             .map(|&k| {
-                load_policy(dir, PolicyModule::of_kind(k), &device, |c| {
+                let module = PolicyModule::of_kind(k);
+                if !dir.join(module.name()).exists() {
+                    return Ok(None);
+                }
+                load_policy(dir, module, &device, |c| {
                     InteractionPolicyConfig::new(c).init(&device).valid()
                 })
+                .map(Some)
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(McrPolicies {
@@ -77,6 +83,9 @@ impl McrPolicies {
         let mut total = (0, 0);
         for module in PolicyModule::ALL {
             let (from, to) = (dir.join(module.name()), out.join(module.name()));
+            if module != PolicyModule::Nav && !from.exists() {
+                continue;
+            }
             let sizes = if module == PolicyModule::Nav {
                 let p = load_policy(dir, module, &device, |c| MasterPolicyConfig::new(c).init(&device))?;
                 save_half(p.model, &from, &to, &names)?
@@ -93,9 +102,20 @@ impl McrPolicies {
         Ok(total)
     }
 
-    /// The interaction policy of `kind`; `None` for navigation.
+    /// The interaction policy of `kind`; `None` for navigation and for a policy the folder
+    /// lacks.
     pub fn interaction(&self, kind: SubgoalKind) -> Option<&LoadedPolicy<InteractionPolicy>> {
-        kind.interaction_index().map(|i| &self.interactions[i])
+        kind.interaction_index().and_then(|i| self.interactions[i].as_ref())
+    }
+
+    /// The interaction policies the folder lacks.
+    pub fn missing(&self) -> Vec<PolicyModule> {
+        SubgoalKind::interactions()
+            .iter()
+            .zip(&self.interactions)
+            .filter(|(_, p)| p.is_none())
+            .map(|(&k, _)| PolicyModule::of_kind(k))
+            .collect()
     }
 }
 
