@@ -11,10 +11,11 @@ use clap::{Args, ValueEnum};
 use rayon::prelude::*;
 use sim::agent::{AgentFactory, ExpertFactory, RandomFactory};
 use sim::dataset::{DatasetDir, TrajData};
-use sim::evaluation::{EpisodeResult, EvalHooks, EvalLimits, EvalOptions, evaluate_episodes};
+use sim::evaluation::{
+    EpisodeResult, EvalHooks, EvalLimits, EvalOptions, SeenFrame, evaluate_episodes,
+};
 use sim::metrics::SplitMetrics;
 use sim::output::{encode_gif, rgb_image, write_atomic, write_png};
-use sim::render::Frame;
 use sim::{Scene, SimError};
 
 use super::dataset_dir::{load_dataset_scenes, progress};
@@ -395,7 +396,7 @@ impl EvalHooks for Hooks {
         &self,
         traj: &TrajData,
         result: &EpisodeResult,
-        frames: &[Frame],
+        frames: &[SeenFrame],
     ) -> Result<(), SimError> {
         if let Some(dir) = self.save_frames.as_ref().filter(|_| !frames.is_empty()) {
             save_frames(dir, &traj.task_id, frames)?;
@@ -412,13 +413,48 @@ impl EvalHooks for Hooks {
     }
 }
 
-fn save_frames(dir: &std::path::Path, task_id: &str, frames: &[Frame]) -> Result<(), SimError> {
+/// Each frame as PNG and the episode as a GIF; the mask an interaction was sent with is drawn
+/// over the frame it was sent from (what perception chose for a learned agent).
+/// The frame with the mask of the interaction taken from it tinted and outlined in red.
+fn with_mask(seen: &SeenFrame) -> sim::output::RgbImage {
+    let mut image = rgb_image(&seen.frame);
+    let Some(hearth_api::Target::Mask(mask)) = seen.action.as_ref().and_then(|a| a.target()) else {
+        return image;
+    };
+    let (w, h) = (image.width as usize, image.height as usize);
+    if (mask.width as usize, mask.height as usize) != (w, h) {
+        return image;
+    }
+    let bits = mask.to_bitmap();
+    let on = |x: usize, y: usize| bits[y * w + x] != 0;
+    for y in 0..h {
+        for x in 0..w {
+            if !on(x, y) {
+                continue;
+            }
+            let edge = x == 0 || y == 0 || x + 1 == w || y + 1 == h
+                || !on(x - 1, y) || !on(x + 1, y) || !on(x, y - 1) || !on(x, y + 1);
+            let i = (y * w + x) * 3;
+            let p = &mut image.pixels[i..i + 3];
+            if edge {
+                p.copy_from_slice(&[255, 0, 0]);
+            } else {
+                p[0] = ((p[0] as u16 + 255) / 2) as u8;
+                p[1] /= 2;
+                p[2] /= 2;
+            }
+        }
+    }
+    image
+}
+
+fn save_frames(dir: &std::path::Path, task_id: &str, frames: &[SeenFrame]) -> Result<(), SimError> {
     let folder = dir.join(task_id);
     std::fs::create_dir_all(&folder).map_err(|e| SimError::Io {
         path: folder.display().to_string(),
         message: e.to_string(),
     })?;
-    let images: Vec<_> = frames.iter().map(rgb_image).collect();
+    let images: Vec<_> = frames.iter().map(with_mask).collect();
     for (k, im) in images.iter().enumerate() {
         write_png(&folder.join(format!("{k:04}.png")), im)?;
     }

@@ -4,6 +4,6 @@ mod runner;
 mod subgoal_check;
 mod workers;
 
-pub use runner::{EvalLimits, run_episode, run_subgoal};
+pub use runner::{EvalLimits, SeenFrame, run_episode, run_subgoal};
 pub use subgoal_check::subgoal_done;
 pub use workers::{EpisodeResult, EvalHooks, EvalOptions, NoHooks, evaluate_episodes};

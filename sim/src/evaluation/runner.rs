@@ -17,6 +17,13 @@ use crate::scene::Scene;
 use crate::task::evaluate;
 use hearth_api::RgbView;
 
+/// A frame the agent saw and the action it took from there (`None` for the last frame).
+#[derive(Clone, Debug)]
+pub struct SeenFrame {
+    pub frame: Frame,
+    pub action: Option<Action>,
+}
+
 /// ALFRED's episode limits.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -63,7 +70,7 @@ fn control(
     env: &mut Env,
     agent: &mut dyn Agent,
     limits: &EvalLimits,
-    mut frames: Option<&mut Vec<Frame>>,
+    mut frames: Option<&mut Vec<SeenFrame>>,
     until: &dyn Fn(&mut Env) -> bool,
 ) -> Control {
     let (mut steps, mut failures, mut last_success) = (0, 0, true);
@@ -90,7 +97,10 @@ fn control(
         // Borrowed, not copied: the frame is only copied when the caller keeps frames.
         let frame = if want_frame { env.frame() } else { None };
         if let (Some(f), Some(store)) = (frame, frames.as_deref_mut()) {
-            store.push(f.clone());
+            store.push(SeenFrame {
+                frame: f.clone(),
+                action: None,
+            });
         }
         let obs = Observation {
             step: steps,
@@ -111,6 +121,9 @@ fn control(
             },
         };
         let action = agent.act(&obs);
+        if let Some(seen) = frames.as_deref_mut().and_then(|s| s.last_mut()) {
+            seen.action = Some(action.clone());
+        }
         if action == Action::Done {
             return Control {
                 steps,
@@ -148,7 +161,8 @@ fn control(
 }
 
 /// Runs `agent` through the episode of `traj` from its start and scores the final state.
-/// With `frames`, every frame the agent saw and the last one are collected.
+/// With `frames`, every frame the agent saw (with the action it took there) and the last one
+/// are collected.
 pub fn run_episode(
     env: &mut Env,
     scene: Arc<Scene>,
@@ -156,14 +170,17 @@ pub fn run_episode(
     demo: &Demonstration,
     agent: &mut dyn Agent,
     limits: &EvalLimits,
-    mut frames: Option<&mut Vec<Frame>>,
+    mut frames: Option<&mut Vec<SeenFrame>>,
 ) -> Result<EpisodeOutcome, SimError> {
     env.start_episode(scene, traj)?;
     reset_agent(agent, traj, demo, 0);
     let c = control(env, agent, limits, frames.as_deref_mut(), &|_| false);
     let end = env.observe();
     if let Some(store) = frames {
-        store.extend(env.frame().cloned());
+        store.extend(env.frame().cloned().map(|frame| SeenFrame {
+            frame,
+            action: None,
+        }));
     }
     let report = evaluate(&demo.task, &end);
     Ok(EpisodeOutcome {

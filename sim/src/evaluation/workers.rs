@@ -7,13 +7,12 @@ use std::sync::{Arc, Mutex};
 
 use serde::{Deserialize, Serialize};
 
-use super::{EvalLimits, run_episode, run_subgoal};
+use super::{EvalLimits, SeenFrame, run_episode, run_subgoal};
 use crate::agent::{Agent, AgentFactory};
 use crate::dataset::TrajData;
 use crate::env::{Env, EnvConfig};
 use crate::error::SimError;
 use crate::metrics::EpisodeOutcome;
-use crate::render::Frame;
 use crate::scene::Scene;
 use hearth_api::SceneRef;
 
@@ -51,7 +50,7 @@ pub trait EvalHooks: Sync {
         &self,
         _traj: &TrajData,
         _result: &EpisodeResult,
-        _frames: &[Frame],
+        _frames: &[SeenFrame],
     ) -> Result<(), SimError> {
         Ok(())
     }
