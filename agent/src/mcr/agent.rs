@@ -447,9 +447,6 @@ impl Agent for McrAgent {
             return Action::Done;
         };
         let action = self.decide(obs, &cells);
-        if std::env::var_os("HEARTH_MCR_TRACE").is_some() {
-            eprintln!("TRACE step {} last_success {} seg {} inter {:?} -> {}", obs.step, obs.last_success, self.segment, self.interacting.as_ref().map(|r| self.kinds[r.subgoal]), action.name());
-        }
         let (channels, n) = self.models.policies.master.shape;
         self.last = PolicyAction::of_action(&action).map(|a| (front_of(&cells, n, channels).to_vec(), a));
         action

@@ -133,9 +133,6 @@ fn control(
             };
         }
         let r = env.step(&action);
-        if std::env::var_os("HEARTH_MCR_TRACE").is_some() && !r.success {
-            eprintln!("FAIL {} {}", action.name(), r.error.clone().unwrap_or_default());
-        }
         steps += 1;
         last_success = r.success;
         if !r.success {
