@@ -241,7 +241,7 @@ fn closed_loop(a: &McrArgs, epoch: usize) -> anyhow::Result<()> {
         },
     ];
     let title = format!(
-        "MCR-Agent closed-loop, {} episodes of {}",
+        "MCR-Agent closed-loop: {} {} episodes x every annotation",
         a.eval_episodes, a.eval_split
     );
     write_png(
