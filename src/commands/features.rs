@@ -124,10 +124,9 @@ fn episode_features(
 /// The encoder's features of the five views in MCR-Agent's order: left, up, front, down, right.
 fn step_features(env: &mut Env, encoder: &FeatureEncoder) -> anyhow::Result<Vec<f32>> {
     let front = env.frame().cloned().context("features need rendering")?;
-    // surround_views: left, right, up, down.
     let around = env.surround_views();
-    anyhow::ensure!(around.len() == 4, "features need the four surround views");
-    let order = [&around[0], &around[2], &front, &around[3], &around[1]];
-    let views: Vec<_> = order.iter().map(|f| f.rgb_view()).collect();
+    let around: Vec<_> = around.iter().map(|f| f.rgb_view()).collect();
+    let views = agent::mcr::panorama(front.rgb_view(), &around)
+        .context("features need the four surround views")?;
     Ok(encoder.encode(&views)?)
 }

@@ -133,6 +133,9 @@ pub struct McrAgent {
     last: Option<(Vec<f32>, PolicyAction)>,
     /// Whether the last action was an interaction whose outcome this observation tells.
     awaiting: bool,
+    /// Perception's instances in this observation's frame, found once per step when first
+    /// needed (the hand-over check and the interaction that follows read the same frame).
+    seen: Option<Vec<Instance>>,
 }
 
 impl McrAgent {
@@ -158,6 +161,7 @@ impl McrAgent {
             cooldown: 0,
             last: None,
             awaiting: false,
+            seen: None,
         }
     }
 
@@ -240,17 +244,18 @@ impl McrAgent {
 
     /// The five views' features (left, up, front, down, right), channels last.
     fn features(&self, obs: &Observation<'_>) -> Option<Vec<f32>> {
-        let views = panorama(obs)?;
+        let views = panorama(obs.rgb, obs.surround)?;
         let raw = self.models.encoder.encode(&views).ok()?;
         let (channels, side) = self.models.encoder.shape();
         Some(channels_last(&raw, 5, channels, side * side))
     }
 
-    fn instances(&self, obs: &Observation<'_>) -> Vec<Instance> {
-        match &self.models.masks {
+    fn instances(&mut self, obs: &Observation<'_>) -> &[Instance] {
+        let masks = &self.models.masks;
+        self.seen.get_or_insert_with(|| match masks {
             MaskSource::Oracle => oracle_instances_of(obs).unwrap_or_default(),
             MaskSource::Model(m) => m.instances(&obs.rgb).unwrap_or_default(),
-        }
+        })
     }
 
     /// The master policy's next action, or the hand-over.
@@ -362,8 +367,9 @@ impl McrAgent {
                         continue;
                     }
                     PolicyAction::Interact(_) => {
-                        let instances = self.instances(obs);
-                        let Some(mask) = self.selector.select(&instances, class).map(|i| i.mask.clone()) else {
+                        self.instances(obs);
+                        let instances = self.seen.as_deref().unwrap_or_default();
+                        let Some(mask) = self.selector.select(instances, class).map(|i| i.mask.clone()) else {
                             self.fail();
                             continue;
                         };
@@ -443,6 +449,7 @@ impl Agent for McrAgent {
         if self.fails >= self.config.max_fails {
             return Action::Done;
         }
+        self.seen = None;
         let Some(cells) = self.features(obs) else {
             return Action::Done;
         };
@@ -453,11 +460,12 @@ impl Agent for McrAgent {
     }
 }
 
-/// The five views in MCR-Agent's order (left, up, front, down, right) from an observation's
-/// front view and its surround views (left, right, up, down).
-pub fn panorama<'a>(obs: &Observation<'a>) -> Option<[RgbView<'a>; 5]> {
-    let s = obs.surround;
-    (s.len() == 4 && !obs.rgb.is_empty()).then(|| [s[0], s[2], obs.rgb, s[3], s[1]])
+/// The five views in MCR-Agent's order (left, up, front, down, right) from a front view and
+/// the surround views in the order observations and `Env::surround_views` give them (left,
+/// right, up, down); `None` without all four or without the front.
+pub fn panorama<'a>(front: RgbView<'a>, surround: &[RgbView<'a>]) -> Option<[RgbView<'a>; 5]> {
+    let s = surround;
+    (s.len() == 4 && !front.is_empty()).then(|| [s[0], s[2], front, s[3], s[1]])
 }
 
 /// The front view's cells of five views' channels-last features.

@@ -52,7 +52,7 @@ impl McrPolicies {
     /// Loads every policy of `dir`; a missing or corrupt one is refused, naming its folder.
     pub fn load(dir: &Path) -> Result<McrPolicies, AgentError> {
         let device = Backend::from_env()?.device()?;
-        let master = load_policy(dir, PolicyModule::Nav, &device, |c| {
+        let master = load_policy(dir, PolicyModule::Nav, |c| {
             MasterPolicyConfig::new(c).init(&device).valid()
         })?;
         let interactions = SubgoalKind::interactions()
@@ -62,7 +62,7 @@ impl McrPolicies {
                 if !dir.join(module.name()).exists() {
                     return Ok(None);
                 }
-                load_policy(dir, module, &device, |c| {
+                load_policy(dir, module, |c| {
                     InteractionPolicyConfig::new(c).init(&device).valid()
                 })
                 .map(Some)
@@ -87,10 +87,10 @@ impl McrPolicies {
                 continue;
             }
             let sizes = if module == PolicyModule::Nav {
-                let p = load_policy(dir, module, &device, |c| MasterPolicyConfig::new(c).init(&device))?;
+                let p = load_policy(dir, module, |c| MasterPolicyConfig::new(c).init(&device))?;
                 save_half(p.model, &from, &to, &names)?
             } else {
-                let p = load_policy(dir, module, &device, |c| InteractionPolicyConfig::new(c).init(&device))?;
+                let p = load_policy(dir, module, |c| InteractionPolicyConfig::new(c).init(&device))?;
                 save_half(p.model, &from, &to, &names)?
             };
             total = (total.0 + sizes.0, total.1 + sizes.1);
@@ -122,7 +122,6 @@ impl McrPolicies {
 fn load_policy<M: Module>(
     dir: &Path,
     module: PolicyModule,
-    _device: &Device,
     init: impl Fn(super::core::PolicyCoreConfig) -> M,
 ) -> Result<LoadedPolicy<M>, AgentError> {
     let folder = dir.join(module.name());
