@@ -1,64 +1,93 @@
-"""Steps per second through the Python package, side by side in one run:
+"""Steps per second through the Python package beside the Rust-side figure, in one run:
 
-    python python/benchmarks/steps.py [--data DIR] [--steps N] [--envs K]
+    python python/benchmarks/steps.py [--scene kitchen_1] [--steps 1000] [--envs 2]
 
-1. `hearth.thor.Controller`: navigation steps with AI2-THOR's metadata built in Python;
-2. `hearth.Simulator`: the same steps, metadata left as JSON text;
-3. K simulators stepped one after another, then together by `hearth.step_batch` (native
-   threads, the GIL released), and the ratio of the two.
+The same navigation cycle as `hearth bench` (which this runs first, through `$HEARTH_BIN` or
+`hearth` on PATH, for the Rust figure), CPU rasterizer, 300×300:
+
+1. `hearth bench`: `Env::step` in Rust, a frame drawn every step;
+2. `hearth.thor.Controller.step`, an `Event` with the RGB frame as numpy (metadata parsed only
+   when read), then the same reading `event.metadata` every step;
+3. K simulators stepped one after another, then together through `hearth.step_batch`
+   (native threads, the GIL released).
 """
 
 import argparse
 import json
+import os
+import shutil
+import subprocess
 import time
 
-from hearth import Simulator, step_batch
+from hearth import Simulator, bundled_scenes_dir, step_batch
 from hearth.thor import Controller
 
-CYCLE = ["MoveAhead", "RotateLeft", "MoveAhead", "RotateRight", "LookDown", "LookUp"]
+# `hearth bench`'s cycle.
+CYCLE = ["MoveAhead", "MoveAhead", "RotateRight", "MoveAhead", "LookDown", "LookUp",
+         "RotateLeft", "MoveBack"]
 
 
-def per_second(n, seconds):
-    return n / max(seconds, 1e-9)
+def rust_rate(scene: str, steps: int):
+    binary = os.environ.get("HEARTH_BIN") or shutil.which("hearth")
+    if not binary:
+        return None
+    path = os.path.join(bundled_scenes_dir(), f"{scene}.ron")
+    out = subprocess.run([binary, "bench", "--scene", path, "--steps", str(steps),
+                          "--renderer", "cpu"], check=True, capture_output=True, text=True)
+    return json.loads(out.stdout)["steps_per_s"]
+
+
+def controller_rate(scene: str, steps: int, read_metadata: bool) -> float:
+    c = Controller(scene=scene, renderer="cpu")
+    t = time.perf_counter()
+    for k in range(steps):
+        e = c.step(CYCLE[k % len(CYCLE)])
+        frame = e.frame
+        if read_metadata:
+            e.metadata["lastActionSuccess"]
+    assert frame.shape == (300, 300, 3)
+    return steps / (time.perf_counter() - t)
+
+
+def batch_rates(scene: str, steps: int, envs: int):
+    actions = [json.dumps({"action": a}) for a in CYCLE]
+    sims = [Simulator(scene, renderer="cpu") for _ in range(envs)]
+    t = time.perf_counter()
+    for k in range(steps):
+        for s in sims:
+            s.step(actions[k % len(actions)])
+    sequential = steps * envs / (time.perf_counter() - t)
+    t = time.perf_counter()
+    for k in range(steps):
+        step_batch(sims, [actions[k % len(actions)]] * envs)
+    batched = steps * envs / (time.perf_counter() - t)
+    return sequential, batched
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scene", default="kitchen_1")
-    ap.add_argument("--steps", type=int, default=300)
+    ap.add_argument("--steps", type=int, default=1000)
     ap.add_argument("--envs", type=int, default=2)
-    ap.add_argument("--renderer", default="cpu")
     args = ap.parse_args()
-    n = args.steps
-
-    c = Controller(scene=args.scene, renderer=args.renderer)
-    t = time.perf_counter()
-    for k in range(n):
-        c.step(CYCLE[k % len(CYCLE)])
-    controller = per_second(n, time.perf_counter() - t)
-
-    actions = [json.dumps({"action": a}) for a in CYCLE]
-    sims = [Simulator(args.scene, renderer=args.renderer) for _ in range(args.envs)]
-    t = time.perf_counter()
-    for k in range(n):
-        for s in sims:
-            s.step(actions[k % len(actions)])
-    sequential = per_second(n * args.envs, time.perf_counter() - t)
-
-    t = time.perf_counter()
-    for k in range(n):
-        step_batch(sims, [actions[k % len(actions)]] * args.envs)
-    batched = per_second(n * args.envs, time.perf_counter() - t)
-
+    rust = rust_rate(args.scene, args.steps)
+    lazy = controller_rate(args.scene, args.steps, read_metadata=False)
+    eager = controller_rate(args.scene, args.steps, read_metadata=True)
+    sequential, batched = batch_rates(args.scene, args.steps // 2, args.envs)
     rows = [
-        ("Controller (AI2-THOR metadata)", controller),
-        (f"Simulator x{args.envs}, one after another", sequential),
-        (f"Simulator x{args.envs}, step_batch", batched),
+        ("hearth bench (Rust)", rust),
+        ("Controller.step, RGB frame", lazy),
+        ("Controller.step, RGB frame + metadata read", eager),
+        (f"{args.envs} Simulators, one after another", sequential),
+        (f"{args.envs} Simulators, step_batch", batched),
     ]
-    print(json.dumps({name: round(v, 1) for name, v in rows}))
-    print(f"| {'what':<40} | steps/s |\n|{'-' * 42}|--------:|")
+    print(json.dumps({name: None if v is None else round(v, 1) for name, v in rows}))
+    print(f"| {'what':<44} | steps/s |\n|{'-' * 46}|--------:|")
     for name, v in rows:
-        print(f"| {name:<40} | {v:7.1f} |")
+        print(f"| {name:<44} | {'-' if v is None else f'{v:7.1f}'} |")
+    if rust:
+        print(f"Controller / Rust: {lazy / rust:.2f} (frame only), {eager / rust:.2f} (with metadata)")
     print(f"step_batch / one after another: {batched / sequential:.2f}x")
 
 

@@ -39,18 +39,36 @@ impl Dataset {
     /// Episode `index`, with its scene (loaded on first use).
     pub fn episode(&self, index: usize) -> PyResult<(TrajData, Arc<Scene>)> {
         let traj = TrajData::load(&self.episode_path(index)?).map_err(api_error)?;
-        let r = traj.scene.hearth_scene.clone();
+        let scene = self.scene(&traj.scene.hearth_scene)?;
+        Ok((traj, scene))
+    }
+
+    /// The split's name.
+    pub fn split_name(&self) -> String {
+        self.split.clone()
+    }
+
+    /// Every episode of the split, read from disk.
+    pub fn episodes(&self) -> PyResult<Vec<TrajData>> {
+        self.episodes
+            .iter()
+            .map(|p| TrajData::load(p).map_err(api_error))
+            .collect()
+    }
+
+    /// The scene `r` names, loaded once and shared.
+    pub fn scene(&self, r: &SceneRef) -> PyResult<Arc<Scene>> {
         let mut cache = self.scenes.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(s) = cache.get(&r) {
-            return Ok((traj, s.clone()));
+        if let Some(s) = cache.get(r) {
+            return Ok(s.clone());
         }
         let scene = Arc::new(
             self.splits
-                .load_scene(&r, &LoadOptions::default())
+                .load_scene(r, &LoadOptions::default())
                 .map_err(sim_error)?,
         );
-        cache.insert(r, scene.clone());
-        Ok((traj, scene))
+        cache.insert(r.clone(), scene.clone());
+        Ok(scene)
     }
 }
 

@@ -10,6 +10,12 @@ use sim::{LoadOptions, Scene};
 
 use crate::errors::{sim_error, value_error};
 
+/// The folder of bundled scenes this build uses (`$HEARTH_SCENES`, else the source tree's).
+#[pyfunction]
+pub fn bundled_scenes_dir() -> PathBuf {
+    sim::load::bundled_scenes_dir()
+}
+
 /// The bundled scene files' names (`kitchen_1`, ...), sorted.
 #[pyfunction]
 pub fn bundled_scene_names() -> Vec<String> {

@@ -15,12 +15,15 @@ use sim::{AgentPose, LoadOptions, Scene};
 
 use crate::dataset::Dataset;
 use crate::errors::{sim_error, value_error};
+use crate::thor_metadata::{LastAction, Screen, ThorIds};
 
-/// What a `Simulator` owns: the environment and, during a dataset episode, its task.
+/// What a `Simulator` owns: the environment, the episode's AI2-THOR ids and, during a dataset
+/// episode, its task.
 struct Inner {
     env: Env,
     scenes: Option<PathBuf>,
     task: Option<TaskParams>,
+    thor_ids: ThorIds,
 }
 
 /// One simulated household: AI2-THOR's step API over a Hearth scene.
@@ -69,6 +72,26 @@ impl Inner {
         let r = &self.env.config().render;
         let action = parse_action(json, mask, r.width, r.height)?;
         Ok(to_py(self.env.step(&action)))
+    }
+
+    /// `m` as AI2-THOR's metadata JSON, naming entities that are new since the last call.
+    fn thor_json(&mut self, m: &Metadata, last: &LastAction<'_>) -> String {
+        self.thor_ids.update(m);
+        let removed: Vec<bool> = (0..m.objects.len())
+            .map(|i| self.env.is_removed(i))
+            .collect();
+        let r = &self.env.config().render;
+        let screen = Screen {
+            width: r.width,
+            height: r.height,
+            fov_deg: r.fov_deg,
+        };
+        crate::thor_metadata::to_json(m, &self.thor_ids, &removed, last, &screen)
+    }
+
+    /// A new episode: AI2-THOR ids are given afresh.
+    fn restart_ids(&mut self) {
+        self.thor_ids = ThorIds::default();
     }
 }
 
@@ -134,6 +157,7 @@ impl Simulator {
                 env,
                 scenes,
                 task: None,
+                thor_ids: ThorIds::default(),
             }),
         })
     }
@@ -156,6 +180,7 @@ impl Simulator {
                 None => inner.env.scene().clone(),
             };
             inner.task = None;
+            inner.restart_ids();
             Ok(metadata_json(&inner.env.reset(next, seed)))
         })
     }
@@ -172,6 +197,45 @@ impl Simulator {
         py.detach(|| metadata_json(&self.lock().env.observe()))
     }
 
+    /// Takes one action and returns (success, AI2-THOR's metadata JSON) with `lastAction` set to
+    /// `name` (the name the caller used).
+    fn thor_step(&self, py: Python<'_>, action: &str, name: &str) -> PyResult<(bool, String)> {
+        py.detach(|| {
+            let mut inner = self.lock();
+            let r = &inner.env.config().render;
+            let action = parse_action(action, None, r.width, r.height)?;
+            let result = inner.env.step(&action);
+            let last = LastAction {
+                name,
+                success: result.success,
+                error: result.error.as_deref().unwrap_or(""),
+            };
+            Ok((result.success, inner.thor_json(&result.metadata, &last)))
+        })
+    }
+
+    /// AI2-THOR's metadata JSON of the current state (with visibility), without taking a step,
+    /// reporting the action `name` as ending with `success` and `error`.
+    fn thor_observe(&self, py: Python<'_>, name: &str, success: bool, error: &str) -> String {
+        py.detach(|| {
+            let mut inner = self.lock();
+            let m = inner.env.observe();
+            inner.thor_json(
+                &m,
+                &LastAction {
+                    name,
+                    success,
+                    error,
+                },
+            )
+        })
+    }
+
+    /// The episode's AI2-THOR ids, entity by entity (the instance id of entity i is i + 1).
+    fn thor_ids(&self) -> Vec<String> {
+        self.lock().thor_ids.ids().to_vec()
+    }
+
     /// What the camera sees: (width, height, RGB bytes, depth in metres as float32 bytes,
     /// instance ids as uint32 bytes, 0 = nothing, entity i = i + 1, structure ≥ 2^31); `None`
     /// when rendering is off.
@@ -186,19 +250,20 @@ impl Simulator {
         Bound<'py, PyBytes>,
         Bound<'py, PyBytes>,
     )> {
-        let frame = py.detach(|| self.lock().env.frame().cloned())?;
-        let depth: Vec<u8> = frame.depth_m.iter().flat_map(|d| d.to_le_bytes()).collect();
-        let instance: Vec<u8> = frame
-            .instance
-            .iter()
-            .flat_map(|i| i.raw().to_le_bytes())
-            .collect();
+        // Draw (if the world changed) without the GIL, then copy the buffers out once.
+        let drawn = py.detach(|| self.lock().env.frame().is_some());
+        if !drawn {
+            return None;
+        }
+        let mut inner = self.lock();
+        let frame = inner.env.frame()?;
+        let instance: Vec<u32> = frame.instance.iter().map(|i| i.raw()).collect();
         Some((
             frame.width,
             frame.height,
             PyBytes::new(py, &frame.rgb),
-            PyBytes::new(py, &depth),
-            PyBytes::new(py, &instance),
+            PyBytes::new(py, bytemuck::cast_slice(&frame.depth_m)),
+            PyBytes::new(py, bytemuck::cast_slice(&instance)),
         ))
     }
 
@@ -272,6 +337,7 @@ impl Simulator {
             let (traj, scene) = dataset.episode(index)?;
             let mut inner = self.lock();
             inner.env.start_episode(scene, &traj).map_err(sim_error)?;
+            inner.restart_ids();
             inner.task = Some(traj.task());
             std::fs::read_to_string(&path)
                 .map_err(|e| value_error(format!("{}: {e}", path.display())))

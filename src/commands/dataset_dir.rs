@@ -31,15 +31,7 @@ pub fn splits_manifest(path: Option<&Path>) -> anyhow::Result<Splits> {
 
 /// The splits a dataset folder holds: its sub-folders with an `index/` of markers, by name.
 pub fn dataset_splits(root: &Path) -> Vec<String> {
-    let data = sim::dataset::DatasetDir::new(root);
-    let mut names: Vec<String> = std::fs::read_dir(root)
-        .into_iter()
-        .flatten()
-        .filter_map(|e| e.ok()?.file_name().into_string().ok())
-        .filter(|n| sim::splits::is_split_name(n) && data.index_dir(n).is_dir())
-        .collect();
-    names.sort();
-    names
+    sim::output::dataset_splits(root)
 }
 
 /// How a dataset's `manifest.json` names the scenes a split was made from: `--scenes` as an

@@ -162,9 +162,11 @@ impl EvalArgs {
 /// A model folder: the one given, else `models/<name>` of the assets folder (see
 /// `sim::install_dirs`).
 pub fn model_dir(given: &Option<PathBuf>, name: &str) -> PathBuf {
-    given
-        .clone()
-        .unwrap_or_else(|| sim::install_dirs::default_assets_dir().join("models").join(name))
+    given.clone().unwrap_or_else(|| {
+        sim::install_dirs::default_assets_dir()
+            .join("models")
+            .join(name)
+    })
 }
 
 /// `--agent`'s factory: agents are made once per worker and reset for every episode.
@@ -190,9 +192,10 @@ pub fn mcr_factory(args: &EvalArgs) -> anyhow::Result<agent::mcr::McrFactory> {
     use agent::perception::{FeatureEncoder, MaskPredictor, MaskSource};
     let masks = match args.perception {
         Perception::Oracle => MaskSource::Oracle,
-        Perception::Learned => {
-            MaskSource::Model(Arc::new(MaskPredictor::load(&model_dir(&args.masks, "masks"))?))
-        }
+        Perception::Learned => MaskSource::Model(Arc::new(MaskPredictor::load(&model_dir(
+            &args.masks,
+            "masks",
+        ))?)),
     };
     let policies = McrPolicies::load(&model_dir(&args.mcr, "mcr"))?;
     let missing = policies.missing();
@@ -339,16 +342,7 @@ fn load_episodes(args: &EvalArgs, pool: &rayon::ThreadPool) -> anyhow::Result<Ve
 /// Every (episode, annotation) pair as an episode of its own, with that annotation alone and
 /// the task id `<task_id>_ann<k>`.
 fn per_annotation(trajs: Vec<TrajData>) -> Vec<TrajData> {
-    let mut out = Vec::new();
-    for t in trajs {
-        for (k, ann) in t.turk_annotations.anns.iter().enumerate() {
-            let mut one = t.clone();
-            one.task_id = format!("{}_ann{k}", t.task_id);
-            one.turk_annotations.anns = vec![ann.clone()];
-            out.push(one);
-        }
-    }
-    out
+    trajs.iter().flat_map(TrajData::per_annotation).collect()
 }
 
 /// Around each episode: resume from `<out>.parts/`, save frames, keep results, the progress bar.
@@ -432,8 +426,14 @@ fn with_mask(seen: &SeenFrame) -> sim::output::RgbImage {
             if !on(x, y) {
                 continue;
             }
-            let edge = x == 0 || y == 0 || x + 1 == w || y + 1 == h
-                || !on(x - 1, y) || !on(x + 1, y) || !on(x, y - 1) || !on(x, y + 1);
+            let edge = x == 0
+                || y == 0
+                || x + 1 == w
+                || y + 1 == h
+                || !on(x - 1, y)
+                || !on(x + 1, y)
+                || !on(x, y - 1)
+                || !on(x, y + 1);
             let i = (y * w + x) * 3;
             let p = &mut image.pixels[i..i + 3];
             if edge {

@@ -279,6 +279,22 @@ impl TrajData {
         }
     }
 
+    /// One episode per annotation, each with that annotation alone and the task id
+    /// `<task_id>_ann<k>` (ALFRED evaluates every (episode, annotation) pair).
+    pub fn per_annotation(&self) -> Vec<TrajData> {
+        self.turk_annotations
+            .anns
+            .iter()
+            .enumerate()
+            .map(|(k, ann)| {
+                let mut one = self.clone();
+                one.task_id = format!("{}_ann{k}", self.task_id);
+                one.turk_annotations.anns = vec![ann.clone()];
+                one
+            })
+            .collect()
+    }
+
     /// The start pose.
     pub fn start(&self) -> AgentPose {
         let i = &self.scene.init_action;

@@ -4,15 +4,28 @@ called from Python with no server, X display or GPU.
 - `hearth.thor.Controller`: AI2-THOR's `Controller` (as ALFRED's `env/thor_env.py` uses it).
 - `hearth.gym.AlfredEnv` / `AlfredVectorEnv`: gymnasium environments over `hearth gen` datasets
   (`pip install "./python[gym]"`).
-- `hearth.Simulator`, `hearth.Dataset`: the native classes both are built on.
+- `hearth.gen(...)`, `hearth.eval(agent, ...)`: the benchmark as the command line runs it, for
+  any Python agent with `reset(episode)` and `act(observation)`.
+- `hearth.Simulator`, `hearth.Dataset`: the native classes all of it is built on.
 """
 
-from ._hearth import Dataset, Simulator, __version__, bundled_scene_names, step_batch
+from ._hearth import (
+    Dataset,
+    Simulator,
+    __version__,
+    bundled_scene_names,
+    bundled_scenes_dir,
+    step_batch,
+)
+from .benchmark import eval, gen  # noqa: A004 - hearth.eval is the benchmark's verb
 
 __all__ = [
     "Dataset",
+    "eval",
+    "gen",
     "Simulator",
     "__version__",
     "bundled_scene_names",
+    "bundled_scenes_dir",
     "step_batch",
 ]

@@ -49,15 +49,6 @@ _SIM_SETTINGS = {
 }
 
 
-def _xyz(v) -> Dict[str, float]:
-    return {"x": float(v[0]), "y": float(v[1]), "z": float(v[2])}
-
-
-def _thor_id(object_type: str, position) -> str:
-    x, y, z = (float(c) for c in position)
-    return f"{object_type}|{x:+06.2f}|{y:+06.2f}|{z:+06.2f}"
-
-
 def _colour_of(object_id: str) -> Tuple[int, int, int]:
     """A fixed colour per object id (as AI2-THOR's instance segmentation gives one)."""
     h = zlib.crc32(object_id.encode())
@@ -65,44 +56,38 @@ def _colour_of(object_id: str) -> Tuple[int, int, int]:
 
 
 class _Ids:
-    """AI2-THOR-style ids for the entities of one episode, both ways."""
+    """The episode's AI2-THOR ids (entity i is instance i + 1) and Hearth's ids behind them,
+    read from the simulator when an id is not known yet (ids only grow within an episode)."""
 
-    def __init__(self) -> None:
+    def __init__(self, sim: Simulator) -> None:
+        self._sim = sim
         self.thor: List[str] = []
-        self.hearth_to_thor: Dict[str, str] = {}
-        self.thor_to_hearth: Dict[str, str] = {}
+        self._to_hearth: Dict[str, str] = {}
 
-    def reset(self) -> None:
-        self.__init__()
+    def refresh(self, metadata: Optional[dict] = None) -> None:
+        self.thor = self._sim.thor_ids()
+        if metadata is not None:
+            self._to_hearth = {o["objectId"]: o["name"] for o in metadata["objects"]}
 
-    def update(self, objects: List[dict]) -> None:
-        for o in objects[len(self.thor):]:
-            tid = _thor_id(o["type"], o["position"])
-            while tid in self.thor_to_hearth:  # two objects of a type at one spot
-                tid += "'"
-            self.thor.append(tid)
-            self.hearth_to_thor[o["id"]] = tid
-            self.thor_to_hearth[tid] = o["id"]
-
-    def to_hearth(self, object_id: str) -> str:
-        return self.thor_to_hearth.get(object_id, object_id)
-
-    def to_thor(self, hearth_id: str) -> str:
-        return self.hearth_to_thor.get(hearth_id, hearth_id)
+    def to_hearth(self, object_id: str, metadata: dict) -> str:
+        if object_id not in self._to_hearth:
+            self.refresh(metadata)
+        return self._to_hearth.get(object_id, object_id)
 
 
 class Event:
     """What one `step` returns, with AI2-THOR's fields. Frames are numpy arrays; the instance
     segmentation and masks are computed on first access."""
 
-    def __init__(self, metadata: dict, frame_data, ids: _Ids, removed: List[bool]):
-        self.metadata = metadata
+    def __init__(self, raw_metadata: str, action_return: Any, frame_data, ids: _Ids):
+        self._raw = raw_metadata
+        self._action_return = action_return
+        self._metadata: Optional[dict] = None
         self._ids = ids
-        self._removed = removed
         self._instance_raw: Optional[np.ndarray] = None
         self._segmentation = None
         if frame_data is None:
-            w, h = metadata["screenWidth"], metadata["screenHeight"]
+            w, h = self.metadata["screenWidth"], self.metadata["screenHeight"]
             self.frame = np.zeros((h, w, 3), np.uint8)
             self.depth_frame = None
         else:
@@ -110,6 +95,18 @@ class Event:
             self.frame = np.frombuffer(rgb, np.uint8).reshape(h, w, 3)
             self.depth_frame = np.frombuffer(depth, np.float32).reshape(h, w)
             self._instance_raw = np.frombuffer(instance, np.uint32).reshape(h, w)
+
+    @property
+    def metadata(self) -> dict:
+        """AI2-THOR's metadata dict (parsed from the simulator's JSON on first access)."""
+        if self._metadata is None:
+            self._metadata = json.loads(self._raw)
+            self._metadata["actionReturn"] = self._action_return
+        return self._metadata
+
+    @metadata.setter
+    def metadata(self, value: dict) -> None:
+        self._metadata = value
 
     # AI2-THOR's names for the same arrays.
     @property
@@ -132,6 +129,8 @@ class Event:
         if raw >= 0x8000_0000:
             return f"Structure|{raw - 0x8000_0000}"
         i = raw - 1
+        if i >= len(self._ids.thor):
+            self._ids.refresh()
         return self._ids.thor[i] if i < len(self._ids.thor) else None
 
     def _segment(self):
@@ -211,60 +210,6 @@ class Event:
         return None
 
 
-def _aabb(position, size, yaw_deg: float):
-    """The world-axis box around Hearth's box (bottom-face centre `position`, `size` in the
-    object's frame, turned by `yaw_deg` about the vertical)."""
-    c, s = abs(math.cos(math.radians(yaw_deg))), abs(math.sin(math.radians(yaw_deg)))
-    half_x = (size[0] * c + size[2] * s) / 2
-    half_z = (size[0] * s + size[2] * c) / 2
-    lo = [position[0] - half_x, position[1], position[2] - half_z]
-    hi = [position[0] + half_x, position[1] + size[1], position[2] + half_z]
-    return lo, hi
-
-
-def _object_metadata(o: dict, ids: _Ids) -> dict:
-    """One object's metadata under AI2-THOR's keys."""
-    s = o["state"]
-    lo, hi = _aabb(o["position"], o["size_m"], o["rotation_deg"])
-    corners = [
-        [x, y, z] for x in (hi[0], lo[0]) for y in (hi[1], lo[1]) for z in (hi[2], lo[2])
-    ]
-    pos = o["position"]
-    parents = [ids.to_thor(p) for p in o["parent_receptacles"]]
-    contents = [ids.to_thor(c) for c in o["receptacle_object_ids"]]
-    return {
-        "objectId": ids.to_thor(o["id"]),
-        "objectType": o["type"],
-        "name": o["id"],
-        "position": _xyz(pos),
-        "rotation": {"x": 0.0, "y": float(o["rotation_deg"]), "z": 0.0},
-        "visible": bool(o["visible"]) if o["visible"] is not None else False,
-        "distance": float(o["distance_m"]),
-        "pickupable": o["pickupable"],
-        "receptacle": o["receptacle"],
-        "openable": o["openable"],
-        "toggleable": o["toggleable"],
-        "sliceable": o["sliceable"],
-        "moveable": o["pickupable"],
-        "isOpen": s["is_open"],
-        "isToggled": s["is_on"],
-        "isSliced": s["is_sliced"],
-        "isDirty": s["is_dirty"],
-        "isCooked": s["was_heated"],
-        "isPickedUp": s["is_picked_up"],
-        "temperature": s["temperature"],
-        "isFilledWithLiquid": False,
-        "isBroken": False,
-        "parentReceptacles": parents or None,
-        "receptacleObjectIds": contents if o["receptacle"] else None,
-        "axisAlignedBoundingBox": {
-            "cornerPoints": corners,
-            "center": _xyz([(a + b) / 2 for a, b in zip(lo, hi)]),
-            "size": _xyz([b - a for a, b in zip(lo, hi)]),
-        },
-    }
-
-
 class Controller:
     """AI2-THOR's `Controller` over a Hearth scene.
 
@@ -288,7 +233,6 @@ class Controller:
         self._scenes = settings.pop("scenes", None)
         self._renderer = settings.pop("renderer", "auto")
         self._apply_settings(settings)
-        self._ids = _Ids()
         self._sim: Optional[Simulator] = None
         self._scene = scene or "kitchen_1"
         self.last_event: Optional[Event] = None
@@ -337,13 +281,11 @@ class Controller:
         scene = scene or self._scene
         if self._sim is None or changed:
             self._sim = self._make_sim(scene)
-            raw = self._sim.observe()
         else:
-            raw = self._sim.reset(scene, self._seed)
-            raw = self._sim.observe()
+            self._sim.reset(scene, self._seed)
         self._scene = scene
-        self._ids.reset()
-        return self._event(json.loads(raw), True, "", "Initialize", None)
+        self._ids = _Ids(self._sim)
+        return self._observed("Initialize")
 
     def step(self, action: Any = None, **kwargs: Any) -> Event:
         """One action: `step("MoveAhead")`, `step(action="MoveAhead")` or
@@ -378,9 +320,9 @@ class Controller:
             target = target or args.get("objectId")
             if not target:
                 return self._fail(name, f"{name} needs an objectId")
-            action["target"] = {"ObjectId": self._ids.to_hearth(str(target))}
-        ok, error, raw = self._sim.step(json.dumps(action))
-        return self._event(json.loads(raw), ok, error or "", name, None)
+            hearth_id = self._ids.to_hearth(str(target), self.last_event.metadata)
+            action["target"] = {"ObjectId": hearth_id}
+        return self._stepped(action, name)
 
     def _size_problem(self, args: dict) -> Optional[str]:
         """Why a navigation action's size is one Hearth cannot take (it moves by the grid)."""
@@ -404,17 +346,16 @@ class Controller:
         settings = {k: v for k, v in args.items() if k != "action"}
         if self._apply_settings(settings):
             self._sim = self._make_sim(self._scene)
-            self._ids.reset()
-        return self._event(json.loads(self._sim.observe()), True, "", "Initialize", None)
+            self._ids = _Ids(self._sim)
+        return self._observed("Initialize")
 
     def _do_Pass(self, args: dict) -> Event:
-        return self._event(json.loads(self._sim.observe()), True, "", args["action"], None)
+        return self._observed(args["action"])
 
     _do_NoOp = _do_Pass
 
     def _do_Done(self, args: dict) -> Event:
-        ok, error, raw = self._sim.step(json.dumps({"action": "Done"}))
-        return self._event(json.loads(raw), ok, error or "", "Done", None)
+        return self._stepped({"action": "Done"}, "Done")
 
     def _do_TeleportFull(self, args: dict) -> Event:
         agent = self.last_event.metadata["agent"]
@@ -428,15 +369,14 @@ class Controller:
             "rotation_deg": float(rotation),
             "horizon_deg": float(args.get("horizon", agent["cameraHorizon"])),
         }
-        ok, error, raw = self._sim.step(json.dumps(action))
-        return self._event(json.loads(raw), ok, error or "", args["action"], None)
+        return self._stepped(action, args["action"])
 
     _do_Teleport = _do_TeleportFull
 
     def _do_GetReachablePositions(self, args: dict) -> Event:
         y = self.last_event.metadata["agent"]["position"]["y"]
         cells = [{"x": x, "y": y, "z": z} for x, z in self._sim.reachable_positions()]
-        return self._event(json.loads(self._sim.observe()), True, "", args["action"], cells)
+        return self._observed(args["action"], action_return=cells)
 
     def _do_SetObjectPoses(self, args: dict) -> Event:
         """Approximated: Hearth's objects stay where the scene put them. Succeeds when every pose
@@ -457,7 +397,7 @@ class Controller:
                     f"{name} would move {d:.2f} m: Hearth cannot move objects by API "
                     "(author the pose in the scene file)",
                 )
-        return self._do_Pass({"action": "SetObjectPoses"})
+        return self._observed("SetObjectPoses")
 
     def _do_SetObjectToggles(self, args: dict) -> Event:
         """Approximated: Hearth's start states come from the scene file. Succeeds when, for every
@@ -473,60 +413,28 @@ class Controller:
                     f"{t.get('objectType')} is not {'on' if want else 'off'}: toggle it with "
                     "ToggleObjectOn/Off (Hearth sets start states in the scene file)",
                 )
-        return self._do_Pass({"action": "SetObjectToggles"})
+        return self._observed("SetObjectToggles")
 
     def _do_SetStateOfAllObjects(self, args: dict) -> Event:
         """Approximated: accepted with no effect. ALFRED sends it only for `dirty_and_empty`
         episodes, which Hearth never makes (its scenes author dirtiness; it has no liquids)."""
-        return self._do_Pass({"action": "SetStateOfAllObjects"})
+        return self._observed("SetStateOfAllObjects")
 
     def _fail(self, name: str, message: str) -> Event:
-        return self._event(json.loads(self._sim.observe()), False, message, name, None)
+        return self._observed(name, success=False, error=message)
 
     # ------------------------------------------------------------------ the event
-    def _event(self, m: dict, ok: bool, error: str, name: str, ret: Any) -> Event:
-        self._ids.update(m["objects"])
-        removed = self._sim.removed()
-        objects = [
-            _object_metadata(o, self._ids)
-            for o, gone in zip(m["objects"], removed)
-            if not gone
-        ]
-        a = m["agent"]
-        held = m["held_object"]
-        metadata = {
-            "sceneName": m["scene"],
-            "lastAction": name,
-            "lastActionSuccess": bool(ok),
-            "errorMessage": error,
-            "actionReturn": ret,
-            "agent": {
-                "name": "agent",
-                "position": _xyz(a["position"]),
-                "rotation": {"x": 0.0, "y": float(a["rotation_deg"]), "z": 0.0},
-                "cameraHorizon": float(a["horizon_deg"]),
-                "isStanding": True,
-            },
-            "cameraPosition": _xyz(a["camera_position"]),
-            "objects": objects,
-            "inventoryObjects": (
-                []
-                if held is None
-                else [
-                    {
-                        "objectId": self._ids.to_thor(held),
-                        "objectType": next(
-                            (o["type"] for o in m["objects"] if o["id"] == held), ""
-                        ),
-                    }
-                ]
-            ),
-            "screenWidth": self._settings["width"],
-            "screenHeight": self._settings["height"],
-            "fov": self._settings["fov_deg"],
-            "hearthStep": m["step"],
-        }
-        self.last_event = Event(metadata, self._sim.frame(), self._ids, removed)
+    def _stepped(self, action: dict, name: str) -> Event:
+        """Takes a Hearth action; the event reports it as `name`."""
+        _, raw = self._sim.thor_step(json.dumps(action), name)
+        return self._event(raw, None)
+
+    def _observed(self, name: str, success: bool = True, error: str = "", action_return=None):
+        """An event for an action that does not step the world."""
+        return self._event(self._sim.thor_observe(name, success, error), action_return)
+
+    def _event(self, raw: str, action_return: Any) -> Event:
+        self.last_event = Event(raw, action_return, self._sim.frame(), self._ids)
         return self.last_event
 
 
