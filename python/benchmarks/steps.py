@@ -7,7 +7,8 @@ The same navigation cycle as `hearth bench` (which this runs first, through `$HE
 
 1. `hearth bench`: `Env::step` in Rust, a frame drawn every step;
 2. `hearth.thor.Controller.step`, an `Event` with the RGB frame as numpy (metadata parsed only
-   when read), then the same reading `event.metadata` every step;
+   when read), then the same reading `event.metadata` every step, then also with depth and
+   instance frames (`renderDepthImage`, `renderInstanceSegmentation`, as ALFRED sets them);
 3. K simulators stepped one after another, then together through `hearth.step_batch`
    (native threads, the GIL released).
 """
@@ -37,8 +38,9 @@ def rust_rate(scene: str, steps: int):
     return json.loads(out.stdout)["steps_per_s"]
 
 
-def controller_rate(scene: str, steps: int, read_metadata: bool) -> float:
-    c = Controller(scene=scene, renderer="cpu")
+def controller_rate(scene: str, steps: int, read_metadata: bool, buffers: bool = False) -> float:
+    c = Controller(scene=scene, renderer="cpu", renderDepthImage=buffers,
+                   renderInstanceSegmentation=buffers)
     t = time.perf_counter()
     for k in range(steps):
         e = c.step(CYCLE[k % len(CYCLE)])
@@ -74,11 +76,13 @@ def main():
     rust = rust_rate(args.scene, args.steps)
     lazy = controller_rate(args.scene, args.steps, read_metadata=False)
     eager = controller_rate(args.scene, args.steps, read_metadata=True)
+    alfred = controller_rate(args.scene, args.steps, read_metadata=True, buffers=True)
     sequential, batched = batch_rates(args.scene, args.steps // 2, args.envs)
     rows = [
         ("hearth bench (Rust)", rust),
         ("Controller.step, RGB frame", lazy),
         ("Controller.step, RGB frame + metadata read", eager),
+        ("... + depth and instance frames (ALFRED's)", alfred),
         (f"{args.envs} Simulators, one after another", sequential),
         (f"{args.envs} Simulators, step_batch", batched),
     ]

@@ -62,7 +62,7 @@ def main():
     args = ap.parse_args()
     if args.out:
         os.makedirs(args.out, exist_ok=True)
-    c = Controller(scene=args.scene, renderInstanceSegmentation=True)
+    c = Controller(scene=args.scene, renderInstanceSegmentation=True, renderDepthImage=True)
     event, searched = c.last_event, 0
     for t in range(args.max_steps):
         masks = [m for oid, m in event.instance_masks.items()

@@ -18,6 +18,7 @@ use pyo3::prelude::*;
 fn _hearth(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<simulator::Simulator>()?;
     m.add_class::<dataset::Dataset>()?;
+    m.add_class::<thor_metadata::ThorSnapshot>()?;
     m.add_function(wrap_pyfunction!(simulator::step_batch, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate::evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(generate::generate, m)?)?;

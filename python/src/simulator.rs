@@ -15,7 +15,7 @@ use sim::{AgentPose, LoadOptions, Scene};
 
 use crate::dataset::Dataset;
 use crate::errors::{sim_error, value_error};
-use crate::thor_metadata::{LastAction, Screen, ThorIds};
+use crate::thor_metadata::{LastAction, Screen, ThorIds, ThorSnapshot};
 
 /// What a `Simulator` owns: the environment, the episode's AI2-THOR ids and, during a dataset
 /// episode, its task.
@@ -74,19 +74,25 @@ impl Inner {
         Ok(to_py(self.env.step(&action)))
     }
 
-    /// `m` as AI2-THOR's metadata JSON, naming entities that are new since the last call.
-    fn thor_json(&mut self, m: &Metadata, last: &LastAction<'_>) -> String {
-        self.thor_ids.update(m);
+    /// `m` as AI2-THOR's metadata, to be written when read; entities new since the last call
+    /// get their ids now.
+    fn thor_snapshot(&mut self, m: Metadata, last: LastAction) -> ThorSnapshot {
+        self.thor_ids.update(&m);
         let removed: Vec<bool> = (0..m.objects.len())
             .map(|i| self.env.is_removed(i))
             .collect();
         let r = &self.env.config().render;
-        let screen = Screen {
-            width: r.width,
-            height: r.height,
-            fov_deg: r.fov_deg,
-        };
-        crate::thor_metadata::to_json(m, &self.thor_ids, &removed, last, &screen)
+        ThorSnapshot {
+            screen: Screen {
+                width: r.width,
+                height: r.height,
+                fov_deg: r.fov_deg,
+            },
+            metadata: m,
+            ids: self.thor_ids.snapshot(),
+            removed,
+            last,
+        }
     }
 
     /// A new episode: AI2-THOR ids are given afresh.
@@ -197,37 +203,35 @@ impl Simulator {
         py.detach(|| metadata_json(&self.lock().env.observe()))
     }
 
-    /// Takes one action and returns (success, AI2-THOR's metadata JSON) with `lastAction` set to
-    /// `name` (the name the caller used).
-    fn thor_step(&self, py: Python<'_>, action: &str, name: &str) -> PyResult<(bool, String)> {
+    /// Takes one action; returns AI2-THOR's metadata with `lastAction` set to `name` (the name
+    /// the caller used), written as JSON when read.
+    fn thor_step(&self, py: Python<'_>, action: &str, name: &str) -> PyResult<ThorSnapshot> {
         py.detach(|| {
             let mut inner = self.lock();
             let r = &inner.env.config().render;
             let action = parse_action(action, None, r.width, r.height)?;
             let result = inner.env.step(&action);
             let last = LastAction {
-                name,
+                name: name.to_string(),
                 success: result.success,
-                error: result.error.as_deref().unwrap_or(""),
+                error: result.error.unwrap_or_default(),
             };
-            Ok((result.success, inner.thor_json(&result.metadata, &last)))
+            Ok(inner.thor_snapshot(result.metadata, last))
         })
     }
 
-    /// AI2-THOR's metadata JSON of the current state (with visibility), without taking a step,
+    /// AI2-THOR's metadata of the current state (with visibility), without taking a step,
     /// reporting the action `name` as ending with `success` and `error`.
-    fn thor_observe(&self, py: Python<'_>, name: &str, success: bool, error: &str) -> String {
+    fn thor_observe(&self, py: Python<'_>, name: &str, success: bool, error: &str) -> ThorSnapshot {
         py.detach(|| {
             let mut inner = self.lock();
             let m = inner.env.observe();
-            inner.thor_json(
-                &m,
-                &LastAction {
-                    name,
-                    success,
-                    error,
-                },
-            )
+            let last = LastAction {
+                name: name.to_string(),
+                success,
+                error: error.to_string(),
+            };
+            inner.thor_snapshot(m, last)
         })
     }
 
@@ -236,19 +240,23 @@ impl Simulator {
         self.lock().thor_ids.ids().to_vec()
     }
 
-    /// What the camera sees: (width, height, RGB bytes, depth in metres as float32 bytes,
-    /// instance ids as uint32 bytes, 0 = nothing, entity i = i + 1, structure ≥ 2^31); `None`
-    /// when rendering is off.
+    /// What the camera sees: (width, height, RGB bytes, depth in metres as float32 bytes or
+    /// `None`, instance ids as uint32 bytes or `None`: 0 = nothing, entity i = i + 1, structure
+    /// ≥ 2^31). Depth and instances are copied only when asked for (`depth`, `instances`).
+    /// `None` when rendering is off.
+    #[pyo3(signature = (depth=true, instances=true))]
     #[allow(clippy::type_complexity)]
     fn frame<'py>(
         &self,
         py: Python<'py>,
+        depth: bool,
+        instances: bool,
     ) -> Option<(
         u32,
         u32,
         Bound<'py, PyBytes>,
-        Bound<'py, PyBytes>,
-        Bound<'py, PyBytes>,
+        Option<Bound<'py, PyBytes>>,
+        Option<Bound<'py, PyBytes>>,
     )> {
         // Draw (if the world changed) without the GIL, then copy the buffers out once.
         let drawn = py.detach(|| self.lock().env.frame().is_some());
@@ -257,13 +265,17 @@ impl Simulator {
         }
         let mut inner = self.lock();
         let frame = inner.env.frame()?;
-        let instance: Vec<u32> = frame.instance.iter().map(|i| i.raw()).collect();
+        let depth = depth.then(|| PyBytes::new(py, bytemuck::cast_slice(&frame.depth_m)));
+        let instances = instances.then(|| {
+            let ids: Vec<u32> = frame.instance.iter().map(|i| i.raw()).collect();
+            PyBytes::new(py, bytemuck::cast_slice(&ids))
+        });
         Some((
             frame.width,
             frame.height,
             PyBytes::new(py, &frame.rgb),
-            PyBytes::new(py, bytemuck::cast_slice(&frame.depth_m)),
-            PyBytes::new(py, bytemuck::cast_slice(&instance)),
+            depth,
+            instances,
         ))
     }
 

@@ -4,6 +4,7 @@
 //! slice, takes where it first appeared).
 
 use std::collections::{HashMap, HashSet};
+use std::sync::Arc;
 
 use glam::Vec3;
 use hearth_api::{Metadata, ObjectMetadata, Temperature};
@@ -12,14 +13,19 @@ use serde::Serialize;
 /// The AI2-THOR ids of one episode's entities (index = entity index), fixed once given.
 #[derive(Default)]
 pub struct ThorIds {
-    ids: Vec<String>,
+    ids: Arc<Vec<String>>,
     taken: HashSet<String>,
 }
 
 impl ThorIds {
     /// Gives ids to the entities `m` lists beyond those already named.
     pub fn update(&mut self, m: &Metadata) {
-        for o in &m.objects[self.ids.len().min(m.objects.len())..] {
+        let start = self.ids.len().min(m.objects.len());
+        if start == m.objects.len() {
+            return;
+        }
+        let ids = Arc::make_mut(&mut self.ids);
+        for o in &m.objects[start..] {
             let p = o.position;
             let mut id = format!(
                 "{}|{:+06.2}|{:+06.2}|{:+06.2}",
@@ -29,13 +35,18 @@ impl ThorIds {
                 id.push('\'');
             }
             self.taken.insert(id.clone());
-            self.ids.push(id);
+            ids.push(id);
         }
     }
 
     /// The ids, entity by entity.
     pub fn ids(&self) -> &[String] {
         &self.ids
+    }
+
+    /// The ids as they are now, shared (they only grow).
+    pub fn snapshot(&self) -> Arc<Vec<String>> {
+        self.ids.clone()
     }
 }
 
@@ -165,13 +176,14 @@ struct ThorMetadata<'a> {
 }
 
 /// How one step ended, for the metadata's first keys.
-pub struct LastAction<'a> {
-    pub name: &'a str,
+pub struct LastAction {
+    pub name: String,
     pub success: bool,
-    pub error: &'a str,
+    pub error: String,
 }
 
 /// The frame's size and field of view, for the metadata's screen keys.
+#[derive(Clone, Copy)]
 pub struct Screen {
     pub width: u32,
     pub height: u32,
@@ -182,15 +194,15 @@ pub struct Screen {
 /// the world (`removed[i]`).
 pub fn to_json(
     m: &Metadata,
-    ids: &ThorIds,
+    ids: &[String],
     removed: &[bool],
-    last: &LastAction<'_>,
+    last: &LastAction,
     screen: &Screen,
 ) -> String {
     let by_hearth: HashMap<&str, &str> = m
         .objects
         .iter()
-        .zip(ids.ids())
+        .zip(ids)
         .map(|(o, t)| (o.id.as_str(), t.as_str()))
         .collect();
     let thor = |h: &hearth_api::ObjectId| {
@@ -207,11 +219,7 @@ pub fn to_json(
             let s = &o.state;
             let parents: Vec<String> = o.parent_receptacles.iter().map(thor).collect();
             ThorObject {
-                object_id: ids
-                    .ids()
-                    .get(i)
-                    .map(String::as_str)
-                    .unwrap_or(o.id.as_str()),
+                object_id: ids.get(i).map(String::as_str).unwrap_or(o.id.as_str()),
                 object_type: &o.object_type,
                 name: o.id.as_str(),
                 position: o.position.into(),
@@ -257,9 +265,9 @@ pub fn to_json(
     let a = &m.agent;
     let out = ThorMetadata {
         scene_name: &m.scene,
-        last_action: last.name,
+        last_action: &last.name,
         last_action_success: last.success,
-        error_message: last.error,
+        error_message: &last.error,
         action_return: None,
         agent: ThorAgent {
             name: "agent",
@@ -277,4 +285,35 @@ pub fn to_json(
         hearth_step: m.step,
     };
     serde_json::to_string(&out).unwrap_or_default()
+}
+
+/// One step's metadata, kept as the simulator made it and written as AI2-THOR's JSON only when
+/// Python reads it (most loops read a flag or the frame, not every object).
+#[pyo3::pyclass(module = "hearth._hearth", frozen)]
+pub struct ThorSnapshot {
+    pub metadata: Metadata,
+    pub ids: Arc<Vec<String>>,
+    pub removed: Vec<bool>,
+    pub last: LastAction,
+    pub screen: Screen,
+}
+
+#[pyo3::pymethods]
+impl ThorSnapshot {
+    /// AI2-THOR's metadata as JSON text (`actionReturn` null).
+    fn json(&self) -> String {
+        to_json(&self.metadata, &self.ids, &self.removed, &self.last, &self.screen)
+    }
+
+    /// Whether the action succeeded (`lastActionSuccess`), without writing the rest.
+    #[getter]
+    fn success(&self) -> bool {
+        self.last.success
+    }
+
+    /// Why it failed (`errorMessage`; empty on success).
+    #[getter]
+    fn error(&self) -> String {
+        self.last.error.clone()
+    }
 }

@@ -172,3 +172,14 @@ def test_bounding_boxes_hold_the_object_and_class_masks_join_its_type(controller
     for oid, mask in e.instance_masks.items():
         assert np.all(e.class_masks[types[oid]][mask])
     assert e.class_segmentation_frame.shape == (300, 300, 3)
+
+
+def test_depth_and_instances_are_off_unless_asked_for_as_in_ai2thor():
+    c = Controller(scene="kitchen_1")
+    e = c.step("MoveAhead")
+    assert e.depth_frame is None and e.instance_masks == {}
+    assert e.instance_segmentation_frame is None
+    # ALFRED's Initialize: class images off, object images on, depth on.
+    e = c.step(dict(action="Initialize", renderDepthImage=True, renderClassImage=False,
+                    renderObjectImage=True))
+    assert e.depth_frame is not None and e.instance_masks

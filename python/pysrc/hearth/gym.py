@@ -194,11 +194,11 @@ class AlfredEnv(gymnasium.Env):
         return self._observe(), float(reward), terminated, truncated, self._info()
 
     def _rgb(self) -> np.ndarray:
-        w, h, rgb, _, _ = self._sim.frame()
+        w, h, rgb, _, _ = self._sim.frame(False, False)
         return np.frombuffer(rgb, np.uint8).reshape(h, w, 3).copy()
 
     def _observe(self) -> Dict[str, Any]:
-        w, h, rgb, depth, instance = self._sim.frame()
+        w, h, rgb, depth, instance = self._sim.frame(self.privileged, self.privileged)
         obs: Dict[str, Any] = {
             "rgb": np.frombuffer(rgb, np.uint8).reshape(h, w, 3).copy(),
             "goal": self._episode["goal"],

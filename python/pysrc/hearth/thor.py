@@ -37,6 +37,13 @@ _INTERACTIONS = {
     "ToggleObjectOff",
     "SliceObject",
 }
+#: Which buffers an event carries, as AI2-THOR's settings name them (off by default, as there).
+_BUFFERS = {
+    "renderDepthImage": "depth",
+    "renderInstanceSegmentation": "instances",
+    "renderObjectImage": "instances",
+    "renderClassImage": "instances",
+}
 #: Settings of `Initialize` and of the constructor that change how Hearth simulates.
 _SIM_SETTINGS = {
     "gridSize": "grid_size_m",
@@ -79,8 +86,8 @@ class Event:
     """What one `step` returns, with AI2-THOR's fields. Frames are numpy arrays; the instance
     segmentation and masks are computed on first access."""
 
-    def __init__(self, raw_metadata: str, action_return: Any, frame_data, ids: _Ids):
-        self._raw = raw_metadata
+    def __init__(self, snapshot, action_return: Any, frame_data, ids: _Ids):
+        self._snapshot = snapshot
         self._action_return = action_return
         self._metadata: Optional[dict] = None
         self._ids = ids
@@ -93,14 +100,17 @@ class Event:
         else:
             w, h, rgb, depth, instance = frame_data
             self.frame = np.frombuffer(rgb, np.uint8).reshape(h, w, 3)
-            self.depth_frame = np.frombuffer(depth, np.float32).reshape(h, w)
-            self._instance_raw = np.frombuffer(instance, np.uint32).reshape(h, w)
+            self.depth_frame = (
+                None if depth is None else np.frombuffer(depth, np.float32).reshape(h, w)
+            )
+            if instance is not None:
+                self._instance_raw = np.frombuffer(instance, np.uint32).reshape(h, w)
 
     @property
     def metadata(self) -> dict:
         """AI2-THOR's metadata dict (parsed from the simulator's JSON on first access)."""
         if self._metadata is None:
-            self._metadata = json.loads(self._raw)
+            self._metadata = json.loads(self._snapshot.json())
             self._metadata["actionReturn"] = self._action_return
         return self._metadata
 
@@ -214,7 +224,9 @@ class Controller:
     """AI2-THOR's `Controller` over a Hearth scene.
 
     `Controller(scene="kitchen_1", width=300, height=300, gridSize=0.25, renderDepthImage=True,
-    renderInstanceSegmentation=True)`. Settings AI2-THOR has and Hearth does not need (`quality`,
+    renderInstanceSegmentation=True)`. As in AI2-THOR, depth and instance segmentation are off
+    unless asked for (`renderDepthImage`, `renderInstanceSegmentation` or ai2thor 2.1's
+    `renderObjectImage`); without them `depth_frame` is `None` and the masks are empty. Settings AI2-THOR has and Hearth does not need (`quality`,
     `x_display`, `headless`, `platform`, `depth_format`, ...) are accepted and listed in
     `ignored_settings`. Hearth's own: `seed` (episode seed, default 0), `scenes` (a splits
     manifest for split scene ids), `renderer` (`auto`, `cpu`, `gpu`)."""
@@ -229,6 +241,7 @@ class Controller:
             "visibility_distance_m": 1.5,
         }
         self.ignored_settings: Dict[str, Any] = {}
+        self._buffers = {"depth": False, "instances": False}
         self._seed = int(settings.pop("seed", 0))
         self._scenes = settings.pop("scenes", None)
         self._renderer = settings.pop("renderer", "auto")
@@ -242,7 +255,15 @@ class Controller:
     def _apply_settings(self, settings: Dict[str, Any]) -> bool:
         """Takes the settings Hearth simulates; returns whether one changed."""
         changed = False
+        # Object and class images both come from Hearth's instance buffer: it is drawn when any
+        # of the settings given asks for one (ALFRED asks for class images off, objects on).
+        for buffer in set(_BUFFERS.values()):
+            given = [bool(v) for k, v in settings.items() if _BUFFERS.get(k) == buffer]
+            if given:
+                self._buffers[buffer] = any(given)
         for key, value in settings.items():
+            if key in _BUFFERS:
+                continue
             if key in _SIM_SETTINGS:
                 name = _SIM_SETTINGS[key]
                 value = int(value) if name in ("width", "height") else float(value)
@@ -426,15 +447,15 @@ class Controller:
     # ------------------------------------------------------------------ the event
     def _stepped(self, action: dict, name: str) -> Event:
         """Takes a Hearth action; the event reports it as `name`."""
-        _, raw = self._sim.thor_step(json.dumps(action), name)
-        return self._event(raw, None)
+        return self._event(self._sim.thor_step(json.dumps(action), name), None)
 
     def _observed(self, name: str, success: bool = True, error: str = "", action_return=None):
         """An event for an action that does not step the world."""
         return self._event(self._sim.thor_observe(name, success, error), action_return)
 
-    def _event(self, raw: str, action_return: Any) -> Event:
-        self.last_event = Event(raw, action_return, self._sim.frame(), self._ids)
+    def _event(self, snapshot, action_return: Any) -> Event:
+        frame = self._sim.frame(self._buffers["depth"], self._buffers["instances"])
+        self.last_event = Event(snapshot, action_return, frame, self._ids)
         return self.last_event
 
 
