@@ -20,6 +20,17 @@ impl RoomType {
         RoomType::Bathroom,
     ];
 
+    /// The number before ALFRED's floor plans of this type: `FloorPlan1`–`30` are kitchens,
+    /// `201`–`230` living rooms, `301`–`330` bedrooms, `401`–`430` bathrooms.
+    pub fn alfred_floor_plan_base(self) -> u32 {
+        match self {
+            RoomType::Kitchen => 0,
+            RoomType::LivingRoom => 200,
+            RoomType::Bedroom => 300,
+            RoomType::Bathroom => 400,
+        }
+    }
+
     /// The name in generated scene names and on the command line: `kitchen`, `living_room`.
     pub fn slug(self) -> &'static str {
         match self {

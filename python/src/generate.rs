@@ -59,6 +59,7 @@ pub fn generate(
         .num_threads(jobs)
         .build()
         .map_err(|e| value_error(e.to_string()))?;
+    let scene_nums = splits.floor_plan_numbers();
     let source = match &scenes {
         Some(p) => std::path::absolute(p)
             .unwrap_or_else(|_| p.clone())
@@ -86,6 +87,7 @@ pub fn generate(
                 seed,
                 shard,
                 scenes: &loaded,
+                scene_nums: &scene_nums,
                 config: &config,
                 frames,
                 labels,

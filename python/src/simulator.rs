@@ -3,7 +3,7 @@
 //! [`step_batch`] steps many on native threads in one call.
 
 use std::path::PathBuf;
-use std::sync::{Arc, Mutex, MutexGuard};
+use std::sync::{Mutex, MutexGuard};
 
 use hearth_api::{Action, Mask, Metadata, StepResult, Target, TaskParams};
 use pyo3::prelude::*;
@@ -11,7 +11,8 @@ use pyo3::types::PyBytes;
 use sim::env::{Env, EnvConfig};
 use sim::navigation::AgentConfig;
 use sim::render::{RenderConfig, RendererKind};
-use sim::{AgentPose, LoadOptions, Scene};
+use sim::splits::SceneRef;
+use sim::{AgentPose, LoadOptions};
 
 use crate::dataset::Dataset;
 use crate::errors::{sim_error, value_error};
@@ -22,6 +23,8 @@ use crate::thor_metadata::{LastAction, Screen, ThorIds, ThorSnapshot};
 struct Inner {
     env: Env,
     scenes: Option<PathBuf>,
+    /// The manifest reference the scene was loaded by, if any.
+    reference: Option<SceneRef>,
     task: Option<TaskParams>,
     thor_ids: ThorIds,
 }
@@ -154,14 +157,16 @@ impl Simulator {
         };
         let scene_name = scene.to_string();
         let scenes2 = scenes.clone();
-        let env = py.detach(move || -> PyResult<Env> {
-            let scene = crate::scenes::load(&scene_name, scenes2.as_deref(), &options)?;
-            Env::new(config, scene, seed).map_err(sim_error)
+        let (env, reference) = py.detach(move || -> PyResult<(Env, Option<SceneRef>)> {
+            let loaded = crate::scenes::load(&scene_name, scenes2.as_deref(), &options)?;
+            let env = Env::new(config, loaded.scene, seed).map_err(sim_error)?;
+            Ok((env, loaded.reference))
         })?;
         Ok(Simulator {
             inner: Mutex::new(Inner {
                 env,
                 scenes,
+                reference,
                 task: None,
                 thor_ids: ThorIds::default(),
             }),
@@ -175,13 +180,15 @@ impl Simulator {
         let scene = scene.map(str::to_string);
         py.detach(|| {
             let mut inner = self.lock();
-            let next: Arc<Scene> = match &scene {
+            let next = match &scene {
                 Some(name) => {
                     let options = LoadOptions {
                         agent: inner.env.config().agent.clone(),
                         ..LoadOptions::default()
                     };
-                    crate::scenes::load(name, inner.scenes.as_deref(), &options)?
+                    let loaded = crate::scenes::load(name, inner.scenes.as_deref(), &options)?;
+                    inner.reference = loaded.reference;
+                    loaded.scene
                 }
                 None => inner.env.scene().clone(),
             };
@@ -321,6 +328,46 @@ impl Simulator {
         })
     }
 
+    /// ALFRED's `SetObjectPoses` as Hearth can honour it: objects are not moved one by one, but
+    /// when every pose (object id, x, y, z) is where this layout or another layout of the same
+    /// floor plan has it, the simulator is now on that layout (reset to its start). Returns the
+    /// layout's name, or raises `ValueError` naming an object that is elsewhere.
+    fn restore_layout(
+        &self,
+        py: Python<'_>,
+        poses: Vec<(String, f32, f32, f32)>,
+    ) -> PyResult<String> {
+        py.detach(|| {
+            let mut inner = self.lock();
+            let current = inner.env.scene().clone();
+            let Err(why) = crate::scenes::poses_match(&current, &poses) else {
+                return Ok(current.name.clone());
+            };
+            let options = LoadOptions {
+                agent: inner.env.config().agent.clone(),
+                ..LoadOptions::default()
+            };
+            let found = match &inner.reference {
+                Some(r) => {
+                    crate::scenes::layout_with(r, &poses, inner.scenes.as_deref(), &options)?
+                }
+                None => None,
+            };
+            let Some(scene) = found else {
+                return Err(value_error(format!(
+                    "{why}, and no other layout of this floor plan has every object where the \
+                     poses put it (Hearth cannot move objects one by one: author the poses in a \
+                     scene file)"
+                )));
+            };
+            let seed = inner.env.seed();
+            let name = scene.name.clone();
+            inner.env.reset(scene, seed);
+            inner.restart_ids();
+            Ok(name)
+        })
+    }
+
     /// Per entity (metadata order): whether it has left the world (a sliced whole, say).
     fn removed(&self) -> Vec<bool> {
         let inner = self.lock();
@@ -349,6 +396,7 @@ impl Simulator {
             let (traj, scene) = dataset.episode(index)?;
             let mut inner = self.lock();
             inner.env.start_episode(scene, &traj).map_err(sim_error)?;
+            inner.reference = Some(traj.scene.hearth_scene.clone());
             inner.restart_ids();
             inner.task = Some(traj.task());
             std::fs::read_to_string(&path)

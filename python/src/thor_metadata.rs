@@ -190,8 +190,9 @@ pub struct Screen {
     pub fov_deg: f32,
 }
 
-/// `m` as AI2-THOR's metadata JSON (`actionReturn` null), leaving out entities that have left
-/// the world (`removed[i]`).
+/// `m` as AI2-THOR's metadata JSON (`actionReturn` null). Entities that have left the world
+/// (`removed[i]`: a sliced whole) stay listed, as AI2-THOR keeps them, never visible and in no
+/// receptacle, so that `isSliced` can be read off them.
 pub fn to_json(
     m: &Metadata,
     ids: &[String],
@@ -214,17 +215,21 @@ pub fn to_json(
         .objects
         .iter()
         .enumerate()
-        .filter(|(i, _)| !removed.get(*i).copied().unwrap_or(false))
         .map(|(i, o)| {
             let s = &o.state;
-            let parents: Vec<String> = o.parent_receptacles.iter().map(thor).collect();
+            let gone = removed.get(i).copied().unwrap_or(false);
+            let parents: Vec<String> = if gone {
+                Vec::new()
+            } else {
+                o.parent_receptacles.iter().map(thor).collect()
+            };
             ThorObject {
                 object_id: ids.get(i).map(String::as_str).unwrap_or(o.id.as_str()),
                 object_type: &o.object_type,
                 name: o.id.as_str(),
                 position: o.position.into(),
                 rotation: yaw(o.rotation_deg),
-                visible: o.visible.unwrap_or(false),
+                visible: !gone && o.visible.unwrap_or(false),
                 distance: o.distance_m,
                 pickupable: o.pickupable,
                 receptacle: o.receptacle,
@@ -302,7 +307,13 @@ pub struct ThorSnapshot {
 impl ThorSnapshot {
     /// AI2-THOR's metadata as JSON text (`actionReturn` null).
     fn json(&self) -> String {
-        to_json(&self.metadata, &self.ids, &self.removed, &self.last, &self.screen)
+        to_json(
+            &self.metadata,
+            &self.ids,
+            &self.removed,
+            &self.last,
+            &self.screen,
+        )
     }
 
     /// Whether the action succeeded (`lastActionSuccess`), without writing the rest.

@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::error::SimError;
+use hearth_api::RoomType;
 pub use hearth_api::SceneRef;
 
 use crate::load::{LoadOptions, load_scene, load_scene_str};
@@ -45,6 +46,50 @@ pub fn is_split_name(name: &str) -> bool {
 pub const FOLDER_SPLIT: &str = "all";
 
 impl Splits {
+    /// ALFRED's floor plan numbers (`FloorPlan<n>`): per room type, the manifest's floor plans
+    /// in order of first appearance, the splits taken train, valid_seen, valid_unseen,
+    /// test_unseen, then any others by name, numbered from the room type's base (kitchens 1,
+    /// living rooms 201, bedrooms 301, bathrooms 401). Files are their own floor plan; a
+    /// generated layout shares its floor plan's number.
+    pub fn floor_plan_numbers(&self) -> BTreeMap<SceneRef, u32> {
+        let mut names: Vec<&String> = self.splits.keys().collect();
+        let rank = |n: &str| {
+            SPLIT_NAMES
+                .iter()
+                .position(|s| *s == n)
+                .unwrap_or(SPLIT_NAMES.len())
+        };
+        names.sort_by_key(|n| (rank(n), n.as_str()));
+        let mut next: BTreeMap<RoomType, u32> = BTreeMap::new();
+        let mut out = BTreeMap::new();
+        for name in names {
+            for r in &self.splits[name] {
+                let plan = r.floor_plan();
+                if out.contains_key(&plan) {
+                    continue;
+                }
+                let Some(room) = self.room_of(&plan) else {
+                    continue;
+                };
+                let k = next.entry(room).or_insert(0);
+                *k += 1;
+                out.insert(plan, room.alfred_floor_plan_base() + *k);
+            }
+        }
+        out
+    }
+
+    /// A floor plan's room type: a generated one's own, a file's from its scene's `room_type`.
+    fn room_of(&self, r: &SceneRef) -> Option<RoomType> {
+        match r {
+            SceneRef::Generated { room, .. } => Some(*room),
+            SceneRef::File(f) => {
+                let text = std::fs::read_to_string(self.dir.join(f)).ok()?;
+                Some(crate::load::parse_scene_file_str(&text, f).ok()?.room_type)
+            }
+        }
+    }
+
     /// A manifest of the scene files `files` of folder `dir`, all in the split [`FOLDER_SPLIT`].
     pub fn of_files(dir: &Path, files: &[PathBuf]) -> Splits {
         let refs = files
@@ -174,6 +219,25 @@ impl Splits {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_bundled_floor_plans_are_numbered_as_alfreds() {
+        let splits = Splits::load(&crate::load::bundled_scenes_dir().join("splits.ron")).unwrap();
+        let nums = splits.floor_plan_numbers();
+        assert_eq!(nums.len(), 120);
+        let mut sorted: Vec<u32> = nums.values().copied().collect();
+        sorted.sort_unstable();
+        let want: Vec<u32> = [0, 200, 300, 400]
+            .iter()
+            .flat_map(|base| (1..=30).map(move |k| base + k))
+            .collect();
+        assert_eq!(sorted, want);
+        assert_eq!(nums[&SceneRef::File("kitchen_1.ron".into())], 1);
+        // valid_seen's layouts share their train floor plan's number.
+        for r in splits.scenes("valid_seen") {
+            assert!(nums.contains_key(&r.floor_plan()));
+        }
+    }
 
     fn manifest(body: &str) -> Result<(), String> {
         let splits: Splits = ron::from_str(&format!("Splits(version: 1, splits: {{{body}}})"))

@@ -93,6 +93,7 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
     config.render.colour = args.frames;
     let (jobs, pool) = super::worker_pool(args.jobs)?;
     let scenes = pool.install(|| load_scenes(&splits, &refs))?;
+    let scene_nums = splits.floor_plan_numbers();
     let spec = GenSpec {
         out: &args.out,
         split: &args.split,
@@ -100,6 +101,7 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
         seed: args.seed,
         shard: (args.shard.index, args.shard.count),
         scenes: &scenes,
+        scene_nums: &scene_nums,
         config: &config,
         frames: args.frames,
         labels: args.labels,

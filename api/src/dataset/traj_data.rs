@@ -48,6 +48,11 @@ pub struct PddlParams {
 pub struct TrajScene {
     /// The scene's name (`kitchen_1`, `gen_kitchen_27`).
     pub floor_plan: String,
+    /// ALFRED's floor plan number (kitchens 1–30, living rooms 201–230, bedrooms 301–330,
+    /// bathrooms 401–430; `FloorPlan<n>`), from the order of the splits manifest; absent in
+    /// datasets written before it existed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scene_num: Option<u32>,
     /// The episode's seed (it drew the task and the start pose).
     pub random_seed: u64,
     /// Where the agent starts: `{"action": "TeleportFull", x, y, z, rotation, horizon}`.

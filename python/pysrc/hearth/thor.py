@@ -16,7 +16,6 @@ metadata keys are supported, approximated (and how) or absent.
 from __future__ import annotations
 
 import json
-import math
 import zlib
 from typing import Any, Dict, List, Optional, Tuple
 
@@ -400,24 +399,23 @@ class Controller:
         return self._observed(args["action"], action_return=cells)
 
     def _do_SetObjectPoses(self, args: dict) -> Event:
-        """Approximated: Hearth's objects stay where the scene put them. Succeeds when every pose
-        given is where that object already is (as when replaying Hearth's own datasets), and
-        fails naming the first object that would have to move."""
-        by_name = {o["name"]: o for o in self.last_event.metadata["objects"]}
-        by_id = {o["objectId"]: o for o in self.last_event.metadata["objects"]}
+        """Approximated: Hearth does not move objects one by one. When every pose given is where
+        this layout, or another layout of the same floor plan, has that object (as for every
+        episode of a Hearth dataset restored after `reset("FloorPlanN")`), the scene is now that
+        layout; otherwise the action fails, naming an object that is elsewhere."""
+        names = {o["objectId"]: o["name"] for o in self.last_event.metadata["objects"]}
+        poses = []
         for pose in args.get("objectPoses", []):
-            name = pose.get("objectName", "")
-            o = by_name.get(name) or by_id.get(name)
-            if o is None:
-                return self._fail("SetObjectPoses", f"no object named {name} in this scene")
-            p, q = pose.get("position", {}), o["position"]
-            d = math.dist([p.get(k, 0.0) for k in "xyz"], [q[k] for k in "xyz"])
-            if d > 0.05:
-                return self._fail(
-                    "SetObjectPoses",
-                    f"{name} would move {d:.2f} m: Hearth cannot move objects by API "
-                    "(author the pose in the scene file)",
-                )
+            name = str(pose.get("objectName", ""))
+            p = pose.get("position", {})
+            poses.append((names.get(name, name), float(p.get("x", 0.0)), float(p.get("y", 0.0)),
+                          float(p.get("z", 0.0))))
+        try:
+            layout = self._sim.restore_layout(poses)
+        except ValueError as e:
+            return self._fail("SetObjectPoses", str(e))
+        self._scene = layout
+        self._ids = _Ids(self._sim)
         return self._observed("SetObjectPoses")
 
     def _do_SetObjectToggles(self, args: dict) -> Event:

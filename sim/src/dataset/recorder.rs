@@ -254,6 +254,8 @@ fn finish(
     } = solved;
     let scene_info = TrajScene {
         floor_plan: scene.name.clone(),
+        // Numbered by the manifest, which the writer knows (`output::write_episode`).
+        scene_num: None,
         random_seed: seed,
         init_action: InitAction {
             action: "TeleportFull".into(),

@@ -56,6 +56,8 @@ pub struct GenSpec<'a> {
     /// (index, count): make the indices `i` with `i mod count = index`.
     pub shard: (u64, u64),
     pub scenes: &'a [(SceneRef, Arc<Scene>)],
+    /// ALFRED's floor plan numbers (`Splits::floor_plan_numbers`), written as `scene_num`.
+    pub scene_nums: &'a BTreeMap<SceneRef, u32>,
     pub config: &'a EnvConfig,
     pub frames: bool,
     pub labels: bool,
@@ -135,7 +137,11 @@ pub fn generate_split(
                     }
                 };
                 let (marker, error) = match recorded {
-                    Ok(rec) => (write_episode(spec.out, spec.split, rec, spec.labels)?, None),
+                    Ok(mut rec) => {
+                        let plan = rec.traj.scene.hearth_scene.floor_plan();
+                        rec.traj.scene.scene_num = spec.scene_nums.get(&plan).copied();
+                        (write_episode(spec.out, spec.split, rec, spec.labels)?, None)
+                    }
                     Err(e) => (marker.expect("made above for a failure"), Some(e)),
                 };
                 let path = dataset.marker(spec.split, index);
