@@ -43,6 +43,9 @@ enum Command {
     /// Train MCR-Agent's policies by imitation on a dataset's demonstrations.
     #[command(subcommand)]
     Train(commands::train::TrainCommand),
+    /// Hearth's data in other tools' formats (ALFRED's layout files).
+    #[command(subcommand)]
+    Export(commands::export::ExportCommand),
 }
 
 fn main() -> ExitCode {
@@ -73,6 +76,7 @@ fn main() -> ExitCode {
         Command::Lang(cmd) => commands::lang::run(cmd),
         Command::Perception(cmd) => commands::perception::run(cmd),
         Command::Train(cmd) => commands::train::run(cmd),
+        Command::Export(cmd) => commands::export::run(cmd),
     };
     match result {
         Ok(code) => code,

@@ -16,6 +16,14 @@ impl fmt::Display for ObjectId {
     }
 }
 
+/// AI2-THOR's form of an object id, `Type|+x.xx|+y.yy|+z.zz` from a position in metres (the
+/// form ALFRED's code parses; the Python `Controller` and `hearth export alfred-layouts` name
+/// objects so, from their pose at the episode's start).
+pub fn thor_object_id(object_type: &str, position: glam::Vec3) -> String {
+    let p = position;
+    format!("{object_type}|{:+06.2}|{:+06.2}|{:+06.2}", p.x, p.y, p.z)
+}
+
 impl ObjectId {
     /// The id as a string slice.
     pub fn as_str(&self) -> &str {

@@ -34,7 +34,7 @@ pub use annotation::Annotation;
 pub use demonstration::{Demonstration, LowAction};
 pub use error::ApiError;
 pub use files::write_atomic;
-pub use ids::{InstanceId, ObjectId};
+pub use ids::{InstanceId, ObjectId, thor_object_id};
 pub use image::{Frame, RgbView};
 pub use mask_class::{MASK_CLASS_NAMES, MaskClass};
 pub use metadata::{AgentMetadata, Metadata, ObjectMetadata, StepResult};

@@ -9,6 +9,7 @@ pub enum NpyDtype {
     U8,
     U16,
     F16,
+    F32,
 }
 
 impl NpyDtype {
@@ -18,6 +19,7 @@ impl NpyDtype {
             NpyDtype::U8 => "|u1",
             NpyDtype::U16 => "<u2",
             NpyDtype::F16 => "<f2",
+            NpyDtype::F32 => "<f4",
         }
     }
 
@@ -26,6 +28,7 @@ impl NpyDtype {
         match self {
             NpyDtype::U8 => 1,
             NpyDtype::U16 | NpyDtype::F16 => 2,
+            NpyDtype::F32 => 4,
         }
     }
 }
@@ -75,6 +78,17 @@ pub fn write_npy_f16(shape: &[usize], data: &[f32]) -> Vec<u8> {
 }
 
 /// The `.npy` 1.0 file of `bytes` with `dtype` and `shape`.
+/// Encodes a C-ordered `f32` array of `shape` as `.npy` version 1.0 (little-endian, `<f4`).
+pub fn write_npy_f32(shape: &[usize], data: &[f32]) -> Vec<u8> {
+    assert_eq!(
+        shape.iter().product::<usize>(),
+        data.len(),
+        "shape does not match the data"
+    );
+    let bytes: Vec<u8> = data.iter().flat_map(|v| v.to_le_bytes()).collect();
+    npy_with_header(NpyDtype::F32, shape, &bytes)
+}
+
 fn npy_with_header(dtype: NpyDtype, shape: &[usize], bytes: &[u8]) -> Vec<u8> {
     let dims: Vec<String> = shape.iter().map(|d| d.to_string()).collect();
     let tuple = if dims.len() == 1 {
@@ -116,7 +130,7 @@ pub fn read_npy(bytes: &[u8], origin: &str) -> Result<NpyArray, ApiError> {
     if header.contains("'fortran_order': True") {
         return Err(bad("only C-ordered arrays are supported"));
     }
-    let dtype = [NpyDtype::U8, NpyDtype::U16, NpyDtype::F16]
+    let dtype = [NpyDtype::U8, NpyDtype::U16, NpyDtype::F16, NpyDtype::F32]
         .into_iter()
         .find(|d| header.contains(&format!("'{}'", d.descr())))
         .ok_or_else(|| bad("only u8, little-endian u16 and f16 arrays are supported"))?;

@@ -4,6 +4,7 @@ pub mod bench;
 pub mod dataset;
 pub mod dataset_dir;
 pub mod eval;
+pub mod export;
 pub mod features;
 pub mod generate;
 pub mod lang;

@@ -9,7 +9,14 @@ called from Python with no server, X display or GPU.
 - `hearth.Simulator`, `hearth.Dataset`: the native classes all of it is built on.
 """
 
-from ._hearth import (
+import os as _os
+import tempfile as _tempfile
+
+# Mesa's drivers look for a display and complain when XDG_RUNTIME_DIR is unset, as on headless
+# machines; Hearth renders off-screen, so point it at the temporary folder (as the binary does).
+_os.environ.setdefault("XDG_RUNTIME_DIR", _tempfile.gettempdir())
+
+from ._hearth import (  # noqa: E402
     Dataset,
     Simulator,
     __version__,
@@ -17,7 +24,7 @@ from ._hearth import (
     bundled_scenes_dir,
     step_batch,
 )
-from .benchmark import eval, gen  # noqa: A004 - hearth.eval is the benchmark's verb
+from .benchmark import eval, gen  # noqa: A004, E402 - hearth.eval is the benchmark's verb
 
 __all__ = [
     "Dataset",

@@ -1,12 +1,14 @@
 //! Output: what people look at (PNG frames, colour-mapped depth, instance masks, top-down maps,
 //! GIFs, charts) and the dataset folders `hearth gen` writes.
 
+mod alfred_layouts;
 mod chart;
 mod dataset_writer;
 mod files;
 mod image;
 mod map;
 
+pub use alfred_layouts::{AlfredLayout, alfred_layout, write_alfred_layout};
 pub use chart::{Series, line_chart, stacked};
 pub use dataset_writer::{
     GenReport, GenSpec, MAX_ATTEMPTS, SplitSummary, dataset_splits, generate_split, pending,
