@@ -459,3 +459,47 @@ fn regression_scene_render_map_refused_the_invalid_scene_whose_problem_it_would_
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn eval_format_alfred_writes_alfreds_results_file_beside_hearths() {
+    let data = common::temp_dir("eval_format_alfred");
+    let d = data.display().to_string();
+    common::hearth_ok(&[
+        "gen",
+        "--split",
+        "valid_seen",
+        "--episodes",
+        "7",
+        "--out",
+        &d,
+    ]);
+    let out = data.join("results.json");
+    let o = out.display().to_string();
+    common::hearth_ok(&[
+        "eval",
+        "--agent",
+        "expert",
+        "--data",
+        &d,
+        "--split",
+        "valid_seen",
+        "--no-subgoals",
+        "--out",
+        &o,
+        "--format",
+        "alfred",
+    ]);
+    let hearth: serde_json::Value = serde_json::from_slice(&std::fs::read(&out).unwrap()).unwrap();
+    let alfred: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(data.join("results_alfred.json")).unwrap()).unwrap();
+    let all = &alfred["results"]["all"];
+    assert_eq!(all["success"]["num_evals"], 7);
+    assert_eq!(all["success"]["success_rate"], 1.0);
+    assert_eq!(alfred["successes"].as_array().unwrap().len(), 7);
+    assert_eq!(alfred["failures"].as_array().unwrap().len(), 0);
+    let pc = all["postcondition_success"]["postcondition_success_rate"]
+        .as_f64()
+        .unwrap();
+    assert!((pc * 100.0 - hearth["gc"].as_f64().unwrap()).abs() < 1e-9);
+    assert!(alfred["successes"][0]["goal_instr"].as_str().unwrap().len() > 3);
+}

@@ -22,7 +22,8 @@ def expert_actions(env, info):
     traj = json.load(open(env.dataset.path(info["episode_index"])))
     for low in traj["plan"]["low_actions"]:
         api = low["api_action"]
-        yield ACTIONS.index(api["action"]), api.get("objectId")
+        # PutObject names the held object in objectId and the receptacle in receptacleObjectId.
+        yield ACTIONS.index(api["action"]), api.get("receptacleObjectId") or api.get("objectId")
 
 
 def mask_of(obs, object_id):

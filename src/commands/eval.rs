@@ -52,6 +52,16 @@ pub enum Annotations {
     All,
 }
 
+/// Which results files `hearth eval` writes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum ResultsFormat {
+    /// Hearth's results.json only.
+    #[default]
+    Hearth,
+    /// Hearth's and ALFRED's.
+    Alfred,
+}
+
 #[derive(Args)]
 pub struct EvalArgs {
     /// Which agent to run.
@@ -67,6 +77,11 @@ pub struct EvalArgs {
     /// results are written, so a killed run resumes where it stopped.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// With `alfred`, also write ALFRED's results file (`eval_task.py`'s: per-episode entries
+    /// under successes/failures, fractions under its nested keys) beside `--out`, as
+    /// `<out stem>_alfred.json`.
+    #[arg(long, value_enum, default_value = "hearth")]
+    pub format: ResultsFormat,
     /// Write each episode's frames as DIR/<task_id>/NNNN.png and DIR/<task_id>.gif.
     #[arg(long)]
     pub save_frames: Option<PathBuf>,
@@ -138,6 +153,7 @@ impl EvalArgs {
             data,
             split,
             out: None,
+            format: ResultsFormat::Hearth,
             save_frames: None,
             limit: None,
             no_subgoals: false,
@@ -302,6 +318,20 @@ pub fn evaluate(args: &EvalArgs, factory: &dyn AgentFactory) -> anyhow::Result<S
     if let Some(out) = &args.out {
         write_atomic(out, serde_json::to_string_pretty(&metrics)?.as_bytes())?;
         println!("wrote {}", out.display());
+        if args.format == ResultsFormat::Alfred {
+            let goals: std::collections::BTreeMap<String, String> = trajs
+                .iter()
+                .map(|t| {
+                    let goal = t.turk_annotations.anns.first().map(|a| a.task_desc.clone());
+                    (t.task_id.clone(), goal.unwrap_or_default())
+                })
+                .collect();
+            let alfred = sim::metrics::alfred_results(&metrics, &goals);
+            let stem = out.file_stem().unwrap_or_default().to_string_lossy();
+            let path = out.with_file_name(format!("{stem}_alfred.json"));
+            write_atomic(&path, serde_json::to_string_pretty(&alfred)?.as_bytes())?;
+            println!("wrote {} (ALFRED's format)", path.display());
+        }
         if let Some(d) = &hooks.parts {
             std::fs::remove_dir_all(d).with_context(|| d.display().to_string())?;
         }

@@ -75,6 +75,13 @@ pub struct InitAction {
     pub z: f32,
     pub rotation: f32,
     pub horizon: f32,
+    /// ALFRED's `rotateOnTeleport` (always true: the rotation is part of the pose).
+    #[serde(default = "always", rename = "rotateOnTeleport")]
+    pub rotate_on_teleport: bool,
+}
+
+fn always() -> bool {
+    true
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -147,8 +154,9 @@ pub struct DiscreteLow {
     pub args: LowArgs,
 }
 
-/// Interaction arguments: the target's bounding box `[x1, y1, x2, y2]` in the frame and its
-/// mask as `[start, length]` runs over the row-major frame. Empty for navigation.
+/// Interaction arguments: the target's bounding box `[x1, y1, x2, y2]` in the frame (the end
+/// exclusive, as ALFRED reads it) and its mask as `[start, length]` runs over the row-major
+/// frame. Empty for navigation.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct LowArgs {
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -157,12 +165,30 @@ pub struct LowArgs {
     pub mask: Option<Vec<[u32; 2]>>,
 }
 
+/// The action as AI2-THOR's API takes it, in ALFRED's spelling: interactions name `objectId`;
+/// `PutObject` names the held object there and the receptacle in `receptacleObjectId` (ai2thor
+/// 2.1's form; files written before Hearth followed it name the receptacle in `objectId`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct ApiAction {
     pub action: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub object_id: Option<ObjectId>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub receptacle_object_id: Option<ObjectId>,
+    /// ALFRED writes `forceAction: true` on every action.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force_action: Option<bool>,
+    /// ALFRED writes `placeStationary: true` on `PutObject`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub place_stationary: Option<bool>,
+}
+
+impl ApiAction {
+    /// The object the action resolved to: the receptacle for `PutObject`, else `objectId`.
+    pub fn target(&self) -> Option<&ObjectId> {
+        self.receptacle_object_id.as_ref().or(self.object_id.as_ref())
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -216,7 +242,7 @@ impl TrajData {
                 high_idx: k,
                 discrete_action: DiscreteHigh {
                     action: s.kind.name().into(),
-                    args: s.args.iter().map(|a| a.to_lowercase()).collect(),
+                    args: s.args.iter().map(|a| alfred_arg(a)).collect(),
                 },
                 planner_action: PlannerAction {
                     action: s.kind.name().into(),
@@ -240,10 +266,19 @@ impl TrajData {
                 types: Vec::new(),
             },
         });
+        let mut held: Option<ObjectId> = None;
         let low_actions = demo
             .actions
             .iter()
-            .map(|a| low_json(a, info.frame_width))
+            .map(|a| {
+                let json = low_json(a, held.as_ref(), info.frame_width);
+                match a.action {
+                    Action::PickupObject { .. } => held = a.object_id.clone(),
+                    Action::PutObject { .. } => held = None,
+                    _ => {}
+                }
+                json
+            })
             .collect();
         TrajData {
             task_id: format!("trial_H{}_{:06}", info.split, info.index),
@@ -383,7 +418,7 @@ impl TrajData {
                 Ok(LowAction {
                     high_idx: a.high_idx,
                     action,
-                    object_id: a.api_action.object_id.clone(),
+                    object_id: a.api_action.target().cloned(),
                 })
             })
             .collect()
@@ -415,31 +450,61 @@ impl TrajData {
     }
 }
 
-fn low_json(a: &LowAction, width: u32) -> LowActionJson {
-    let (args, name) = match a.action.target() {
-        Some(Target::Mask(m)) => (
-            LowArgs {
-                bbox: bbox(m, width),
-                mask: Some(m.runs.clone()),
-            },
-            a.action.name(),
-        ),
-        _ => (LowArgs::default(), a.action.name()),
+/// A high-level argument as ALFRED writes it: lower case, and the object rather than its slice
+/// (`apple` for `AppleSliced`).
+fn alfred_arg(arg: &str) -> String {
+    let lower = arg.to_lowercase();
+    match lower.strip_suffix("sliced") {
+        Some(object) if !object.is_empty() => object.to_string(),
+        _ => lower,
+    }
+}
+
+/// A low-level action's name in ALFRED's `discrete_action` vocabulary: navigation carries its
+/// size (`MoveAhead_25`, `RotateLeft_90`, `LookDown_15`, AI2-THOR's steps); the rest as AI2-THOR.
+fn alfred_low_name(a: &Action) -> &'static str {
+    match a {
+        Action::MoveAhead => "MoveAhead_25",
+        Action::RotateLeft => "RotateLeft_90",
+        Action::RotateRight => "RotateRight_90",
+        Action::LookUp => "LookUp_15",
+        Action::LookDown => "LookDown_15",
+        other => other.name(),
+    }
+}
+
+/// One low-level action as ALFRED records it; `held` is the object in the hand before it.
+fn low_json(a: &LowAction, held: Option<&ObjectId>, width: u32) -> LowActionJson {
+    let args = match a.action.target() {
+        Some(Target::Mask(m)) => LowArgs {
+            bbox: bbox(m, width),
+            mask: Some(m.runs.clone()),
+        },
+        _ => LowArgs::default(),
     };
+    let put = matches!(a.action, Action::PutObject { .. });
     LowActionJson {
         high_idx: a.high_idx,
         discrete_action: DiscreteLow {
-            action: name.into(),
+            action: alfred_low_name(&a.action).into(),
             args,
         },
         api_action: ApiAction {
-            action: name.into(),
-            object_id: a.object_id.clone(),
+            action: a.action.name().into(),
+            object_id: if put {
+                held.cloned()
+            } else {
+                a.object_id.clone()
+            },
+            receptacle_object_id: if put { a.object_id.clone() } else { None },
+            force_action: Some(true),
+            place_stationary: put.then_some(true),
         },
     }
 }
 
-/// The box `[x1, y1, x2, y2]` (inclusive) around a mask's pixels.
+/// The box `[x1, y1, x2, y2]` around a mask's pixels, the end exclusive as ALFRED's
+/// `bbox_to_mask` reads it (`mask[y1:y2, x1:x2]`).
 fn bbox(m: &Mask, width: u32) -> Option<[u32; 4]> {
     let w = width.max(1);
     let mut b: Option<[u32; 4]> = None;
@@ -454,8 +519,8 @@ fn bbox(m: &Mask, width: u32) -> Option<[u32; 4]> {
             (0, w - 1)
         };
         b = Some(match b {
-            None => [x0, y0, x1, y1],
-            Some([a, b_, c, d]) => [a.min(x0), b_.min(y0), c.max(x1), d.max(y1)],
+            None => [x0, y0, x1 + 1, y1 + 1],
+            Some([a, b_, c, d]) => [a.min(x0), b_.min(y0), c.max(x1 + 1), d.max(y1 + 1)],
         });
     }
     b

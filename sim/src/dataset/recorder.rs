@@ -264,6 +264,7 @@ fn finish(
             z: pose.position.y,
             rotation: pose.rotation_deg,
             horizon: pose.horizon_deg,
+            rotate_on_teleport: true,
         },
         object_poses: start_metadata
             .objects

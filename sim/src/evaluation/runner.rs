@@ -138,8 +138,10 @@ fn control(
         if !r.success {
             failures += 1;
             if failures >= limits.max_failures {
+                // ALFRED's evaluation loop stops before counting the action that caused the
+                // last failure in the path length (its `t`); so does Hearth, for equal PLW.
                 return Control {
-                    steps,
+                    steps: steps - 1,
                     failures,
                     stop: StopReason::MaxFailures,
                     done_early: false,

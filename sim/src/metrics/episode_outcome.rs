@@ -32,7 +32,8 @@ pub struct EpisodeOutcome {
     pub gc_total: u32,
     /// The expert's number of low-level actions, L*.
     pub expert_actions: usize,
-    /// Actions the agent took, t (failed ones included; the stop action not).
+    /// The path length t as ALFRED counts it: actions taken, failed ones included, the stop
+    /// action not, nor the action that caused the failure ending the episode at the limit.
     pub steps: usize,
     /// Actions that failed.
     pub failures: usize,
