@@ -397,6 +397,7 @@ fn regression_gen_could_fail_an_index_in_a_scene_that_scene_check_tasks_passed()
             seed: 0,
             scenes: &scenes,
             frames: false,
+            surround: false,
             annotations: 1,
             expert: &expert,
             max_attempts: 0,
@@ -421,4 +422,56 @@ fn regression_gen_could_fail_an_index_in_a_scene_that_scene_check_tasks_passed()
             "{task_type}: the check's draw replays to success"
         );
     }
+}
+
+#[test]
+fn surround_views_are_written_in_mcr_order_and_match_the_environments() {
+    let dir = common::temp_dir("bench-surround");
+    hearth(&[
+        "gen",
+        "--split",
+        "valid_unseen",
+        "--episodes",
+        "1",
+        "--frames",
+        "--surround",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    let episode = dir.join(manifest["splits"]["valid_unseen"][0].as_str().unwrap());
+    let traj = TrajData::load(&episode.join("traj_data.json")).unwrap();
+    let n = traj.plan.low_actions.len() + 1;
+    let read = |name: &str| read_npy_u8(&std::fs::read(episode.join(name)).unwrap(), name).unwrap();
+    let (shape, views) = read("surround.npy");
+    assert_eq!(shape, vec![n, 5, 300, 300, 3]);
+    let (_, frames) = read("frames.npy");
+    let px = 300 * 300 * 3;
+    let view = |t: usize, k: usize| &views[(t * 5 + k) * px..(t * 5 + k + 1) * px];
+    for t in 0..n {
+        assert!(
+            view(t, 2) == &frames[t * px..(t + 1) * px],
+            "the middle view is the frame"
+        );
+    }
+    // At the start, left, up, down and right are the environment's surround views.
+    let splits = Splits::load(&common::repo().join("scenes/splits.ron")).unwrap();
+    let scene = Arc::new(
+        splits
+            .load_scene(&traj.scene.hearth_scene, &LoadOptions::default())
+            .unwrap(),
+    );
+    let mut env = Env::new(config(), scene.clone(), 0).unwrap();
+    env.start_episode(scene, &traj).unwrap();
+    let around = env.surround_views(); // left, right, up, down
+    for (k, f) in [
+        (0, &around[0]),
+        (1, &around[2]),
+        (3, &around[3]),
+        (4, &around[1]),
+    ] {
+        assert!(view(0, k) == f.rgb.as_slice(), "view {k}");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
 }

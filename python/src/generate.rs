@@ -16,8 +16,8 @@ use crate::errors::{sim_error, value_error};
 /// Generates episodes `0..episodes` of `split` into `out` (the indices of shard `shard` =
 /// (index, count)); returns (made, already done, indices with no solvable task).
 #[pyfunction]
-#[pyo3(signature = (split, episodes, out, *, seed=0, scenes=None, frames=false, labels=false,
-    annotations=3, jobs=0, shard=(0, 1), renderer="cpu"))]
+#[pyo3(signature = (split, episodes, out, *, seed=0, scenes=None, frames=false, surround=false,
+    labels=false, annotations=3, jobs=0, shard=(0, 1), renderer="cpu"))]
 #[allow(clippy::too_many_arguments)]
 pub fn generate(
     py: Python<'_>,
@@ -27,6 +27,7 @@ pub fn generate(
     seed: u64,
     scenes: Option<PathBuf>,
     frames: bool,
+    surround: bool,
     labels: bool,
     annotations: usize,
     jobs: usize,
@@ -38,8 +39,10 @@ pub fn generate(
             "shard {shard:?}: need 0 <= index < count"
         )));
     }
-    if labels && !frames {
-        return Err(value_error("labels=True needs frames=True"));
+    if (labels || surround) && !frames {
+        return Err(value_error(
+            "labels=True and surround=True need frames=True",
+        ));
     }
     let splits = crate::scenes::manifest(scenes.as_deref())?;
     let refs = splits.scenes(split).to_vec();
@@ -90,6 +93,7 @@ pub fn generate(
                 scene_nums: &scene_nums,
                 config: &config,
                 frames,
+                surround,
                 labels,
                 annotations,
             };

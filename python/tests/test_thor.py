@@ -183,3 +183,20 @@ def test_depth_and_instances_are_off_unless_asked_for_as_in_ai2thor():
     e = c.step(dict(action="Initialize", renderDepthImage=True, renderClassImage=False,
                     renderObjectImage=True))
     assert e.depth_frame is not None and e.instance_masks
+
+
+def test_bad_input_raises_python_exceptions_or_fails_the_event():
+    with pytest.raises(ValueError, match="no scene"):
+        Controller(scene="no_such_scene")
+    c = Controller(scene="kitchen_1")
+    with pytest.raises(ValueError, match="action name"):
+        c.step(dict(action=5))
+    e = c.step(dict(action="PickupObject"))
+    assert not e.metadata["lastActionSuccess"] and "objectId" in e.metadata["errorMessage"]
+    e = c.step(dict(action="PickupObject", objectId="Nothing|+00.00|+00.00|+00.00"))
+    assert not e.metadata["lastActionSuccess"] and e.metadata["errorMessage"]
+    e = c.step(dict(action="TeleportFull", x=100.0, z=100.0, rotation=0, horizon=0))
+    assert not e.metadata["lastActionSuccess"] and e.metadata["errorMessage"]
+    with pytest.raises((ValueError, TypeError)):
+        c.step(dict(action="TeleportFull", x="far", z=0))
+    assert c.step("MoveBack").metadata["lastActionSuccess"] in (True, False)

@@ -37,6 +37,11 @@ pub struct GenArgs {
     /// u8, the 119 of MOCA) and depth_mm.npy (u16 millimetres), for training perception.
     #[arg(long, requires = "frames")]
     pub labels: bool,
+    /// With --frames, also write the five surround views of every frame as surround.npy
+    /// (uint8 [T, 5, H, W, 3], MCR-Agent's order: left, up, front, down, right), for panoramic
+    /// models.
+    #[arg(long, requires = "frames")]
+    pub surround: bool,
     /// The dataset's seed.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -104,6 +109,7 @@ pub fn run(args: GenArgs) -> anyhow::Result<ExitCode> {
         scene_nums: &scene_nums,
         config: &config,
         frames: args.frames,
+        surround: args.surround,
         labels: args.labels,
         annotations: args.annotations,
     };

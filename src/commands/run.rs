@@ -63,6 +63,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         shard: "0/1".parse().map_err(anyhow::Error::msg)?,
         frames: false,
         labels: false,
+        surround: false,
         seed: 0,
         annotations: 3,
         allow_fewer: false,

@@ -94,6 +94,12 @@ impl DatasetDir {
         episode.join("frames.npy")
     }
 
+    /// The five views of every frame (`gen --surround`), uint8 `[T, 5, H, W, 3]` in MCR-Agent's
+    /// order: left, up, front, down, right.
+    pub fn surround_npy(episode: &Path) -> PathBuf {
+        episode.join("surround.npy")
+    }
+
     /// The episode's per-pixel mask classes (`gen --labels`): `(frames, height, width)` u8,
     /// [`MaskClass`](crate::MaskClass) ids, 0 where no object is.
     pub fn classes_npy(episode: &Path) -> PathBuf {

@@ -33,6 +33,7 @@ def gen(
     seed: int = 0,
     scenes: Optional[str] = None,
     frames: bool = False,
+    surround: bool = False,
     labels: bool = False,
     annotations: int = 3,
     jobs: int = 0,
@@ -40,12 +41,15 @@ def gen(
     allow_fewer: bool = False,
 ) -> dict:
     """Generates episodes `0..episodes` of `split` into the dataset folder `out` (resuming a
-    killed run; `shard=(i, n)` makes only the indices `k` with `k mod n = i`). Returns
+    killed run; `shard=(i, n)` makes only the indices `k` with `k mod n = i`). `frames` adds
+    `frames.npy`, `surround` (with `frames`) `surround.npy` (the five views of every frame,
+    MCR-Agent's order), `labels` (with `frames`) per-pixel classes and depth. Returns
     `{"made", "already_done", "failed"}`; raises `RuntimeError` when some index has no solvable
     task, unless `allow_fewer`."""
     made, done, failed = generate(
         split, episodes, os.fspath(out), seed=seed,
-        scenes=None if scenes is None else os.fspath(scenes), frames=frames, labels=labels,
+        scenes=None if scenes is None else os.fspath(scenes), frames=frames, surround=surround,
+        labels=labels,
         annotations=annotations, jobs=jobs, shard=tuple(shard),
     )
     report = {"made": made, "already_done": done, "failed": list(failed)}

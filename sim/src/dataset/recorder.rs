@@ -31,6 +31,9 @@ pub struct EpisodeRequest<'a> {
     pub scenes: &'a [(SceneRef, Arc<Scene>)],
     /// Capture the frame before every action and after the last.
     pub frames: bool,
+    /// With `frames`, also capture the four surround views (left, right, up, down) at each of
+    /// those poses.
+    pub surround: bool,
     /// Annotations per episode (ALFRED has about three).
     pub annotations: usize,
     pub expert: &'a ExpertConfig,
@@ -43,6 +46,8 @@ pub struct Recording {
     pub traj: TrajData,
     /// The frames, when asked for: one before each action, then the last.
     pub frames: Vec<Frame>,
+    /// The surround views (left, right, up, down) at each frame's pose, when asked for.
+    pub surround: Vec<Vec<Frame>>,
     /// Tasks drawn until one was solved.
     pub attempts: usize,
     /// The mask class of each of the scene's entities, by entity index (background for types
@@ -308,14 +313,15 @@ fn finish(
     };
     let annotations = annotate(&demo, seed, req.annotations);
     let traj = TrajData::from_demonstration(&demo, info, scene_info, annotations);
-    let frames = if req.frames {
-        replay_frames(env, scene.clone(), &traj)?
+    let (frames, surround) = if req.frames {
+        replay_views(env, scene.clone(), &traj, req.surround)?
     } else {
-        Vec::new()
+        (Vec::new(), Vec::new())
     };
     Ok(Recording {
         traj,
         frames,
+        surround,
         attempts,
         entity_classes: entity_classes(scene),
     })
@@ -352,15 +358,30 @@ pub fn replay_frames(
     scene: Arc<Scene>,
     traj: &TrajData,
 ) -> Result<Vec<Frame>, SimError> {
+    replay_views(env, scene, traj, false).map(|(frames, _)| frames)
+}
+
+/// [`replay_frames`], with `surround` also the four surround views (left, right, up, down) at
+/// each of those poses.
+pub fn replay_views(
+    env: &mut Env,
+    scene: Arc<Scene>,
+    traj: &TrajData,
+    surround: bool,
+) -> Result<(Vec<Frame>, Vec<Vec<Frame>>), SimError> {
     let demo = traj.demonstration()?;
     env.start_episode(scene, traj)?;
     let mut frames = Vec::with_capacity(demo.actions.len() + 1);
+    let mut views = Vec::new();
     for (k, a) in demo.actions.iter().enumerate() {
         frames.push(
             env.frame()
                 .cloned()
                 .ok_or_else(|| SimError::Expert("replay needs rendering".into()))?,
         );
+        if surround {
+            views.push(env.surround_views());
+        }
         let r = env.step(&a.action);
         if !r.success {
             return Err(SimError::Expert(format!(
@@ -371,7 +392,10 @@ pub fn replay_frames(
         }
     }
     frames.extend(env.frame().cloned());
-    Ok(frames)
+    if surround {
+        views.push(env.surround_views());
+    }
+    Ok((frames, views))
 }
 
 #[cfg(test)]

@@ -60,6 +60,8 @@ pub struct GenSpec<'a> {
     pub scene_nums: &'a BTreeMap<SceneRef, u32>,
     pub config: &'a EnvConfig,
     pub frames: bool,
+    /// With `frames`, also the five surround views per frame (`surround.npy`).
+    pub surround: bool,
     pub labels: bool,
     pub annotations: usize,
 }
@@ -115,6 +117,7 @@ pub fn generate_split(
                     seed: spec.seed,
                     scenes: spec.scenes,
                     frames: spec.frames,
+                    surround: spec.surround,
                     annotations: spec.annotations,
                     expert: &expert,
                     max_attempts: MAX_ATTEMPTS,
@@ -205,6 +208,9 @@ pub fn write_episode(
         if labels {
             write_labels(&dir, &rec.frames, &rec.entity_classes)?;
         }
+        if !rec.surround.is_empty() {
+            write_surround(&dir, &rec.frames, &rec.surround)?;
+        }
     }
     let path = DatasetDir::traj_data(&dir);
     write_atomic(&path, &json(&traj, &path)?)?;
@@ -218,6 +224,28 @@ pub fn write_episode(
         failure: None,
         anns: traj.turk_annotations.anns.clone(),
     })
+}
+
+/// Writes an episode's `surround.npy`: per frame the five views in MCR-Agent's order (left, up,
+/// front, down, right); `views` holds each frame's left, right, up and down.
+fn write_surround(dir: &Path, frames: &[Frame], views: &[Vec<Frame>]) -> Result<(), SimError> {
+    let (w, h) = (frames[0].width as usize, frames[0].height as usize);
+    let mut all = Vec::with_capacity(frames.len() * 5 * w * h * 3);
+    for (front, v) in frames.iter().zip(views) {
+        let [left, right, up, down] = v.as_slice() else {
+            return Err(SimError::Render(format!(
+                "{} surround views at a pose (want 4)",
+                v.len()
+            )));
+        };
+        for view in [left, up, front, down, right] {
+            all.extend_from_slice(&view.rgb);
+        }
+    }
+    write_atomic(
+        &DatasetDir::surround_npy(dir),
+        &write_npy_u8(&[frames.len(), 5, h, w, 3], &all),
+    )
 }
 
 /// Writes an episode's `classes.npy` and `depth_mm.npy` (see `DatasetDir::classes_npy`).
