@@ -271,11 +271,11 @@ fn evaluation_scores_the_expert_at_100_and_a_random_agent_near_zero() {
         assert_eq!(r[key].as_f64(), Some(100.0), "{key}: {r}");
     }
     assert_eq!(r["by_task_type"].as_object().unwrap().len(), 7);
-    assert!(
-        r["by_subgoal"]["GotoLocation"]["sr"].as_f64() == Some(100.0),
-        "{}",
-        r["by_subgoal"]
-    );
+    // Per subgoal too, path-length weighted: the expert takes exactly its own path.
+    for (kind, rate) in r["by_subgoal"].as_object().unwrap() {
+        assert_eq!(rate["sr"].as_f64(), Some(100.0), "{kind}: {rate}");
+        assert_eq!(rate["plwsr"].as_f64(), Some(100.0), "{kind}: {rate}");
+    }
     // The random agent, in-process: it almost never finishes a task.
     let splits = Splits::load(&common::repo().join("scenes/splits.ron")).unwrap();
     let manifest: serde_json::Value =

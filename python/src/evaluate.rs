@@ -77,7 +77,7 @@ pub fn evaluate(
     if let Some(e) = error.lock().ok().and_then(|mut e| e.take()) {
         return Err(e);
     }
-    let subgoal_results: Vec<(String, bool)> = results
+    let subgoal_results: Vec<sim::metrics::SubgoalOutcome> = results
         .iter()
         .flat_map(|r| r.subgoals.iter().cloned())
         .collect();

@@ -299,7 +299,7 @@ pub fn evaluate(args: &EvalArgs, factory: &dyn AgentFactory) -> anyhow::Result<S
     let results = evaluate_episodes(&trajs, &scenes, &config, factory, &options, &hooks)?;
     hooks.bar.finish_and_clear();
     let seconds = started.elapsed().as_secs_f64();
-    let subgoals: Vec<(String, bool)> = results
+    let subgoals: Vec<sim::metrics::SubgoalOutcome> = results
         .iter()
         .flat_map(|r| r.subgoals.iter().cloned())
         .collect();

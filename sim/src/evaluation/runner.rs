@@ -198,7 +198,7 @@ pub fn run_episode(
 }
 
 /// Leads with the expert's actions up to subgoal `k`, then lets `agent` act until the subgoal
-/// is achieved (true) or it stops or hits a limit (false).
+/// is achieved (true) or it stops or hits a limit (false); with the agent's path length.
 pub fn run_subgoal(
     env: &mut Env,
     scene: Arc<Scene>,
@@ -207,7 +207,7 @@ pub fn run_subgoal(
     k: usize,
     agent: &mut dyn Agent,
     limits: &EvalLimits,
-) -> Result<bool, SimError> {
+) -> Result<(bool, usize), SimError> {
     env.start_episode(scene, traj)?;
     let first = demo.first_action_of(k);
     for (i, a) in demo.actions[..first].iter().enumerate() {
@@ -228,5 +228,5 @@ pub fn run_subgoal(
     let c = control(env, agent, limits, None, &|env: &mut Env| {
         subgoal_done(subgoal, &env.observe())
     });
-    Ok(c.done_early)
+    Ok((c.done_early, c.steps))
 }

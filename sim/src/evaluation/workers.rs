@@ -12,16 +12,16 @@ use crate::agent::{Agent, AgentFactory};
 use crate::dataset::TrajData;
 use crate::env::{Env, EnvConfig};
 use crate::error::SimError;
-use crate::metrics::EpisodeOutcome;
+use crate::metrics::{EpisodeOutcome, SubgoalOutcome};
 use crate::scene::Scene;
 use hearth_api::SceneRef;
 
 /// One episode's result: the whole episode, then each subgoal with the expert leading up to it
-/// (its type's name, and whether the agent completed it).
+/// (its type, whether the agent completed it, its path length and the expert's).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeResult {
     pub outcome: EpisodeOutcome,
-    pub subgoals: Vec<(String, bool)>,
+    pub subgoals: Vec<SubgoalOutcome>,
 }
 
 /// How to evaluate.
@@ -154,7 +154,7 @@ fn evaluate_one(
     let mut subgoals = Vec::new();
     if options.subgoals {
         for k in 0..demo.subgoals.len() {
-            let ok = run_subgoal(
+            let (success, steps) = run_subgoal(
                 &mut w.env,
                 scene.clone(),
                 traj,
@@ -163,7 +163,12 @@ fn evaluate_one(
                 w.agent.as_mut(),
                 &options.limits,
             )?;
-            subgoals.push((demo.subgoals[k].kind.name().to_string(), ok));
+            subgoals.push(SubgoalOutcome {
+                kind: demo.subgoals[k].kind.name().to_string(),
+                success,
+                expert_actions: demo.actions_of(k).count(),
+                steps,
+            });
         }
     }
     let result = EpisodeResult { outcome, subgoals };

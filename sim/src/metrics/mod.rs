@@ -6,4 +6,4 @@ mod split_metrics;
 
 pub use alfred_results::alfred_results;
 pub use episode_outcome::{EpisodeOutcome, StopReason, path_weight};
-pub use split_metrics::{MetricSet, SplitMetrics, SubgoalRate};
+pub use split_metrics::{MetricSet, SplitMetrics, SubgoalOutcome, SubgoalRate};

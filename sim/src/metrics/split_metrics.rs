@@ -48,6 +48,19 @@ impl MetricSet {
     }
 }
 
+/// One subgoal run: the agent takes over from the expert right before subgoal `kind`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SubgoalOutcome {
+    /// The subgoal type's name (`PickupObject`).
+    pub kind: String,
+    /// Whether the agent completed it.
+    pub success: bool,
+    /// The expert's actions for it, L*.
+    pub expert_actions: usize,
+    /// The agent's path length t, counted as for episodes.
+    pub steps: usize,
+}
+
 /// Success of one subgoal type when the agent takes over from the expert right before it.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct SubgoalRate {
@@ -55,6 +68,10 @@ pub struct SubgoalRate {
     pub subgoals: usize,
     /// Share completed, percent.
     pub sr: f64,
+    /// Path-length-weighted SR, percent: Σ s·w·L* / Σ L* over the subgoals, w = L*/max(L*, t)
+    /// (ALFRED's per-subgoal evaluation reports it).
+    #[serde(default)]
+    pub plwsr: f64,
 }
 
 /// What `hearth eval` writes to `results.json`.
@@ -84,7 +101,7 @@ impl SplitMetrics {
         split: &str,
         agent: &str,
         outcomes: Vec<EpisodeOutcome>,
-        subgoals: &[(String, bool)],
+        subgoals: &[SubgoalOutcome],
     ) -> SplitMetrics {
         let all = MetricSet::of(&outcomes);
         let mut by_task_type = BTreeMap::new();
@@ -104,13 +121,20 @@ impl SplitMetrics {
             by_scene.insert(scene.to_string(), MetricSet::of(of_scene));
         }
         let mut by_subgoal: BTreeMap<String, SubgoalRate> = BTreeMap::new();
-        for (kind, ok) in subgoals {
-            let r = by_subgoal.entry(kind.clone()).or_default();
+        let mut weights: BTreeMap<String, (f64, f64)> = BTreeMap::new();
+        for g in subgoals {
+            let r = by_subgoal.entry(g.kind.clone()).or_default();
             r.subgoals += 1;
-            r.sr += f64::from(u8::from(*ok));
+            r.sr += f64::from(u8::from(g.success));
+            let (num, den) = weights.entry(g.kind.clone()).or_default();
+            let l = g.expert_actions as f64;
+            *num += f64::from(u8::from(g.success)) * path_weight(g.expert_actions, g.steps) * l;
+            *den += l;
         }
-        for r in by_subgoal.values_mut() {
+        for (kind, r) in by_subgoal.iter_mut() {
             r.sr = 100.0 * r.sr / r.subgoals as f64;
+            let (num, den) = weights[kind];
+            r.plwsr = hearth_api::percent(num, den);
         }
         let closed = outcomes.iter().filter(|o| o.all_closed).count();
         SplitMetrics {
@@ -171,11 +195,14 @@ impl SplitMetrics {
         }
         if !self.by_subgoal.is_empty() {
             s += &format!(
-                "\n{:<36} {:>8} {:>7}\n",
-                "subgoal (expert leads up to it)", "subgoals", "SR"
+                "\n{:<36} {:>8} {:>7} {:>7}\n",
+                "subgoal (expert leads up to it)", "subgoals", "SR", "PLWSR"
             );
             for (name, r) in &self.by_subgoal {
-                s += &format!("{:<36} {:>8} {:>7.2}\n", name, r.subgoals, r.sr);
+                s += &format!(
+                    "{:<36} {:>8} {:>7.2} {:>7.2}\n",
+                    name, r.subgoals, r.sr, r.plwsr
+                );
             }
         }
         s += &format!(
