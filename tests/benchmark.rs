@@ -475,3 +475,52 @@ fn surround_views_are_written_in_mcr_order_and_match_the_environments() {
     }
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn goto_locations_are_where_the_agent_stands_when_each_subgoal_ends() {
+    let dir = common::temp_dir("bench-locations");
+    hearth(&[
+        "gen",
+        "--split",
+        "valid_seen",
+        "--episodes",
+        "7",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    let splits = Splits::load(&common::repo().join("scenes/splits.ron")).unwrap();
+    for p in manifest["splits"]["valid_seen"].as_array().unwrap() {
+        let traj = TrajData::load(&dir.join(p.as_str().unwrap()).join("traj_data.json")).unwrap();
+        let scene = Arc::new(
+            splits
+                .load_scene(&traj.scene.hearth_scene, &LoadOptions::default())
+                .unwrap(),
+        );
+        let mut env = Env::new(config(), scene.clone(), 0).unwrap();
+        env.start_episode(scene, &traj).unwrap();
+        let demo = traj.demonstration().unwrap();
+        let mut checked = 0;
+        for (k, high) in traj.plan.high_pddl.iter().enumerate() {
+            for a in demo.actions_of(k) {
+                assert!(env.step(&a.action).success);
+            }
+            let Some(location) = &high.planner_action.location else {
+                continue;
+            };
+            let a = env.agent();
+            let want = format!(
+                "loc|{}|{}|{}|{}",
+                (a.position.x / 0.25).round() as i64,
+                (a.position.y / 0.25).round() as i64,
+                (a.rotation_deg / 90.0).round() as i64 % 4,
+                a.horizon_deg.round() as i64
+            );
+            assert_eq!(location, &want, "{} subgoal {k}", traj.task_id);
+            checked += 1;
+        }
+        assert!(checked >= 1, "{}: no GotoLocation", traj.task_id);
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -13,7 +13,7 @@ use crate::annotation::Annotation;
 use crate::demonstration::{Demonstration, LowAction};
 use crate::error::ApiError;
 use crate::ids::ObjectId;
-use crate::pose::AgentPose;
+use crate::pose::{AgentPose, wrap_deg};
 use crate::scene_ref::SceneRef;
 use crate::subgoal::{Subgoal, SubgoalContext, SubgoalKind};
 use crate::task_params::TaskParams;
@@ -139,6 +139,11 @@ pub struct PlannerAction {
     /// Type arguments in AI2-THOR spelling.
     #[serde(default)]
     pub types: Vec<String>,
+    /// For GotoLocation, ALFRED's `location`: where the agent stands when the subgoal ends, as
+    /// `loc|<x>|<z>|<rotation>|<horizon>` (x and z in 0.25 m grid steps, rotation in quarter
+    /// turns, horizon in degrees).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub location: Option<String>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -187,7 +192,9 @@ pub struct ApiAction {
 impl ApiAction {
     /// The object the action resolved to: the receptacle for `PutObject`, else `objectId`.
     pub fn target(&self) -> Option<&ObjectId> {
-        self.receptacle_object_id.as_ref().or(self.object_id.as_ref())
+        self.receptacle_object_id
+            .as_ref()
+            .or(self.object_id.as_ref())
     }
 }
 
@@ -234,6 +241,7 @@ impl TrajData {
         annotations: Vec<Annotation>,
     ) -> TrajData {
         let t = &demo.task;
+        let ends = subgoal_end_poses(demo);
         let mut high_pddl: Vec<HighPddl> = demo
             .subgoals
             .iter()
@@ -249,6 +257,8 @@ impl TrajData {
                     object_id: Some(s.object_id.clone()),
                     held_object_id: s.held_id.clone(),
                     types: s.args.clone(),
+                    location: (s.kind == SubgoalKind::GotoLocation)
+                        .then(|| alfred_location(&ends[k])),
                 },
             })
             .collect();
@@ -264,6 +274,7 @@ impl TrajData {
                 object_id: None,
                 held_object_id: None,
                 types: Vec::new(),
+                location: None,
             },
         });
         let mut held: Option<ObjectId> = None;
@@ -448,6 +459,51 @@ impl TrajData {
         }
         Ok(t)
     }
+}
+
+/// AI2-THOR's navigation steps, which ALFRED's names and locations assume.
+const GRID_M: f32 = 0.25;
+const TURN_DEG: f32 = 90.0;
+const TILT_DEG: f32 = 15.0;
+
+/// Where the agent stands after each subgoal's actions, by subgoal index: the start pose moved
+/// by every navigation action in turn (the demonstration's actions all succeeded).
+fn subgoal_end_poses(demo: &Demonstration) -> Vec<AgentPose> {
+    let mut pose = demo.start;
+    let mut ends = vec![pose; demo.subgoals.len()];
+    for a in &demo.actions {
+        let (forward, right) = (pose.forward(), pose.right());
+        match a.action {
+            Action::MoveAhead => pose.position += forward * GRID_M,
+            Action::MoveBack => pose.position -= forward * GRID_M,
+            Action::MoveRight => pose.position += right * GRID_M,
+            Action::MoveLeft => pose.position -= right * GRID_M,
+            Action::RotateLeft => pose.rotation_deg = wrap_deg(pose.rotation_deg - TURN_DEG),
+            Action::RotateRight => pose.rotation_deg = wrap_deg(pose.rotation_deg + TURN_DEG),
+            Action::LookUp => pose.horizon_deg -= TILT_DEG,
+            Action::LookDown => pose.horizon_deg += TILT_DEG,
+            _ => {}
+        }
+        if let Some(end) = ends.get_mut(a.high_idx) {
+            *end = pose;
+        }
+        // Later subgoals start where this one ended.
+        for later in ends.iter_mut().skip(a.high_idx + 1) {
+            *later = pose;
+        }
+    }
+    ends
+}
+
+/// ALFRED's `loc|x|z|rotation|horizon` for a pose.
+fn alfred_location(p: &AgentPose) -> String {
+    format!(
+        "loc|{}|{}|{}|{}",
+        (p.position.x / GRID_M).round() as i64,
+        (p.position.y / GRID_M).round() as i64,
+        (p.rotation_deg / TURN_DEG).round() as i64 % 4,
+        p.horizon_deg.round() as i64
+    )
 }
 
 /// A high-level argument as ALFRED writes it: lower case, and the object rather than its slice
