@@ -524,3 +524,40 @@ fn goto_locations_are_where_the_agent_stands_when_each_subgoal_ends() {
     }
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn regression_instructions_used_words_alfreds_vocabulary_lacks() {
+    // Digits, "meters", "click" and the plurals "keyses" and "potatos" were written before.
+    let dir = common::temp_dir("bench-vocabulary");
+    hearth(&[
+        "gen",
+        "--split",
+        "train",
+        "--episodes",
+        "140",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    let mut words = std::collections::BTreeSet::new();
+    for p in manifest["splits"]["train"].as_array().unwrap() {
+        let traj = TrajData::load(&dir.join(p.as_str().unwrap()).join("traj_data.json")).unwrap();
+        for a in &traj.turk_annotations.anns {
+            for text in std::iter::once(&a.task_desc).chain(&a.high_descs) {
+                for w in text.split(|c: char| !c.is_alphanumeric()) {
+                    words.insert(w.to_lowercase());
+                }
+            }
+        }
+    }
+    assert!(words.contains("steps") && words.len() > 150, "{words:?}");
+    for w in &words {
+        assert!(!w.chars().any(|c| c.is_ascii_digit()), "a digit: {w}");
+        assert!(
+            !["meters", "click", "keyses", "potatos", "tomatos"].contains(&w.as_str()),
+            "{w}"
+        );
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -313,10 +313,11 @@ fn navigation(demo: &Demonstration, i: usize, w: &mut Words<'_>) -> String {
             let go = if ahead <= 2 {
                 w.pick(AHEAD_SHORT).to_string()
             } else {
-                let metres = ahead as f32 * 0.25;
+                // Numbers in words, and steps rather than metres: ALFRED's vocabulary has
+                // neither digits nor "meters".
                 let d = match w.rng.below(3) {
-                    0 => format!("about {} meters", metres.round().max(1.0)),
-                    1 => format!("{ahead} steps"),
+                    0 => format!("about {} steps", number_word(ahead)),
+                    1 => format!("{} steps", number_word(ahead)),
                     _ => "a few steps".to_string(),
                 };
                 fill(w.pick(AHEAD), &[("d", &d)])
@@ -400,4 +401,13 @@ impl LanguageStats {
             distinct_goals_pct: pct(goals.len(), n),
         }
     }
+}
+
+/// A count of steps in words, as ALFRED's annotators write them ("eight"); past ten, "many"
+/// (ALFRED's instructions have no "eleven" to "twenty").
+fn number_word(n: usize) -> &'static str {
+    const WORDS: [&str; 11] = [
+        "no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
+    ];
+    WORDS.get(n).copied().unwrap_or("many")
 }

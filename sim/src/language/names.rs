@@ -88,7 +88,14 @@ pub fn plural(noun: &str) -> String {
         Some(i) => (&noun[..i], &noun[i..]),
         None => (noun, ""),
     };
-    let head = if head.ends_with('s')
+    // Already plural ("keys"), or plural in -oes ("potatoes", "tomatoes").
+    const PLURAL: [&str; 1] = ["keys"];
+    if PLURAL.contains(&head) {
+        return noun.to_string();
+    }
+    let head = if head.ends_with("ato") {
+        format!("{head}es")
+    } else if head.ends_with('s')
         || head.ends_with("sh")
         || head.ends_with("ch")
         || head.ends_with('x')
@@ -153,6 +160,9 @@ mod tests {
         assert_eq!(plural("knife"), "knives");
         assert_eq!(plural("glass"), "glasses");
         assert_eq!(plural("key chain"), "key chains");
+        assert_eq!(plural("keys"), "keys", "regression: keyses");
+        assert_eq!(plural("potato"), "potatoes", "regression: potatos");
+        assert_eq!(plural("tomato"), "tomatoes");
         assert_eq!(colour_name((210, 25, 30)), "red");
     }
 }

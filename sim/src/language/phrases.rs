@@ -57,7 +57,7 @@ pub const TOGGLE: &[&str] = &[
     "Turn on the {l}",
     "Switch on the {l}",
     "Turn the {l} on",
-    "Click the {l} on",
+    "Flip the {l} on",
     "Switch the {l} on",
 ];
 
