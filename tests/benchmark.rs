@@ -19,6 +19,33 @@ fn config() -> EnvConfig {
     sim::expert::solvability_config()
 }
 
+/// `hearth gen --split <split> --episodes <n> <flags…>` into a fresh folder `name`: the folder
+/// and each episode's `traj_data.json` folder, from its manifest.
+fn generated(name: &str, split: &str, episodes: usize, flags: &[&str]) -> (PathBuf, Vec<PathBuf>) {
+    let dir = common::temp_dir(name);
+    let n = episodes.to_string();
+    let mut args = vec![
+        "gen",
+        "--split",
+        split,
+        "--episodes",
+        &n,
+        "--out",
+        dir.to_str().unwrap(),
+    ];
+    args.extend_from_slice(flags);
+    common::hearth_ok(&args);
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    let episodes = manifest["splits"][split]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| dir.join(p.as_str().unwrap()))
+        .collect();
+    (dir, episodes)
+}
+
 #[test]
 fn every_task_type_a_room_allows_is_solvable_in_every_scene_of_the_splits() {
     let splits = Splits::load(&common::repo().join("scenes/splits.ron")).unwrap();
@@ -426,21 +453,13 @@ fn regression_gen_could_fail_an_index_in_a_scene_that_scene_check_tasks_passed()
 
 #[test]
 fn surround_views_are_written_in_mcr_order_and_match_the_environments() {
-    let dir = common::temp_dir("bench-surround");
-    hearth(&[
-        "gen",
-        "--split",
+    let (dir, episodes) = generated(
+        "bench-surround",
         "valid_unseen",
-        "--episodes",
-        "1",
-        "--frames",
-        "--surround",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
-    let manifest: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
-    let episode = dir.join(manifest["splits"]["valid_unseen"][0].as_str().unwrap());
+        1,
+        &["--frames", "--surround"],
+    );
+    let episode = &episodes[0];
     let traj = TrajData::load(&episode.join("traj_data.json")).unwrap();
     let n = traj.plan.low_actions.len() + 1;
     let read = |name: &str| read_npy_u8(&std::fs::read(episode.join(name)).unwrap(), name).unwrap();
@@ -478,21 +497,10 @@ fn surround_views_are_written_in_mcr_order_and_match_the_environments() {
 
 #[test]
 fn goto_locations_are_where_the_agent_stands_when_each_subgoal_ends() {
-    let dir = common::temp_dir("bench-locations");
-    hearth(&[
-        "gen",
-        "--split",
-        "valid_seen",
-        "--episodes",
-        "7",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
-    let manifest: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    let (dir, episodes) = generated("bench-locations", "valid_seen", 7, &[]);
     let splits = Splits::load(&common::repo().join("scenes/splits.ron")).unwrap();
-    for p in manifest["splits"]["valid_seen"].as_array().unwrap() {
-        let traj = TrajData::load(&dir.join(p.as_str().unwrap()).join("traj_data.json")).unwrap();
+    for episode in &episodes {
+        let traj = TrajData::load(&episode.join("traj_data.json")).unwrap();
         let scene = Arc::new(
             splits
                 .load_scene(&traj.scene.hearth_scene, &LoadOptions::default())
@@ -528,21 +536,10 @@ fn goto_locations_are_where_the_agent_stands_when_each_subgoal_ends() {
 #[test]
 fn regression_instructions_used_words_alfreds_vocabulary_lacks() {
     // Digits, "meters", "click" and the plurals "keyses" and "potatos" were written before.
-    let dir = common::temp_dir("bench-vocabulary");
-    hearth(&[
-        "gen",
-        "--split",
-        "train",
-        "--episodes",
-        "140",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
-    let manifest: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    let (dir, episodes) = generated("bench-vocabulary", "train", 140, &[]);
     let mut words = std::collections::BTreeSet::new();
-    for p in manifest["splits"]["train"].as_array().unwrap() {
-        let traj = TrajData::load(&dir.join(p.as_str().unwrap()).join("traj_data.json")).unwrap();
+    for episode in &episodes {
+        let traj = TrajData::load(&episode.join("traj_data.json")).unwrap();
         for a in &traj.turk_annotations.anns {
             for text in std::iter::once(&a.task_desc).chain(&a.high_descs) {
                 for w in text.split(|c: char| !c.is_alphanumeric()) {
