@@ -19,6 +19,8 @@ pub struct Dataset {
     root: PathBuf,
     split: String,
     episodes: Vec<PathBuf>,
+    /// The scenes manifest or folder the split was made from (`None`: the bundled scenes).
+    scenes_path: Option<PathBuf>,
     splits: Splits,
     scenes: Mutex<HashMap<SceneRef, Arc<Scene>>>,
 }
@@ -101,6 +103,7 @@ impl Dataset {
             root,
             split,
             episodes,
+            scenes_path: scenes,
             splits,
             scenes: Mutex::new(HashMap::new()),
         })
@@ -120,6 +123,13 @@ impl Dataset {
     #[getter]
     fn root(&self) -> PathBuf {
         self.root.clone()
+    }
+
+    /// The scenes manifest or folder the split was made from, as given or as the dataset
+    /// records it (`None`: the bundled scenes).
+    #[getter]
+    fn scenes(&self) -> Option<PathBuf> {
+        self.scenes_path.clone()
     }
 
     /// Episode `index`'s `traj_data.json` path.

@@ -119,3 +119,19 @@ def test_registered_with_gymnasium(dataset_dir):
     env = gymnasium.make("hearth/Alfred-v0", data=str(dataset_dir), split="valid_seen")
     obs, info = env.reset(seed=0)
     assert obs["rgb"].shape == (300, 300, 3) and isinstance(obs["goal"], str) and obs["goal"]
+
+
+def test_a_dataset_of_ones_own_scenes_runs_without_naming_them_again(tmp_path):
+    import shutil
+
+    import hearth
+
+    scenes = tmp_path / "my_scenes"
+    scenes.mkdir()
+    shutil.copy(hearth.bundled_scenes_dir() / "kitchen_2.ron", scenes / "kitchen_2.ron")
+    hearth.gen("all", 2, tmp_path / "d", scenes=scenes)
+    data = Dataset(str(tmp_path / "d"), "all")
+    assert data.scenes is not None and data.scenes.name == "my_scenes"
+    env = AlfredEnv(str(tmp_path / "d"), "all")
+    obs, info = env.reset(options={"index": 1})
+    assert obs["rgb"].shape == (300, 300, 3) and info["task_id"]

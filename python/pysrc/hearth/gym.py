@@ -134,7 +134,7 @@ class AlfredEnv(gymnasium.Env):
                 width=self.width,
                 height=self.height,
                 renderer=self._renderer,
-                scenes=_scenes_of(self.dataset),
+                scenes=self.dataset.scenes,
             )
         traj = json.loads(self._sim.start_episode(self.dataset, int(index)))
         anns = traj["turk_annotations"]["anns"]
@@ -236,15 +236,6 @@ class AlfredEnv(gymnasium.Env):
 def _episode_text(dataset: Dataset, index: int) -> str:
     with open(dataset.path(index), encoding="utf-8") as f:
         return f.read()
-
-
-def _scenes_of(dataset: Dataset) -> Optional[str]:
-    """The scenes a dataset records it was made from (None: the bundled scenes)."""
-    try:
-        with open(f"{dataset.root}/manifest.json", encoding="utf-8") as f:
-            return (json.load(f).get("scenes") or {}).get(dataset.split)
-    except OSError:
-        return None
 
 
 def _mask_bytes(action, k: int, h: int, w: int) -> Optional[bytes]:
