@@ -63,14 +63,7 @@ pub fn generate(
         .build()
         .map_err(|e| value_error(e.to_string()))?;
     let scene_nums = splits.floor_plan_numbers();
-    let source = match &scenes {
-        Some(p) => std::path::absolute(p)
-            .unwrap_or_else(|_| p.clone())
-            .display()
-            .to_string()
-            .into(),
-        None => serde_json::Value::Null,
-    };
+    let source = sim::splits::scenes_source(scenes.as_deref());
     py.detach(|| {
         pool.install(|| {
             let options = LoadOptions::default();

@@ -33,31 +33,11 @@ pub fn bundled_scene_names() -> Vec<String> {
     names
 }
 
-/// The splits manifest `scenes` names, as the command line reads `--scenes`: a manifest file, a
-/// folder holding `splits.ron`, or a folder of scene files (one split, `all`); by default the
-/// bundled one.
+/// The splits manifest `scenes` names, as the command line reads `--scenes` (`Splits::locate`):
+/// a manifest file, a folder holding `splits.ron`, or a folder of scene files (one split,
+/// `all`); by default the bundled one.
 pub fn manifest(scenes: Option<&Path>) -> PyResult<Splits> {
-    let path = match scenes {
-        Some(p) if p.is_dir() && !p.join("splits.ron").is_file() => {
-            let mut files: Vec<PathBuf> = std::fs::read_dir(p)
-                .map_err(|e| value_error(format!("{}: {e}", p.display())))?
-                .filter_map(|e| Some(e.ok()?.path()))
-                .filter(|f| f.extension().is_some_and(|x| x == "ron"))
-                .collect();
-            files.sort();
-            if files.is_empty() {
-                return Err(value_error(format!(
-                    "{}: no scene files (*.ron) and no splits.ron",
-                    p.display()
-                )));
-            }
-            return Ok(Splits::of_files(p, &files));
-        }
-        Some(p) if p.is_dir() => p.join("splits.ron"),
-        Some(p) => p.to_path_buf(),
-        None => sim::load::bundled_scenes_dir().join("splits.ron"),
-    };
-    Splits::load(&path).map_err(sim_error)
+    Splits::locate(scenes).map_err(sim_error)
 }
 
 /// A scene and, when it came from a manifest, the reference it was loaded by (whose other

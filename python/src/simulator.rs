@@ -368,14 +368,6 @@ impl Simulator {
         })
     }
 
-    /// Per entity (metadata order): whether it has left the world (a sliced whole, say).
-    fn removed(&self) -> Vec<bool> {
-        let inner = self.lock();
-        (0..inner.env.entities().len())
-            .map(|i| inner.env.is_removed(i))
-            .collect()
-    }
-
     /// The current scene's name.
     #[getter]
     fn scene_name(&self) -> String {

@@ -315,16 +315,4 @@ impl ThorSnapshot {
             &self.screen,
         )
     }
-
-    /// Whether the action succeeded (`lastActionSuccess`), without writing the rest.
-    #[getter]
-    fn success(&self) -> bool {
-        self.last.success
-    }
-
-    /// Why it failed (`errorMessage`; empty on success).
-    #[getter]
-    fn error(&self) -> String {
-        self.last.error.clone()
-    }
 }

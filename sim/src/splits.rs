@@ -30,6 +30,49 @@ pub struct Splits {
     pub dir: PathBuf,
 }
 
+/// Whether `path` holds a scene rather than a split manifest: manifests such as `splits.ron`
+/// live beside scenes, and a scene file's top-level item is `Scene(` or `(`. A file that cannot
+/// be read counts as a scene, for loading to report it.
+pub fn is_scene_file(path: &Path) -> bool {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return true;
+    };
+    let body = text
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with("//") && !l.starts_with("#!"))
+        .collect::<Vec<_>>()
+        .join(" ");
+    !(body.starts_with("Splits(") || body.starts_with("Manifest("))
+}
+
+/// The scene files of folder `dir` (not recursively), manifests left out, sorted by name.
+pub fn scene_files_in(dir: &Path) -> Result<Vec<PathBuf>, SimError> {
+    let mut found: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| SimError::Io {
+            path: dir.display().to_string(),
+            message: e.to_string(),
+        })?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|f| f.extension().is_some_and(|x| x == "ron") && is_scene_file(f))
+        .collect();
+    found.sort();
+    Ok(found)
+}
+
+/// How a dataset's `manifest.json` names the scenes a split was made from: `scenes` as an
+/// absolute path, or `null` for the bundled scenes.
+pub fn scenes_source(scenes: Option<&Path>) -> serde_json::Value {
+    match scenes {
+        Some(p) => std::path::absolute(p)
+            .unwrap_or_else(|_| p.to_path_buf())
+            .display()
+            .to_string()
+            .into(),
+        None => serde_json::Value::Null,
+    }
+}
+
 /// The split names Hearth knows, seen ones first.
 pub const SPLIT_NAMES: [&str; 4] = ["train", "valid_seen", "valid_unseen", "test_unseen"];
 
@@ -46,6 +89,29 @@ pub fn is_split_name(name: &str) -> bool {
 pub const FOLDER_SPLIT: &str = "all";
 
 impl Splits {
+    /// The manifest `path` names, as `--scenes` reads it: a manifest file, a folder with a
+    /// `splits.ron`, or a folder of scene files (one split, [`FOLDER_SPLIT`]); the bundled
+    /// `splits.ron` when `path` is `None`.
+    pub fn locate(path: Option<&Path>) -> Result<Splits, SimError> {
+        let path = path
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| crate::load::bundled_scenes_dir().join("splits.ron"));
+        if !path.is_dir() {
+            return Splits::load(&path);
+        }
+        if path.join("splits.ron").is_file() {
+            return Splits::load(&path.join("splits.ron"));
+        }
+        let files = scene_files_in(&path)?;
+        if files.is_empty() {
+            return Err(SimError::Io {
+                path: path.display().to_string(),
+                message: "no scene files (*.ron) and no splits.ron".into(),
+            });
+        }
+        Ok(Splits::of_files(&path, &files))
+    }
+
     /// ALFRED's floor plan numbers (`FloorPlan<n>`): per room type, the manifest's floor plans
     /// in order of first appearance, the splits taken train, valid_seen, valid_unseen,
     /// test_unseen, then any others by name, numbered from the room type's base (kitchens 1,

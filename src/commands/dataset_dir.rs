@@ -11,22 +11,7 @@ use sim::{LoadOptions, Scene};
 /// The splits manifest: `--scenes` (a manifest file, a folder with a `splits.ron`, or a folder
 /// of scene files, which make one split named `all`) or the bundled one.
 pub fn splits_manifest(path: Option<&Path>) -> anyhow::Result<Splits> {
-    let path = path
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| super::bundled_scenes_dir().join("splits.ron"));
-    if path.is_dir() {
-        if path.join("splits.ron").is_file() {
-            return Ok(Splits::load(&path.join("splits.ron"))?);
-        }
-        let files = super::scene_files(std::slice::from_ref(&path))?;
-        anyhow::ensure!(
-            !files.is_empty(),
-            "{}: no scene files (*.ron) and no splits.ron",
-            path.display()
-        );
-        return Ok(Splits::of_files(&path, &files));
-    }
-    Ok(Splits::load(&path)?)
+    Ok(Splits::locate(path)?)
 }
 
 /// The splits a dataset folder holds: its sub-folders with an `index/` of markers, by name.
@@ -37,14 +22,7 @@ pub fn dataset_splits(root: &Path) -> Vec<String> {
 /// How a dataset's `manifest.json` names the scenes a split was made from: `--scenes` as an
 /// absolute path, or `null` for the bundled scenes.
 pub fn scenes_source(scenes: Option<&Path>) -> serde_json::Value {
-    match scenes {
-        Some(p) => std::path::absolute(p)
-            .unwrap_or_else(|_| p.to_path_buf())
-            .display()
-            .to_string()
-            .into(),
-        None => serde_json::Value::Null,
-    }
+    sim::splits::scenes_source(scenes)
 }
 
 /// The dataset folder holding `file` (a `traj_data.json`): the nearest folder above it with a

@@ -23,13 +23,7 @@ pub fn scene_files(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     for p in paths {
         if p.is_dir() {
-            let mut found: Vec<PathBuf> = std::fs::read_dir(p)
-                .map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|f| f.extension().is_some_and(|x| x == "ron") && is_scene_file(f))
-                .collect();
-            found.sort();
-            out.extend(found);
+            out.extend(sim::splits::scene_files_in(p)?);
         } else if !is_manifest_file(p) {
             // A missing file is kept, for loading to report it.
             out.push(p.clone());
@@ -40,27 +34,7 @@ pub fn scene_files(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
 
 /// Whether `path` is a split manifest (its top-level item is `Splits(`), not a scene.
 pub fn is_manifest_file(path: &Path) -> bool {
-    path.is_file() && !is_scene_file(path)
-}
-
-/// Manifests such as `splits.ron` live beside scenes; a scene file's top-level item is `Scene(` or `(`.
-fn is_scene_file(path: &Path) -> bool {
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return true;
-    };
-    let body = text
-        .lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty() && !l.starts_with("//") && !l.starts_with("#!"))
-        .collect::<Vec<_>>()
-        .join(" ");
-    !(body.starts_with("Splits(") || body.starts_with("Manifest("))
-}
-
-/// The bundled scenes folder: `$HEARTH_SCENES`, next to the binary, an installed prefix, or the
-/// source tree (`sim::load::bundled_scenes_dir`).
-pub fn bundled_scenes_dir() -> PathBuf {
-    sim::load::bundled_scenes_dir()
+    path.is_file() && !sim::splits::is_scene_file(path)
 }
 
 /// Reads an environment configuration (RON, or JSON for `.json` files); the defaults otherwise.
