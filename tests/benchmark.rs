@@ -558,3 +558,60 @@ fn regression_instructions_used_words_alfreds_vocabulary_lacks() {
     }
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// An index whose draw the expert failed used to draw a new task at its next attempt, so the
+/// objects the expert fails on more often (pots, pans, ladles) came out rarer than ALFRED has
+/// them. Now the next attempts draw the failed task again in the next scenes (or a task about
+/// the same object where a scene lacks the receptacle) before drawing afresh.
+#[test]
+fn regression_tasks_the_expert_failed_on_were_drawn_less_often_than_alfred_has_them() {
+    use sim::dataset::{EpisodeRequest, record_episode};
+    let splits = Splits::load(&common::repo().join("scenes/splits.ron")).unwrap();
+    let scenes: Vec<_> = splits
+        .scenes("train")
+        .par_iter()
+        .map(|r| {
+            let scene = splits.load_scene(r, &LoadOptions::default()).unwrap();
+            (r.clone(), Arc::new(scene))
+        })
+        .collect();
+    let config = config();
+    let expert = sim::expert::ExpertConfig::default();
+    let recordings: Vec<_> = (0..420u64)
+        .into_par_iter()
+        .map_init(
+            || None,
+            |env, index| {
+                let req = EpisodeRequest {
+                    split: "train",
+                    index,
+                    seed: 0,
+                    scenes: &scenes,
+                    frames: false,
+                    surround: false,
+                    annotations: 1,
+                    expert: &expert,
+                    max_attempts: 40,
+                };
+                record_episode(env, &config, &req).ok()
+            },
+        )
+        .flatten()
+        .collect();
+    let retried: Vec<_> = recordings
+        .iter()
+        .filter(|r| !r.failed_draws.is_empty())
+        .collect();
+    let object = |t: &sim::task::TaskParams| (t.object_target.clone(), t.object_sliced);
+    let kept = retried
+        .iter()
+        .filter(|r| object(&r.failed_draws[0]) == object(&r.traj.task()))
+        .count();
+    assert!(retried.len() >= 20, "only {} of 420 retried", retried.len());
+    // A fresh draw keeps the object about one time in twenty.
+    assert!(
+        kept * 3 >= retried.len() * 2,
+        "{kept} of {} retried episodes kept the object of their first failed draw",
+        retried.len()
+    );
+}

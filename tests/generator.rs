@@ -149,3 +149,34 @@ fn about_a_third_of_kitchens_and_living_rooms_are_l_shaped_and_pass_scene_check(
         );
     }
 }
+
+/// Stove knobs stood 1 cm inside the front burners, so a pot (wider than a burner) could never
+/// be put on either front burner: the expert failed every "put the pot on the stove" task there.
+#[test]
+fn regression_stove_knobs_blocked_a_pot_on_the_front_burners() {
+    let options = LoadOptions::default();
+    let pot_overhang_m = 0.015;
+    // A footprint's [min x, min z, max x, max z], metres.
+    let extent = |corners: [glam::Vec2; 4]| {
+        corners.iter().fold(
+            [f32::MAX, f32::MAX, f32::MIN, f32::MIN],
+            |[x0, z0, x1, z1], c| [x0.min(c.x), z0.min(c.y), x1.max(c.x), z1.max(c.y)],
+        )
+    };
+    for seed in 0..60 {
+        let (_, scene) = generate(RoomType::Kitchen, seed, &options).unwrap();
+        let of = |name: &str| -> Vec<[f32; 4]> {
+            (0..scene.entities.len())
+                .filter(|&i| scene.object_type(i).name == name)
+                .map(|i| extent(scene.entities[i].bounds().footprint()))
+                .collect()
+        };
+        for b in of("StoveBurner") {
+            let g = pot_overhang_m;
+            for k in of("StoveKnob") {
+                let apart = k[0] >= b[2] + g || k[2] <= b[0] - g || k[1] >= b[3] + g || k[3] <= b[1] - g;
+                assert!(apart, "kitchen seed {seed}: knob {k:?} within {g} m of burner {b:?}");
+            }
+        }
+    }
+}

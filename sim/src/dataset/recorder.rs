@@ -11,7 +11,7 @@ use crate::navigation::random_pose;
 use crate::render::Frame;
 use crate::rng::Rng;
 use crate::scene::{RoomType, Scene};
-use crate::task::{AlfredTasks, Inventory, TaskType, sample_task};
+use crate::task::{AlfredTasks, Inventory, TaskParams, TaskType, sample_like, sample_task};
 use crate::types::AgentPose;
 use hearth_api::dataset::{
     HearthInfo, InitAction, ObjectPose, ObjectToggle, TrajData, TrajScene, Xyz,
@@ -50,6 +50,8 @@ pub struct Recording {
     pub surround: Vec<Vec<Frame>>,
     /// Tasks drawn until one was solved.
     pub attempts: usize,
+    /// The tasks the expert failed on before, in the order they were drawn.
+    pub failed_draws: Vec<TaskParams>,
     /// The mask class of each of the scene's entities, by entity index (background for types
     /// outside the 119): what a frame's instance ids mean as classes.
     pub entity_classes: Vec<MaskClass>,
@@ -124,6 +126,11 @@ pub fn scene_slot(task_type: TaskType, index: u64, attempt: u64, rooms: &[RoomTy
     0
 }
 
+/// How many of the following attempts draw a task the expert failed on again (in the next
+/// scenes, from new starts) before drawing afresh: without them, what the expert fails on more
+/// often would be drawn less often than ALFRED has it.
+pub const RETRIES_OF_A_FAILED_DRAW: usize = 3;
+
 /// The seed of attempt `attempt` of episode `index` of `split`.
 pub fn episode_seed(seed: u64, split: &str, index: u64, attempt: u64) -> u64 {
     let mut h = seed ^ 0xA076_1D64_78BD_642F;
@@ -161,19 +168,32 @@ pub fn record_episode(
     let rooms: Vec<RoomType> = fitting.iter().map(|(_, s)| s.room_type).collect();
     let inventory = Inventory::of(fitting.iter().map(|(_, s)| s.as_ref()));
     let mut last_error = String::new();
+    // The last draw the expert failed: what, where, and how many more attempts draw it again.
+    let mut retry: Option<Retry> = None;
+    let mut failed_draws = Vec::new();
     for attempt in 0..req.max_attempts as u64 {
         let seed = episode_seed(req.seed, req.split, req.index, attempt);
         let mut rng = Rng::new(seed);
-        let (scene_ref, scene) = fitting[scene_slot(task_type, req.index, attempt, &rooms)];
+        let again = retry.take().filter(|r| r.left > 0);
+        let slot = match &again {
+            Some(r) => r.next_slot(&rooms),
+            None => scene_slot(task_type, req.index, attempt, &rooms),
+        };
+        let (scene_ref, scene) = fitting[slot];
         let env = start(env, config, scene.clone(), seed)?;
         let Some(pose) = draw_start(env, &mut rng) else {
             last_error = format!("{}: nowhere to start", scene.name);
+            retry = again.map(Retry::used);
             continue;
         };
         let start_metadata = env.metadata();
-        let Some(task) = sample_task(scene, &inventory, &start_metadata, task_type, &mut rng)
-        else {
+        let drawn = again
+            .as_ref()
+            .and_then(|r| sample_like(scene, &inventory, &start_metadata, &r.task, &mut rng))
+            .or_else(|| sample_task(scene, &inventory, &start_metadata, task_type, &mut rng));
+        let Some(task) = drawn else {
             last_error = format!("{}: no {task_type} task", scene.name);
+            retry = again.map(Retry::used);
             continue;
         };
         match solve(env, &task, req.expert) {
@@ -188,9 +208,21 @@ pub fn record_episode(
                     demo,
                     attempts: attempt as usize + 1,
                 };
-                return finish(env, config, req, solved);
+                return finish(env, config, req, solved).map(|r| Recording { failed_draws, ..r });
             }
-            Err(e) => last_error = format!("{}: {e}", scene.name),
+            Err(e) => {
+                last_error = format!("{}: {e}", scene.name);
+                failed_draws.push(task.clone());
+                retry = Some(match again {
+                    Some(r) if r.task == task => r.used(),
+                    _ => Retry {
+                        task,
+                        slot,
+                        done: 0,
+                        left: RETRIES_OF_A_FAILED_DRAW,
+                    },
+                });
+            }
         }
     }
     // `scene check --tasks`'s draws last, scene by scene from the first attempt's: a split
@@ -213,7 +245,7 @@ pub fn record_episode(
                     demo: draw.demo,
                     attempts: req.max_attempts + draw.tries,
                 };
-                return finish(env, config, req, solved);
+                return finish(env, config, req, solved).map(|r| Recording { failed_draws, ..r });
             }
             Err(why) => reasons.push(format!("{}: {why}", scene.name)),
         }
@@ -226,6 +258,38 @@ pub fn record_episode(
         req.max_attempts,
         reasons.join("; ")
     )))
+}
+
+/// A draw the expert failed, to be drawn again in the following scenes of its room type.
+struct Retry {
+    task: TaskParams,
+    /// The scene (among those fitting the task type) it failed in.
+    slot: usize,
+    /// Attempts made at it since.
+    done: usize,
+    /// Attempts still to make at it.
+    left: usize,
+}
+
+impl Retry {
+    /// The scene of the next attempt: the one after the last tried among the scenes of the
+    /// failed scene's room type, in split order (the same scene when it is the only one).
+    fn next_slot(&self, rooms: &[RoomType]) -> usize {
+        let same: Vec<usize> = (0..rooms.len())
+            .filter(|&i| rooms[i] == rooms[self.slot])
+            .collect();
+        let at = same.iter().position(|&i| i == self.slot).unwrap_or(0);
+        same[(at + self.done + 1) % same.len()]
+    }
+
+    /// After one more attempt at it.
+    fn used(self) -> Retry {
+        Retry {
+            done: self.done + 1,
+            left: self.left.saturating_sub(1),
+            ..self
+        }
+    }
 }
 
 /// A task drawn in a scene and the expert's demonstration of it, from the start it was drawn at.
@@ -323,6 +387,7 @@ fn finish(
         frames,
         surround,
         attempts,
+        failed_draws: Vec::new(),
         entity_classes: entity_classes(scene),
     })
 }

@@ -453,8 +453,9 @@ impl Gen<'_> {
                 taken.push(brect);
             }
             if u == stove {
-                // Four burners in a square, knobs along the front edge.
-                for (k, (dt, dd)) in [(-0.15, 0.08), (0.15, 0.08), (-0.15, -0.17), (0.15, -0.17)]
+                // Four burners in a square, knobs along the front edge, clear of the front
+                // burners (a pot on one overhangs it by 1 cm each side).
+                for (k, (dt, dd)) in [(-0.15, 0.11), (0.15, 0.11), (-0.15, -0.13), (0.15, -0.13)]
                     .into_iter()
                     .enumerate()
                 {
@@ -471,7 +472,7 @@ impl Gen<'_> {
                     });
                     let (kx, kz, _, _) =
                         self.l
-                            .against(wall, t - 0.225 + k as f32 * 0.15, 0.05, 1.21);
+                            .against(wall, t - 0.225 + k as f32 * 0.15, 0.05, 1.25);
                     self.l
                         .furniture
                         .push(item("StoveKnob", kx, 0.9, kz, yaw, None));

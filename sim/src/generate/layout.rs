@@ -40,6 +40,10 @@ impl Rect {
     }
 }
 
+/// Surfaces smaller than this (m²: a bin's floor, a burner, an armchair's seat) are stocked
+/// with at most one object, so that a task's object still fits beside it.
+pub(crate) const SMALL_SURFACE_M2: f32 = 0.12;
+
 /// A surface objects can be set on: its rectangle, height, owner type and what is already on it.
 #[derive(Clone, Debug)]
 pub(crate) struct Surface {
@@ -308,6 +312,11 @@ impl Layout {
                 continue;
             }
             if s.taken.iter().any(|t| t.grow(0.015).overlaps(&r)) {
+                continue;
+            }
+            // A small receptacle (a bin, a chair's seat) keeps room for what a task brings.
+            let area = (s.rect.x1 - s.rect.x0) * (s.rect.z1 - s.rect.z0);
+            if area < SMALL_SURFACE_M2 && !s.taken.is_empty() {
                 continue;
             }
             s.taken.push(r);

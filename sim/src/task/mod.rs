@@ -10,4 +10,4 @@ pub use coverage::{Coverage, TypeCoverage, TypeShare, coverage};
 
 pub use goal_conditions::{GoalReport, evaluate};
 pub use hearth_api::{TaskParams, TaskType};
-pub use sampler::{Inventory, TaskCandidate, candidates, sample_task};
+pub use sampler::{Inventory, TaskCandidate, candidates, sample_like, sample_task};

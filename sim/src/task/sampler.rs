@@ -204,20 +204,14 @@ pub fn sample_task(
     task_type: TaskType,
     rng: &mut Rng,
 ) -> Option<TaskParams> {
-    let alfred = AlfredTasks::bundled();
-    let room = scene.room_type;
-    let all: Vec<TaskCandidate> = candidates(scene, task_type)
-        .into_iter()
-        .filter(|c| !evaluate(&c.params, start).success)
-        .collect();
-    let objects: BTreeSet<(&str, bool)> = all
-        .iter()
-        .map(|c| (c.params.object_target.as_str(), c.params.object_sliced))
-        .collect();
+    let all = drawable(scene, start, task_type);
+    let objects: BTreeSet<(&str, bool)> = all.iter().map(object_of).collect();
     let objects: Vec<_> = objects.into_iter().collect();
     if objects.is_empty() {
         return None;
     }
+    let alfred = AlfredTasks::bundled();
+    let room = scene.room_type;
     let weights: Vec<f64> = objects
         .iter()
         .map(|&(o, sliced)| {
@@ -226,16 +220,61 @@ pub fn sample_task(
         })
         .collect();
     let pick = objects[rng.weighted(&weights)];
-    let with: Vec<&TaskCandidate> = all
-        .iter()
-        .filter(|c| (c.params.object_target.as_str(), c.params.object_sliced) == pick)
-        .collect();
+    Some(draw_rest(scene, inventory, &all, pick, rng))
+}
+
+/// Draws again what the expert could not do elsewhere: `failed` itself when `scene` allows it,
+/// else a task about the same object (the rest drawn as [`sample_task`] does), else `None`.
+/// Retrying a failed draw this way keeps the tasks the expert fails on more often from being
+/// drawn less often than ALFRED has them.
+pub fn sample_like(
+    scene: &Scene,
+    inventory: &Inventory,
+    start: &Metadata,
+    failed: &TaskParams,
+    rng: &mut Rng,
+) -> Option<TaskParams> {
+    let all = drawable(scene, start, failed.task_type);
+    if all.iter().any(|c| &c.params == failed) {
+        return Some(failed.clone());
+    }
+    let object = (failed.object_target.as_str(), failed.object_sliced);
+    all.iter()
+        .any(|c| object_of(c) == object)
+        .then(|| draw_rest(scene, inventory, &all, object, rng))
+}
+
+/// The candidates of `task_type` in `scene` whose goal the world `start` describes does not
+/// already meet.
+fn drawable(scene: &Scene, start: &Metadata, task_type: TaskType) -> Vec<TaskCandidate> {
+    candidates(scene, task_type)
+        .into_iter()
+        .filter(|c| !evaluate(&c.params, start).success)
+        .collect()
+}
+
+/// A candidate's object: its type and whether the task is about its slices.
+fn object_of(c: &TaskCandidate) -> (&str, bool) {
+    (c.params.object_target.as_str(), c.params.object_sliced)
+}
+
+/// Among `all`'s candidates about `object`, one drawn by how many of ALFRED's tasks have
+/// exactly its parameters, divided by the share of the split's scenes with its receptacle.
+fn draw_rest(
+    scene: &Scene,
+    inventory: &Inventory,
+    all: &[TaskCandidate],
+    object: (&str, bool),
+    rng: &mut Rng,
+) -> TaskParams {
+    let alfred = AlfredTasks::bundled();
+    let with: Vec<&TaskCandidate> = all.iter().filter(|c| object_of(c) == object).collect();
     let weights: Vec<f64> = with
         .iter()
         .map(|c| {
-            (alfred.count(room, &c.params) as f64 + UNSEEN_WEIGHT)
-                / inventory.share(room, &c.params.parent_target)
+            (alfred.count(scene.room_type, &c.params) as f64 + UNSEEN_WEIGHT)
+                / inventory.share(scene.room_type, &c.params.parent_target)
         })
         .collect();
-    Some(with[rng.weighted(&weights)].params.clone())
+    with[rng.weighted(&weights)].params.clone()
 }
