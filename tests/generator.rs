@@ -174,8 +174,12 @@ fn regression_stove_knobs_blocked_a_pot_on_the_front_burners() {
         for b in of("StoveBurner") {
             let g = pot_overhang_m;
             for k in of("StoveKnob") {
-                let apart = k[0] >= b[2] + g || k[2] <= b[0] - g || k[1] >= b[3] + g || k[3] <= b[1] - g;
-                assert!(apart, "kitchen seed {seed}: knob {k:?} within {g} m of burner {b:?}");
+                let apart =
+                    k[0] >= b[2] + g || k[2] <= b[0] - g || k[1] >= b[3] + g || k[3] <= b[1] - g;
+                assert!(
+                    apart,
+                    "kitchen seed {seed}: knob {k:?} within {g} m of burner {b:?}"
+                );
             }
         }
     }
