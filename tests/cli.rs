@@ -503,3 +503,39 @@ fn eval_format_alfred_writes_alfreds_results_file_beside_hearths() {
     assert!((pc * 100.0 - hearth["gc"].as_f64().unwrap()).abs() < 1e-9);
     assert!(alfred["successes"][0]["goal_instr"].as_str().unwrap().len() > 3);
 }
+
+/// `perception features`, `probe`, `eval` and `show` defaulted to `assets/models/...` relative to
+/// the working folder, so they failed anywhere but the source tree; they now find the shipped
+/// models as every other command does (`sim::install_dirs`).
+#[test]
+fn regression_perception_commands_looked_for_the_shipped_models_in_the_working_folder() {
+    let dir = common::temp_dir("features-cwd");
+    std::fs::create_dir_all(&dir).unwrap();
+    common::hearth_ok(&[
+        "gen",
+        "--split",
+        "train",
+        "--episodes",
+        "1",
+        "--out",
+        dir.join("data").to_str().unwrap(),
+    ]);
+    let out = common::hearth()
+        .current_dir(&dir)
+        .args([
+            "perception",
+            "features",
+            "--data",
+            "data",
+            "--split",
+            "train",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -22,7 +22,9 @@ use super::perception::FeaturesArgs;
 pub const FEATURES_NPY: &str = "features.npy";
 
 pub fn run(a: FeaturesArgs) -> anyhow::Result<ExitCode> {
-    let encoder = Arc::new(FeatureEncoder::load(&a.model)?);
+    let encoder = Arc::new(FeatureEncoder::load(&super::eval::model_dir(
+        &a.model, "encoder",
+    ))?);
     let (jobs, pool) = super::worker_pool(a.jobs)?;
     let mut paths = DatasetDir::new(&a.data).episodes(&a.split)?;
     anyhow::ensure!(

@@ -39,9 +39,9 @@ pub enum PerceptionCommand {
 
 #[derive(Args)]
 pub struct FeaturesArgs {
-    /// The encoder folder.
-    #[arg(long, default_value = "assets/models/encoder")]
-    pub model: PathBuf,
+    /// The encoder folder. Default: the shipped `models/encoder` of the assets folder.
+    #[arg(long)]
+    pub model: Option<PathBuf>,
     /// The dataset folder `hearth gen` wrote.
     #[arg(long)]
     pub data: PathBuf,
@@ -70,9 +70,9 @@ pub struct CompactArgs {
 
 #[derive(Args)]
 pub struct ProbeArgs {
-    /// The encoder folder.
-    #[arg(long, default_value = "assets/models/encoder")]
-    pub model: PathBuf,
+    /// The encoder folder. Default: the shipped `models/encoder` of the assets folder.
+    #[arg(long)]
+    pub model: Option<PathBuf>,
     /// The dataset folder (`hearth gen --frames --labels`).
     #[arg(long)]
     pub data: PathBuf,
@@ -143,9 +143,9 @@ pub struct TrainArgs {
 
 #[derive(Args)]
 pub struct EvalArgs {
-    /// The mask model folder.
-    #[arg(long, default_value = "assets/models/masks")]
-    pub model: PathBuf,
+    /// The mask model folder. Default: the shipped `models/masks` of the assets folder.
+    #[arg(long)]
+    pub model: Option<PathBuf>,
     /// The dataset folder (frames and labels for the IoU; episodes for the loop).
     #[arg(long)]
     pub data: PathBuf,
@@ -167,9 +167,9 @@ pub struct EvalArgs {
 
 #[derive(Args)]
 pub struct ShowArgs {
-    /// The mask model folder.
-    #[arg(long, default_value = "assets/models/masks")]
-    pub model: PathBuf,
+    /// The mask model folder. Default: the shipped `models/masks` of the assets folder.
+    #[arg(long)]
+    pub model: Option<PathBuf>,
     /// The frame (PNG, of the size the model was trained on).
     pub frame: PathBuf,
     /// Where to write the overlay (PNG).
@@ -359,7 +359,8 @@ struct ClassIou {
 }
 
 fn run_eval(a: EvalArgs) -> anyhow::Result<ExitCode> {
-    let predictor = Arc::new(MaskPredictor::load(&a.model)?);
+    let model = super::eval::model_dir(&a.model, "masks");
+    let predictor = Arc::new(MaskPredictor::load(&model)?);
     let (frames, inter, union, truth) = mask_iou(&a, &predictor)?;
     let mut by_class = std::collections::BTreeMap::new();
     for k in 1..MASK_CLASS_NAMES.len() {
@@ -379,7 +380,7 @@ fn run_eval(a: EvalArgs) -> anyhow::Result<ExitCode> {
         limit: a.limit,
         no_subgoals: true,
         jobs: a.jobs,
-        masks: Some(a.model.clone()),
+        masks: Some(model.clone()),
         ..super::eval::EvalArgs::defaults(
             super::eval::AgentKind::ExpertModelMasks,
             a.data.clone(),
@@ -505,7 +506,7 @@ fn class_per_pixel(probs: &[f32], side: usize, w: usize, h: usize) -> Vec<u8> {
 }
 
 fn run_show(a: ShowArgs) -> anyhow::Result<ExitCode> {
-    let predictor = MaskPredictor::load(&a.model)?;
+    let predictor = MaskPredictor::load(&super::eval::model_dir(&a.model, "masks"))?;
     let image = read_png(&a.frame)?;
     let view = hearth_api::RgbView {
         width: image.width,
@@ -551,8 +552,9 @@ fn class_colour(k: usize) -> [u8; 3] {
 
 fn run_probe(a: ProbeArgs) -> anyhow::Result<ExitCode> {
     use agent::perception::{FeatureEncoder, linear_probe};
-    let config = FeatureEncoder::config(&a.model)?;
-    let trained = FeatureEncoder::load(&a.model)?;
+    let model = super::eval::model_dir(&a.model, "encoder");
+    let config = FeatureEncoder::config(&model)?;
+    let trained = FeatureEncoder::load(&model)?;
     let selection = FrameSelection {
         every: 2,
         max_frames: a.max_frames,
