@@ -1,6 +1,10 @@
-//! Line charts for learning curves: labelled axes with ticks, one line per series and a legend.
+//! Line charts for learning curves, drawn with plotters: a title, labelled axes with tick
+//! values, a light grid, one line (with markers) per series and a legend, text in the bundled
+//! DejaVu Sans (`assets/fonts`).
 
-use font8x8::UnicodeFonts;
+use std::sync::Once;
+
+use plotters::prelude::*;
 
 use super::image::RgbImage;
 
@@ -12,124 +16,94 @@ pub struct Series {
     pub values: Vec<Option<f64>>,
 }
 
-const W: i32 = 560;
-const H: i32 = 340;
-const LEFT: i32 = 64;
-const RIGHT: i32 = 150;
-const TOP: i32 = 30;
-const BOTTOM: i32 = 44;
+/// Chart size in pixels.
+const W: u32 = 640;
+const H: u32 = 360;
+/// The font family the bundled font is registered under.
+const FONT: &str = "sans-serif";
+const FONT_BYTES: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 
-/// Writes `s` with its top-left corner at `(x, y)` in 8×8 glyphs.
-fn text(img: &mut RgbImage, x: i32, y: i32, s: &str, colour: [u8; 3]) {
-    for (k, ch) in s.chars().enumerate() {
-        let Some(glyph) = font8x8::BASIC_FONTS.get(ch) else {
-            continue;
-        };
-        for (row, bits) in glyph.iter().enumerate() {
-            for col in 0..8 {
-                if bits & (1 << col) != 0 {
-                    img.put(x + k as i32 * 8 + col, y + row as i32, colour);
-                }
-            }
-        }
-    }
+/// Registers the bundled font with plotters, once per process.
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The bytes are a valid TrueType font (the tests draw text with it).
+        let _ = plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES);
+    });
 }
 
-fn line(img: &mut RgbImage, (x0, y0): (i32, i32), (x1, y1): (i32, i32), colour: [u8; 3]) {
-    let steps = (x1 - x0).abs().max((y1 - y0).abs()).max(1);
-    for s in 0..=steps {
-        let (x, y) = (x0 + (x1 - x0) * s / steps, y0 + (y1 - y0) * s / steps);
-        img.put(x, y, colour);
-        img.put(x, y + 1, colour);
-    }
-}
-
-/// A line chart of `series` over x = 1..=n (`x_label` below, `y_label` above the axis), the y
-/// axis from 0 to the largest value.
+/// A line chart of `series` over x = 1..=n (epochs), titled `title`, with `x_label` and
+/// `y_label` on the axes; the y axis runs from 0 to a little above the largest value.
 pub fn line_chart(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> RgbImage {
-    let mut img = RgbImage::filled(W as u32, H as u32, [255, 255, 255]);
-    let black = [0, 0, 0];
-    let n = series
-        .iter()
-        .map(|s| s.values.len())
-        .max()
-        .unwrap_or(0)
-        .max(1);
+    register_font();
+    let mut pixels = vec![255u8; (W * H * 3) as usize];
+    // Drawing into a memory buffer with a registered font has no way to fail but a bad font,
+    // which the tests rule out; a failure leaves what was drawn.
+    let _ = draw(&mut pixels, title, x_label, y_label, series);
+    RgbImage {
+        width: W,
+        height: H,
+        pixels,
+    }
+}
+
+fn draw(
+    pixels: &mut [u8],
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let n = series.iter().map(|s| s.values.len()).max().unwrap_or(0).max(1) as i32;
     let top = series
         .iter()
         .flat_map(|s| s.values.iter().flatten())
         .fold(0.0f64, |a, &v| a.max(v))
         .max(1e-9);
-    let (x_end, y_end) = (W - RIGHT, H - BOTTOM);
-    line(&mut img, (LEFT, TOP), (LEFT, y_end), black);
-    line(&mut img, (LEFT, y_end), (x_end, y_end), black);
-    let px = |k: usize, v: f64| {
-        let x = if n == 1 {
-            (LEFT + x_end) / 2
-        } else {
-            LEFT + ((x_end - LEFT) as f64 * k as f64 / (n - 1) as f64) as i32
-        };
-        (
-            x,
-            y_end - ((y_end - TOP) as f64 * (v / top).clamp(0.0, 1.0)) as i32,
-        )
-    };
-    for t in 0..=4 {
-        let v = top * t as f64 / 4.0;
-        let (_, y) = px(0, v);
-        line(&mut img, (LEFT - 4, y), (LEFT, y), black);
-        let label = format!("{v:.3}");
-        text(
-            &mut img,
-            LEFT - 8 - 8 * label.len() as i32,
-            y - 4,
-            &label,
-            black,
-        );
-    }
-    for k in 0..n {
-        if n <= 12 || k % n.div_ceil(12) == 0 || k + 1 == n {
-            let (x, _) = px(k, 0.0);
-            line(&mut img, (x, y_end), (x, y_end + 4), black);
-            let label = (k + 1).to_string();
-            text(
-                &mut img,
-                x - 4 * label.len() as i32,
-                y_end + 8,
-                &label,
-                black,
-            );
-        }
-    }
-    text(&mut img, (W - 8 * title.len() as i32) / 2, 8, title, black);
-    text(
-        &mut img,
-        (LEFT + x_end) / 2 - 4 * x_label.len() as i32,
-        H - 16,
-        x_label,
-        black,
-    );
-    text(&mut img, 4, TOP - 16, y_label, black);
-    for (i, s) in series.iter().enumerate() {
-        let points: Vec<(i32, i32)> = s
+    let root = BitMapBackend::with_buffer(pixels, (W, H)).into_drawing_area();
+    root.fill(&WHITE)?;
+    // One x step on each side of a single point, so that it sits inside the axes.
+    let (x0, x1) = if n == 1 { (0, 2) } else { (1, n) };
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, (FONT, 17))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x0..x1, 0f64..top * 1.08)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .x_labels((n as usize).min(12))
+        .y_labels(6)
+        .label_style((FONT, 13))
+        .axis_desc_style((FONT, 14))
+        .light_line_style(RGBColor(236, 236, 236))
+        .bold_line_style(RGBColor(214, 214, 214))
+        .draw()?;
+    for s in series {
+        let colour = RGBColor(s.colour[0], s.colour[1], s.colour[2]);
+        let points: Vec<(i32, f64)> = s
             .values
             .iter()
             .enumerate()
-            .filter_map(|(k, v)| v.map(|v| px(k, v)))
+            .filter_map(|(k, v)| v.map(|v| (k as i32 + 1, v)))
             .collect();
-        for p in &points {
-            for d in -2..=2 {
-                line(&mut img, (p.0 - 2, p.1 + d), (p.0 + 2, p.1 + d), s.colour);
-            }
-        }
-        for pair in points.windows(2) {
-            line(&mut img, pair[0], pair[1], s.colour);
-        }
-        let y = TOP + 8 + 16 * i as i32;
-        line(&mut img, (x_end + 12, y + 3), (x_end + 28, y + 3), s.colour);
-        text(&mut img, x_end + 34, y, &s.name, black);
+        chart
+            .draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))?
+            .label(s.name.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], colour.stroke_width(2)));
+        chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, colour.filled())))?;
     }
-    img
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(160, 160, 160))
+        .label_font((FONT, 13))
+        .draw()?;
+    root.present()?;
+    Ok(())
 }
 
 /// Charts one above the other in one picture (for curves in different units: loss above,
@@ -154,11 +128,20 @@ pub fn stacked(charts: &[RgbImage]) -> RgbImage {
 mod tests {
     use super::*;
 
+    /// Pixels of `img` within `tolerance` of `colour` in every channel, in the rows `rows`.
+    fn count(img: &RgbImage, colour: [u8; 3], tolerance: u8, rows: std::ops::Range<u32>) -> usize {
+        let w = img.width as usize * 3;
+        img.pixels[rows.start as usize * w..rows.end as usize * w]
+            .chunks(3)
+            .filter(|p| (0..3).all(|c| p[c].abs_diff(colour[c]) <= tolerance))
+            .count()
+    }
+
     #[test]
-    fn a_chart_draws_each_series_in_its_colour_and_a_legend() {
+    fn a_chart_draws_each_series_in_its_colour_with_text_in_the_bundled_font() {
         let red = [220, 40, 40];
         let img = line_chart(
-            "t",
+            "loss of the master policy",
             "epoch",
             "loss",
             &[Series {
@@ -167,9 +150,13 @@ mod tests {
                 values: vec![Some(2.0), Some(1.0), None, Some(0.5)],
             }],
         );
-        let reds = img.pixels.chunks(3).filter(|p| *p == red).count();
-        assert!(reds > 100, "{reds} red pixels");
-        let inks = img.pixels.chunks(3).filter(|p| *p == [0, 0, 0]).count();
-        assert!(inks > 500, "axes and labels: {inks} black pixels");
+        assert_eq!((img.width, img.height), (W, H));
+        let reds = count(&img, red, 0, 0..H);
+        assert!(reds > 150, "{reds} red pixels");
+        // The title above the axes, tick values and axis names: dark, anti-aliased text.
+        let title = count(&img, [0, 0, 0], 90, 0..30);
+        assert!(title > 150, "title: {title} dark pixels");
+        let text = count(&img, [0, 0, 0], 90, 0..H);
+        assert!(text > 1500, "axes, ticks and labels: {text} dark pixels");
     }
 }
