@@ -539,3 +539,52 @@ fn regression_perception_commands_looked_for_the_shipped_models_in_the_working_f
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `hearth eval --shard I/N` over one folder, as a job array runs it: no shard but the last
+/// writes the results, and the last one writes exactly what one unsharded run does.
+#[test]
+fn evaluation_shards_over_one_folder_merge_into_the_unsharded_results() {
+    let dir = common::temp_dir("eval-shards");
+    let path = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let data = path("data");
+    common::hearth_ok(&[
+        "gen",
+        "--split",
+        "valid_seen",
+        "--episodes",
+        "9",
+        "--out",
+        &data,
+    ]);
+    let eval = |out: &str, shard: Option<&str>| {
+        let mut args = vec![
+            "eval",
+            "--agent",
+            "random",
+            "--data",
+            &data,
+            "--split",
+            "valid_seen",
+        ];
+        args.extend(["--no-subgoals", "--max-steps", "40", "--out", out]);
+        if let Some(s) = shard {
+            args.extend(["--shard", s]);
+        }
+        common::hearth_ok(&args)
+    };
+    let (sharded, whole) = (path("sharded.json"), path("whole.json"));
+    for (k, shard) in ["0/3", "2/3", "1/3"].into_iter().enumerate() {
+        let (stdout, _) = eval(&sharded, Some(shard));
+        let written = std::path::Path::new(&sharded).exists();
+        assert_eq!(written, k == 2, "after shard {shard}:\n{stdout}");
+    }
+    eval(&whole, None);
+    let read = |p: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+    };
+    let (a, b) = (read(&sharded), read(&whole));
+    assert_eq!(a["episodes"], 9);
+    assert_eq!(a["outcomes"], b["outcomes"]);
+    assert_eq!(a["sr"], b["sr"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -94,6 +94,12 @@ pub struct EvalArgs {
     /// Worker threads. Default: one per core.
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// Evaluate only the runs k with k mod N = I (of the split's runs, in order), as `I/N`,
+    /// for Slurm or Kubernetes job arrays over one folder: each shard keeps its runs in
+    /// `<out>.parts/`, and whichever run finds every run there (the last shard, or a rerun
+    /// without --shard) writes `--out` for the whole split.
+    #[arg(long, requires = "out")]
+    pub shard: Option<super::generate::Shard>,
     /// Seed of the random agent.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -158,6 +164,7 @@ impl EvalArgs {
             limit: None,
             no_subgoals: false,
             jobs: None,
+            shard: None,
             seed: 0,
             env,
             min_sr: None,
@@ -296,7 +303,39 @@ pub fn evaluate(args: &EvalArgs, factory: &dyn AgentFactory) -> anyhow::Result<S
         },
         subgoals: !args.no_subgoals,
     };
-    let results = evaluate_episodes(&trajs, &scenes, &config, factory, &options, &hooks)?;
+    let mut results = match args.shard {
+        Some(shard) => {
+            let mine = shard_of(&trajs, shard);
+            hooks.bar.set_length(mine.len() as u64);
+            evaluate_episodes(&mine, &scenes, &config, factory, &options, &hooks)?
+        }
+        None => evaluate_episodes(&trajs, &scenes, &config, factory, &options, &hooks)?,
+    };
+    if let Some(shard) = args.shard {
+        let missing = trajs
+            .iter()
+            .filter(|t| hooks.part_of(t).is_some_and(|p| !p.exists()))
+            .count();
+        if missing > 0 {
+            hooks.bar.finish_and_clear();
+            println!(
+                "shard {}/{}: {} runs evaluated; {missing} of the split's {} runs have no result \
+                 in {} yet, so {} is written by the shard that finishes last (or a rerun \
+                 without --shard)",
+                shard.index,
+                shard.count,
+                results.len(),
+                trajs.len(),
+                hooks.parts.as_ref().map(|d| d.display().to_string()).unwrap_or_default(),
+                args.out.as_ref().map(|o| o.display().to_string()).unwrap_or_default(),
+            );
+            let outcomes = results.into_iter().map(|r| r.outcome).collect();
+            return Ok(SplitMetrics::new(&args.split, factory.name(), outcomes, &[]));
+        }
+        // Every run has its result: read them all back, in the split's order.
+        hooks.bar.set_length(trajs.len() as u64);
+        results = evaluate_episodes(&trajs, &scenes, &config, factory, &options, &hooks)?;
+    }
     hooks.bar.finish_and_clear();
     let seconds = started.elapsed().as_secs_f64();
     let subgoals: Vec<sim::metrics::SubgoalOutcome> = results
@@ -337,6 +376,16 @@ pub fn evaluate(args: &EvalArgs, factory: &dyn AgentFactory) -> anyhow::Result<S
         }
     }
     Ok(metrics)
+}
+
+/// The runs of `shard`: every `count`-th of `trajs` from the `index`-th.
+fn shard_of(trajs: &[TrajData], shard: super::generate::Shard) -> Vec<TrajData> {
+    trajs
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| *k as u64 % shard.count == shard.index)
+        .map(|(_, t)| t.clone())
+        .collect()
 }
 
 /// The split's episodes (the first `--limit`), read in parallel.
