@@ -578,7 +578,11 @@ fn evaluation_shards_over_one_folder_merge_into_the_unsharded_results() {
         let written = std::path::Path::new(&sharded).exists();
         assert_eq!(written, k == 2, "after shard {shard}:\n{stdout}");
     }
+    // Shards finishing together may both merge, so the parts stay; one unsharded run removes
+    // its own.
+    assert!(dir.join("sharded.parts").is_dir());
     eval(&whole, None);
+    assert!(!dir.join("whole.parts").exists());
     let read = |p: &str| -> serde_json::Value {
         serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
     };

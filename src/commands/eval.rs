@@ -97,7 +97,8 @@ pub struct EvalArgs {
     /// Evaluate only the runs k with k mod N = I (of the split's runs, in order), as `I/N`,
     /// for Slurm or Kubernetes job arrays over one folder: each shard keeps its runs in
     /// `<out>.parts/`, and whichever run finds every run there (the last shard, or a rerun
-    /// without --shard) writes `--out` for the whole split.
+    /// without --shard) writes `--out` for the whole split. Sharded runs leave `<out>.parts/`
+    /// in place (shards finishing together may both write the same results).
     #[arg(long, requires = "out")]
     pub shard: Option<super::generate::Shard>,
     /// Seed of the random agent.
@@ -371,7 +372,9 @@ pub fn evaluate(args: &EvalArgs, factory: &dyn AgentFactory) -> anyhow::Result<S
             write_atomic(&path, serde_json::to_string_pretty(&alfred)?.as_bytes())?;
             println!("wrote {} (ALFRED's format)", path.display());
         }
-        if let Some(d) = &hooks.parts {
+        // Shards finishing together may both merge: they keep the parts (the same results
+        // either way), so that neither reads a folder the other removed.
+        if let Some(d) = hooks.parts.as_ref().filter(|_| args.shard.is_none()) {
             std::fs::remove_dir_all(d).with_context(|| d.display().to_string())?;
         }
     }
