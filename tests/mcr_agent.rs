@@ -1,7 +1,8 @@
 //! MCR-Agent end to end as a user runs it: demonstrations generated, their views' features
 //! cached, the eight policies trained, then the agent evaluated closed-loop in the simulator
-//! from colour views alone; a tiny agent trained on a toy room beats the random agent there; a
-//! missing policy folder is refused, naming the command that makes it.
+//! from colour views alone; a tiny agent trained on a toy room beats the random agent there;
+//! DAgger rolls it out, labels the states it visits and retrains on them; a missing policy
+//! folder is refused, naming the command that makes it.
 
 mod common;
 
@@ -123,5 +124,67 @@ fn a_tiny_mcr_agent_trained_on_a_toy_room_beats_the_random_agent_closed_loop() {
     let (mcr, random) = (rates[0], rates[1]);
     // Measured: 90.00 against 0.00 (learned perception, 60 runs).
     assert!(mcr >= 50.0 && mcr >= random + 40.0, "SR: mcr {mcr}, random {random}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Every rollout's `steps.json` under a DAgger round's `rollouts` folder.
+fn rollouts(dir: &std::path::Path) -> Vec<serde_json::Value> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path().join("steps.json");
+        out.push(serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap());
+    }
+    out
+}
+
+#[test]
+fn dagger_rolls_the_agent_out_labels_its_states_and_retrains_on_the_grown_set() {
+    let dir = common::temp_dir("mcr-dagger");
+    let scenes = dir.join("scenes");
+    std::fs::create_dir_all(&scenes).unwrap();
+    std::fs::write(scenes.join("toy_living_room.ron"), TOY_ROOM).unwrap();
+    let path = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let (s, data, policies) = (path("scenes"), path("data"), path("mcr"));
+    let common_args = ["--scenes", s.as_str(), "--split", "all"];
+    let make = ["gen", "--episodes", "70", "--allow-fewer", "--out", &data];
+    common::hearth_ok(&[&make[..], &common_args[..]].concat());
+    common::hearth_ok(&[&["perception", "features", "--data", &data][..], &common_args[..]].concat());
+    // Two epochs: an agent that still wanders, so that its rollouts leave the expert's paths.
+    let train = [
+        "train", "mcr", "--data", &data, "--out", &policies, "--epochs", "2", "--valid-split", "",
+        "--eval-every", "0", "--dagger", "1", "--dagger-runs", "12", "--dagger-epochs", "1",
+    ];
+    let (out, err) = common::hearth_ok(&[&train[..], &common_args[..]].concat());
+    let round = dir.join("mcr/dagger/round_1");
+    let runs = rollouts(&round.join("rollouts"));
+    assert_eq!(runs.len(), 12, "{out}\n{err}");
+    let (mut navigating, mut labelled) = (0, 0);
+    for r in &runs {
+        for step in r["steps"].as_array().unwrap() {
+            if step["mode"].get("navigating").is_some() {
+                navigating += 1;
+                labelled += usize::from(!step["label"].is_null());
+            }
+        }
+    }
+    assert!(navigating > 0 && labelled * 10 >= navigating * 8, "{labelled} of {navigating} labelled");
+    // The retrained master policy saw the demonstrations' steps and every labelled state.
+    let progress = |p: &std::path::Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(p.join("nav/progress.json")).unwrap()).unwrap()
+    };
+    let (before, after) = (progress(&dir.join("mcr")), progress(&round));
+    let steps = |v: &serde_json::Value| v["steps"].as_u64().unwrap() as usize;
+    assert_eq!(steps(&after), steps(&before) + labelled, "{err}");
+    // The round's folder is a whole agent: it evaluates closed-loop.
+    let results = dir.join("dagger.json");
+    let eval = [
+        "eval", "--agent", "mcr", "--mcr", round.to_str().unwrap(), "--data", &data, "--limit", "4",
+        "--no-subgoals", "--out", results.to_str().unwrap(),
+    ];
+    common::hearth_ok(&[&eval[..], &common_args[..]].concat());
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&results).unwrap()).unwrap();
+    assert_eq!(json["agent"], "mcr");
+    assert!(json["episodes"].as_u64().unwrap() >= 4, "{json}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -243,7 +243,10 @@ fn cached_features_are_the_encoders_five_views_per_step_in_mcr_order_and_resume(
 #[test]
 fn the_shipped_models_load_and_the_mask_model_finds_the_mugs_on_a_rendered_table() {
     let repo = common::repo();
-    let masks = agent::perception::MaskPredictor::load(&repo.join("assets/models/masks")).unwrap();
+    // Weak instances off: the mugs must be the likeliest class of their cells.
+    let masks = agent::perception::MaskPredictor::load(&repo.join("assets/models/masks"))
+        .unwrap()
+        .with_weak_threshold(None);
     let encoder =
         agent::perception::FeatureEncoder::load(&repo.join("assets/models/encoder")).unwrap();
     let mut env = two_mugs();

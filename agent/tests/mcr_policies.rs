@@ -3,9 +3,9 @@
 //! their untrained selves on held-out sequences; a run resumes from its checkpoint.
 
 use agent::mcr::{
-    InteractionPolicyConfig, MasterPolicyConfig, McrReport, McrTrainConfig,
-    PolicyAction, PolicyData, PolicyModule, PolicySizes, Sequence, interaction_loss, master_loss,
-    tokenize, train_policy,
+    InteractionPolicyConfig, MasterPolicyConfig, McrReport, McrTrainConfig, PolicyAction,
+    PolicyData, PolicyModule, PolicySizes, Sequence, interaction_loss, master_loss, tokenize,
+    train_policy,
 };
 use agent::perception::MaskClass;
 use agent::tokenizer::Tokenizer;
@@ -40,8 +40,14 @@ fn nav_toy(first: u64, n: usize) -> PolicyData {
         for p in 0..CELLS {
             values[((steps * 5 + 2) * CHANNELS) * CELLS + p] = 1.0;
         }
-        let e = data.insert_features(steps + 1, CHANNELS, CELLS, &values).unwrap();
-        let turn = if left { PolicyAction::RotateLeft } else { PolicyAction::RotateRight };
+        let e = data
+            .insert_features(steps + 1, CHANNELS, CELLS, &values)
+            .unwrap();
+        let turn = if left {
+            PolicyAction::RotateLeft
+        } else {
+            PolicyAction::RotateRight
+        };
         let mut actions = vec![turn; steps];
         actions.push(PolicyAction::Manipulate);
         let len = actions.len();
@@ -54,6 +60,7 @@ fn nav_toy(first: u64, n: usize) -> PolicyData {
             subgoal: vec![0.5; len],
             progress: (1..=len).map(|t| t as f32 / len as f32).collect(),
             actions,
+            taken: None,
         });
     }
     data
@@ -77,7 +84,11 @@ fn pickup_toy(first: u64, n: usize) -> PolicyData {
         data.sequences.push(Sequence {
             episode: e,
             frames: vec![0, 1],
-            actions: vec![PolicyAction::Interact(Verb::PickupObject), PolicyAction::Stop],
+            actions: vec![
+                PolicyAction::Interact(Verb::PickupObject),
+                PolicyAction::Stop,
+            ],
+            taken: None,
             classes: vec![Some(class), None],
             text: "pick up the thing in front of you".into(),
             object: MaskClass::BACKGROUND,
@@ -109,8 +120,13 @@ fn a_tiny_master_policy_learns_which_way_to_turn_and_when_to_hand_over() {
     let config = config(PolicyModule::Nav);
     let device = Device::flex();
     let tokenizer = vocab(&train);
-    let untrained = MasterPolicyConfig::new(config.sizes.core(PolicyModule::Nav, tokenizer.len(), CHANNELS, CELLS))
-        .init(&device);
+    let untrained = MasterPolicyConfig::new(config.sizes.core(
+        PolicyModule::Nav,
+        tokenizer.len(),
+        CHANNELS,
+        CELLS,
+    ))
+    .init(&device);
     let ids: Vec<usize> = (0..valid.sequences.len()).collect();
     let tokens = tokenize(&tokenizer, &valid, 80);
     let before = master_loss(&untrained, &valid, &ids, &tokens, (0.2, 0.2), true, &device);
@@ -118,17 +134,25 @@ fn a_tiny_master_policy_learns_which_way_to_turn_and_when_to_hand_over() {
     let dir = tempdir("nav");
     let report = train_policy(&train, &valid, &config, &dir, &mut |_, _| {}).unwrap();
     let after = report.epochs.last().unwrap().valid_action_accuracy.unwrap();
-    assert!(after >= 95.0 && after > before + 30.0, "untrained {before:.1}%, trained {after:.1}%");
+    assert!(
+        after >= 95.0 && after > before + 30.0,
+        "untrained {before:.1}%, trained {after:.1}%"
+    );
 
     // The finished run resumes as done: no epoch is trained again.
-    let again = train_policy(&train, &valid, &config, &dir, &mut |_, _| panic!("retrained")).unwrap();
+    let again = train_policy(&train, &valid, &config, &dir, &mut |_, _| {
+        panic!("retrained")
+    })
+    .unwrap();
     assert_eq!(again.epochs.len(), config.epochs);
     let saved: McrReport =
         serde_json::from_str(&std::fs::read_to_string(dir.join("progress.json")).unwrap()).unwrap();
     assert_eq!(saved.channels, CHANNELS);
     // Another configuration in the same folder is refused.
     let other = McrTrainConfig { seed: 9, ..config };
-    let e = train_policy(&train, &valid, &other, &dir, &mut |_, _| {}).unwrap_err().to_string();
+    let e = train_policy(&train, &valid, &other, &dir, &mut |_, _| {})
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("another configuration"), "{e}");
 }
 
@@ -138,8 +162,13 @@ fn a_tiny_interaction_policy_learns_the_class_it_sees_and_to_stop() {
     let config = config(PolicyModule::Pickup);
     let device = Device::flex();
     let tokenizer = vocab(&train);
-    let untrained = InteractionPolicyConfig::new(config.sizes.core(PolicyModule::Pickup, tokenizer.len(), CHANNELS, CELLS))
-        .init(&device);
+    let untrained = InteractionPolicyConfig::new(config.sizes.core(
+        PolicyModule::Pickup,
+        tokenizer.len(),
+        CHANNELS,
+        CELLS,
+    ))
+    .init(&device);
     let ids: Vec<usize> = (0..valid.sequences.len()).collect();
     let tokens = tokenize(&tokenizer, &valid, 80);
     let before = interaction_loss(&untrained, &valid, &ids, &tokens, true, &device);
@@ -147,9 +176,18 @@ fn a_tiny_interaction_policy_learns_the_class_it_sees_and_to_stop() {
     let (actions_before, classes_before) = (pct(before.actions), pct(before.classes));
     let report = train_policy(&train, &valid, &config, &tempdir("pickup"), &mut |_, _| {}).unwrap();
     let last = report.epochs.last().unwrap();
-    let (actions, classes) = (last.valid_action_accuracy.unwrap(), last.valid_class_accuracy.unwrap());
-    assert!(actions >= 95.0 && actions > actions_before, "actions: untrained {actions_before:.1}%, trained {actions:.1}%");
-    assert!(classes >= 95.0 && classes > classes_before + 40.0, "classes: untrained {classes_before:.1}%, trained {classes:.1}%");
+    let (actions, classes) = (
+        last.valid_action_accuracy.unwrap(),
+        last.valid_class_accuracy.unwrap(),
+    );
+    assert!(
+        actions >= 95.0 && actions > actions_before,
+        "actions: untrained {actions_before:.1}%, trained {actions:.1}%"
+    );
+    assert!(
+        classes >= 95.0 && classes > classes_before + 40.0,
+        "classes: untrained {classes_before:.1}%, trained {classes:.1}%"
+    );
 }
 
 fn tempdir(name: &str) -> std::path::PathBuf {

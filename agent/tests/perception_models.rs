@@ -127,8 +127,9 @@ fn a_tiny_mask_model_learns_the_toy_scene_and_beats_its_random_self() {
         trained > 80.0 && trained > random_accuracy + 40.0,
         "object cells labelled right: trained {trained:.1}%, random {random_accuracy:.1}%"
     );
-    // Loaded back from its folder, it finds both objects in a held-out frame.
-    let predictor = MaskPredictor::load(&dir).unwrap();
+    // Loaded back from its folder, it finds both objects in a held-out frame as the likeliest
+    // class of their cells (weak instances off: they would find any class it half believes).
+    let predictor = MaskPredictor::load(&dir).unwrap().with_weak_threshold(None);
     let (rgb, _, _) = toy_frame(20_000);
     let view = hearth_api::RgbView {
         width: SIDE as u32,

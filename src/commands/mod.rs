@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod dagger;
 pub mod dataset;
 pub mod dataset_dir;
 pub mod eval;

@@ -126,9 +126,13 @@ pub struct TrainArgs {
     /// Frames per batch.
     #[arg(long, default_value_t = 16)]
     pub batch_size: usize,
-    /// Adam's learning rate.
+    /// Adam's learning rate at the start.
     #[arg(long, default_value_t = 0.002)]
     pub lr: f64,
+    /// The learning rate falls along a half cosine to lr × this at the last batch (1:
+    /// constant).
+    #[arg(long, default_value_t = 0.05)]
+    pub lr_decay_to: f64,
     /// Read every N-th frame of each episode.
     #[arg(long, default_value_t = 2)]
     pub every: usize,
@@ -161,8 +165,27 @@ pub struct EvalArgs {
     /// Worker threads for the loop. Default: one per core.
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// The probability at which a class with no region of its own is reported as a weak
+    /// instance, or `none`. Default: agent::perception::WEAK_THRESHOLD (0.1).
+    #[arg(long, value_parser = parse_threshold)]
+    pub weak_threshold: Option<Threshold>,
     #[command(flatten)]
     pub env: super::EpisodeArgs,
+}
+
+/// A probability threshold, or none.
+#[derive(Clone, Copy, Debug)]
+pub struct Threshold(pub Option<f32>);
+
+/// `none` or a probability in [0, 1].
+pub fn parse_threshold(s: &str) -> Result<Threshold, String> {
+    if s == "none" {
+        return Ok(Threshold(None));
+    }
+    match s.parse::<f32>() {
+        Ok(p) if (0.0..=1.0).contains(&p) => Ok(Threshold(Some(p))),
+        _ => Err(format!("{s:?} is neither `none` nor a probability in [0, 1]")),
+    }
 }
 
 #[derive(Args)]
@@ -245,11 +268,17 @@ fn run_train(a: TrainArgs) -> anyhow::Result<ExitCode> {
         "--split {}: unseen scenes never enter training",
         a.split
     );
+    anyhow::ensure!(
+        a.lr_decay_to > 0.0 && a.lr_decay_to <= 1.0,
+        "--lr-decay-to {}: the final learning rate is a fraction in (0, 1] of the first",
+        a.lr_decay_to
+    );
     let config = PerceptionTrainConfig {
         epochs: a.epochs,
         seed: a.seed,
         batch_size: a.batch_size,
         learning_rate: a.lr,
+        lr_decay_to: a.lr_decay_to,
         every: a.every,
         max_frames: a.max_frames,
         class_weight_power: a.class_weight_power,
@@ -345,6 +374,8 @@ struct PerceptionResults {
     by_action: std::collections::BTreeMap<String, (u64, u64)>,
     /// Interactions for which nothing of the target's class was found.
     class_not_found: u64,
+    /// The weak instances' probability threshold (`null`: none reported).
+    weak_threshold: Option<f32>,
     /// The expert's success rate with the model's masks, percent.
     sr: f64,
     episodes: usize,
@@ -360,7 +391,12 @@ struct ClassIou {
 
 fn run_eval(a: EvalArgs) -> anyhow::Result<ExitCode> {
     let model = super::eval::model_dir(&a.model, "masks");
-    let predictor = Arc::new(MaskPredictor::load(&model)?);
+    let mut predictor = MaskPredictor::load(&model)?;
+    if let Some(Threshold(t)) = a.weak_threshold {
+        predictor = predictor.with_weak_threshold(t);
+    }
+    let weak_threshold = predictor.weak_threshold();
+    let predictor = Arc::new(predictor);
     let (frames, inter, union, truth) = mask_iou(&a, &predictor)?;
     let mut by_class = std::collections::BTreeMap::new();
     for k in 1..MASK_CLASS_NAMES.len() {
@@ -398,6 +434,7 @@ fn run_eval(a: EvalArgs) -> anyhow::Result<ExitCode> {
         interactions: sent,
         by_action: factory.tally.by_action(),
         class_not_found: factory.tally.missing(),
+        weak_threshold,
         sr: metrics.sr,
         episodes: metrics.episodes,
         by_class,

@@ -77,6 +77,8 @@ pub struct McrArgs {
     #[arg(long, default_value = "valid_seen")]
     pub eval_split: String,
     #[command(flatten)]
+    pub dagger: super::dagger::DaggerArgs,
+    #[command(flatten)]
     pub env: super::EpisodeArgs,
 }
 
@@ -150,7 +152,7 @@ fn run_mcr(a: McrArgs) -> anyhow::Result<ExitCode> {
             .zip(&keep)
             .filter(|(_, k)| **k)
         {
-            let report = train_one(&a, module, t, v, epoch)
+            let report = train_module(&a, module, t, v, epoch, &a.out)
                 .with_context(|| format!("the {module} policy"))?;
             if epoch == a.epochs {
                 println!("{module}:");
@@ -162,16 +164,24 @@ fn run_mcr(a: McrArgs) -> anyhow::Result<ExitCode> {
         }
     }
     println!("wrote {} (one folder per policy)", a.out.display());
+    if a.dagger.dagger > 0 {
+        let nav = modules
+            .iter()
+            .position(|m| *m == PolicyModule::Nav)
+            .context("--dagger retrains the nav policy: train it (--module nav or all)")?;
+        super::dagger::run_rounds(&a, (&train[nav], &valid[nav]))?;
+    }
     Ok(ExitCode::SUCCESS)
 }
 
-/// Trains one policy up to `epochs` (resuming what its folder holds).
-fn train_one(
+/// Trains one policy up to `epochs` into `root/<module>` (resuming what that folder holds).
+pub fn train_module(
     a: &McrArgs,
     module: PolicyModule,
     train: &PolicyData,
     valid: &PolicyData,
     epochs: usize,
+    root: &std::path::Path,
 ) -> anyhow::Result<McrReport> {
     let config = McrTrainConfig {
         epochs,
@@ -181,7 +191,7 @@ fn train_one(
         seed: a.seed,
         ..McrTrainConfig::for_module(module)
     };
-    let out = a.out.join(module.name());
+    let out = root.join(module.name());
     let bar = super::dataset_dir::progress(1, module.name());
     let report = train_policy(train, valid, &config, &out, &mut |done, total| {
         bar.set_length(total as u64);

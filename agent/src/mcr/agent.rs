@@ -8,9 +8,12 @@
 use std::sync::Arc;
 
 use burn::tensor::{Int, Tensor, TensorData};
-use hearth_api::{Action, Agent, AgentFactory, EpisodeInfo, Observation, RgbView, SubgoalKind, Target};
+use hearth_api::{
+    Action, Agent, AgentFactory, EpisodeInfo, Observation, RgbView, SubgoalKind, Target,
+};
 
 use super::actions::PolicyAction;
+use super::dagger::LearnerMode;
 use super::features::{FRONT_VIEW, channels_last};
 use super::language::LanguageMemory;
 use super::loop_escape::{LoopEscape, unchanged};
@@ -19,7 +22,9 @@ use super::lstm_cell::CellState;
 use super::obstruction::Obstructions;
 use super::plan::{Segment, segments, subtask_text};
 use super::policies::McrPolicies;
-use crate::perception::{FeatureEncoder, Instance, InstanceSelector, MaskClass, MaskSource, oracle_instances_of};
+use crate::perception::{
+    FeatureEncoder, Instance, InstanceSelector, MaskClass, MaskSource, oracle_instances_of,
+};
 use crate::training::LanguageModel;
 
 /// The switches of MCR-Agent's evaluation (the ablations turn them off).
@@ -85,6 +90,12 @@ impl McrFactory {
             name,
         }
     }
+
+    /// A new agent, as [`AgentFactory::make`] gives it but of its own type (for callers that
+    /// read its [`McrAgent::mode`] and [`McrAgent::last_views`], as DAgger's rollouts do).
+    pub fn agent(&self) -> McrAgent {
+        McrAgent::new(self.models.clone(), self.config.clone(), self.name.clone())
+    }
 }
 
 impl AgentFactory for McrFactory {
@@ -93,7 +104,11 @@ impl AgentFactory for McrFactory {
     }
 
     fn make(&self) -> Box<dyn Agent> {
-        Box::new(McrAgent::new(self.models.clone(), self.config.clone(), self.name.clone()))
+        Box::new(McrAgent::new(
+            self.models.clone(),
+            self.config.clone(),
+            self.name.clone(),
+        ))
     }
 }
 
@@ -136,6 +151,11 @@ pub struct McrAgent {
     /// Perception's instances in this observation's frame, found once per step when first
     /// needed (the hand-over check and the interaction that follows read the same frame).
     seen: Option<Vec<Instance>>,
+    /// The last observation's five views' features, channels last (what DAgger's rollouts
+    /// record).
+    views: Option<Vec<f32>>,
+    /// The mode its last action was decided in.
+    decided: LearnerMode,
 }
 
 impl McrAgent {
@@ -162,7 +182,40 @@ impl McrAgent {
             last: None,
             awaiting: false,
             seen: None,
+            views: None,
+            decided: LearnerMode::Other,
         }
+    }
+
+    /// What the agent is doing now, before its next action: navigating a segment, running an
+    /// interaction policy, or neither.
+    pub fn mode(&self) -> LearnerMode {
+        if let Some(run) = &self.interacting {
+            return LearnerMode::Interacting {
+                subgoal: run.subgoal,
+            };
+        }
+        match self.plan.get(self.segment) {
+            Some(s) if s.navigate && self.fails < self.config.max_fails => {
+                LearnerMode::Navigating {
+                    segment: self.segment,
+                }
+            }
+            _ => LearnerMode::Other,
+        }
+    }
+
+    /// The mode its last action was decided in: the policy that chose first (a hand-over
+    /// step was decided navigating).
+    pub fn last_mode(&self) -> LearnerMode {
+        self.decided
+    }
+
+    /// The five views' features (left, up, front, down, right; channels last, `[5 × cells,
+    /// channels]`) of the last observation it acted on, and their (channels, cells).
+    pub fn last_views(&self) -> Option<(&[f32], (usize, usize))> {
+        let (channels, side) = self.models.encoder.shape();
+        self.views.as_deref().map(|v| (v, (channels, side * side)))
     }
 
     /// The subgoals the PCC reads from the instructions, one per instruction (a class that is
@@ -203,17 +256,19 @@ impl McrAgent {
         self.nav_memory = self.plan.get(k).map(|s| {
             let p = &self.models.policies.master;
             let text = subtask_text(&self.instructions, s);
-            p.model.core.read(&[p.tokens(&text)], &self.models.policies.device)
+            p.model
+                .core
+                .read(&[p.tokens(&text)], &self.models.policies.device)
         });
     }
 
     /// Starts the interaction policy of subgoal `j`.
     fn begin_interaction(&mut self, j: usize) -> Option<()> {
         let p = self.models.policies.interaction(*self.kinds.get(j)?)?;
-        let memory = p
-            .model
-            .core
-            .read(&[p.tokens(&self.instructions[j])], &self.models.policies.device);
+        let memory = p.model.core.read(
+            &[p.tokens(&self.instructions[j])],
+            &self.models.policies.device,
+        );
         self.selector.new_subgoal();
         self.interacting = Some(Interacting {
             subgoal: j,
@@ -268,8 +323,15 @@ impl McrAgent {
             .take()
             .unwrap_or_else(|| p.model.core.start(1, device));
         let memory = self.nav_memory.as_ref().expect("a segment is begun");
-        let x = Tensor::<3>::from_data(TensorData::new(cells.to_vec(), [1, 5 * n, channels]), device);
-        let object = self.objects.get(self.segment).copied().unwrap_or(MaskClass::BACKGROUND);
+        let x = Tensor::<3>::from_data(
+            TensorData::new(cells.to_vec(), [1, 5 * n, channels]),
+            device,
+        );
+        let object = self
+            .objects
+            .get(self.segment)
+            .copied()
+            .unwrap_or(MaskClass::BACKGROUND);
         let out = p.model.step(
             memory,
             state,
@@ -297,7 +359,10 @@ impl McrAgent {
         if choice != PolicyAction::Manipulate
             && let Some(at) = self.escape.loop_start()
         {
-            let nav: Vec<usize> = PolicyAction::navigation().iter().map(|a| a.index()).collect();
+            let nav: Vec<usize> = PolicyAction::navigation()
+                .iter()
+                .map(|a| a.index())
+                .collect();
             choice = PolicyAction::from_index(self.escape.escape(&nav, at));
         }
         self.escape.acted(choice.index());
@@ -327,7 +392,9 @@ impl McrAgent {
         let front = front_of(cells, n, channels).to_vec();
         let x = Tensor::<3>::from_data(TensorData::new(front, [1, n, channels]), device);
         let state = std::mem::replace(&mut run.state, p.model.core.start(1, device));
-        let out = p.model.step(&run.memory, state, x, index_tensor(run.previous, device));
+        let out = p
+            .model
+            .step(&run.memory, state, x, index_tensor(run.previous, device));
         run.state = out.state;
         run.steps += 1;
         let logits = row(out.logits);
@@ -369,14 +436,24 @@ impl McrAgent {
                     PolicyAction::Interact(_) => {
                         self.instances(obs);
                         let instances = self.seen.as_deref().unwrap_or_default();
-                        let Some(mask) = self.selector.select(instances, class).map(|i| i.mask.clone()) else {
+                        let Some(mask) = self
+                            .selector
+                            .select(instances, class)
+                            .map(|i| i.mask.clone())
+                        else {
                             self.fail();
                             continue;
                         };
                         self.awaiting = true;
-                        return choice.to_action(Target::Mask(mask)).expect("an interaction");
+                        return choice
+                            .to_action(Target::Mask(mask))
+                            .expect("an interaction");
                     }
-                    nav => return nav.to_action(Target::ObjectId(String::new())).expect("navigation"),
+                    nav => {
+                        return nav
+                            .to_action(Target::ObjectId(String::new()))
+                            .expect("navigation");
+                    }
                 }
             }
             let seg = self.plan[self.segment].clone();
@@ -400,7 +477,11 @@ impl McrAgent {
                         self.begin_segment(self.segment + 1);
                     }
                 }
-                nav => return nav.to_action(Target::ObjectId(String::new())).expect("navigation"),
+                nav => {
+                    return nav
+                        .to_action(Target::ObjectId(String::new()))
+                        .expect("navigation");
+                }
             }
         }
         Action::Done
@@ -434,7 +515,11 @@ impl Agent for McrAgent {
             .position(|s| s.subgoals.contains(&j))
             .unwrap_or(if j == 0 { 0 } else { self.plan.len() });
         self.begin_segment(k);
-        if self.plan.get(k).is_some_and(|s| s.interactions().contains(&j)) {
+        if self
+            .plan
+            .get(k)
+            .is_some_and(|s| s.interactions().contains(&j))
+        {
             self.begin_interaction(j);
         }
     }
@@ -453,9 +538,12 @@ impl Agent for McrAgent {
         let Some(cells) = self.features(obs) else {
             return Action::Done;
         };
+        self.decided = self.mode();
         let action = self.decide(obs, &cells);
         let (channels, n) = self.models.policies.master.shape;
-        self.last = PolicyAction::of_action(&action).map(|a| (front_of(&cells, n, channels).to_vec(), a));
+        self.last =
+            PolicyAction::of_action(&action).map(|a| (front_of(&cells, n, channels).to_vec(), a));
+        self.views = Some(cells);
         action
     }
 }
@@ -478,7 +566,10 @@ fn index_tensor(a: PolicyAction, device: &burn::tensor::Device) -> Tensor<1, Int
 }
 
 fn row(t: Tensor<2>) -> Vec<f32> {
-    t.into_data().convert::<f32>().try_into_vec::<f32>().expect("f32 logits")
+    t.into_data()
+        .convert::<f32>()
+        .try_into_vec::<f32>()
+        .expect("f32 logits")
 }
 
 /// The highest-scoring entry not `blocked` (Stop if all are).
@@ -494,12 +585,12 @@ fn best(logits: &[f32], blocked: &dyn Fn(PolicyAction) -> bool) -> PolicyAction 
 mod tests {
     use super::*;
     use crate::examples::Module as LangModule;
+    use crate::mcr::McrTrainConfig;
     use crate::mcr::config::PolicySizes;
     use crate::mcr::interaction::InteractionPolicyConfig;
     use crate::mcr::master::MasterPolicyConfig;
     use crate::mcr::module::PolicyModule;
     use crate::mcr::policies::LoadedPolicy;
-    use crate::mcr::McrTrainConfig;
     use crate::perception::MaskPredictor;
     use crate::tokenizer::Tokenizer;
     use burn::tensor::Device;
@@ -520,7 +611,10 @@ mod tests {
         };
         let tokenizer = Tokenizer::build(["walk to the counter pick up the mug"], 1);
         let core = |m| sizes.core(m, tokenizer.len(), 64, 49);
-        let config = |m| McrTrainConfig { sizes: sizes.clone(), ..McrTrainConfig::for_module(m) };
+        let config = |m| McrTrainConfig {
+            sizes: sizes.clone(),
+            ..McrTrainConfig::for_module(m)
+        };
         let master = LoadedPolicy {
             model: MasterPolicyConfig::new(core(PolicyModule::Nav)).init(&device),
             tokenizer: tokenizer.clone(),
@@ -540,9 +634,15 @@ mod tests {
             })
             .collect();
         Arc::new(McrModels {
-            policies: McrPolicies { master, interactions, device },
+            policies: McrPolicies {
+                master,
+                interactions,
+                device,
+            },
             encoder: FeatureEncoder::load(&assets.join("encoder")).unwrap(),
-            masks: MaskSource::Model(Arc::new(MaskPredictor::load(&assets.join("masks")).unwrap())),
+            masks: MaskSource::Model(Arc::new(
+                MaskPredictor::load(&assets.join("masks")).unwrap(),
+            )),
             pcc: LanguageModel::bundled(LangModule::Pcc).unwrap(),
             oem: LanguageModel::bundled(LangModule::Oem).unwrap(),
         })
@@ -563,11 +663,20 @@ mod tests {
         vec![128; 300 * 300 * 3]
     }
 
-    fn observe<'a>(step: usize, last_success: bool, pixels: &'a [u8], around: &'a [RgbView<'a>]) -> Observation<'a> {
+    fn observe<'a>(
+        step: usize,
+        last_success: bool,
+        pixels: &'a [u8],
+        around: &'a [RgbView<'a>],
+    ) -> Observation<'a> {
         Observation {
             step,
             last_success,
-            rgb: RgbView { width: 300, height: 300, data: pixels },
+            rgb: RgbView {
+                width: 300,
+                height: 300,
+                data: pixels,
+            },
             surround: around,
             privileged: None,
         }
@@ -576,20 +685,36 @@ mod tests {
     #[test]
     fn a_failed_interaction_hands_control_back_to_navigation() {
         let mut agent = McrAgent::new(models(), McrAgentConfig::default(), "mcr".into());
-        let instructions = vec!["Walk to the counter.".to_string(), "Pick up the mug.".to_string()];
+        let instructions = vec![
+            "Walk to the counter.".to_string(),
+            "Pick up the mug.".to_string(),
+        ];
         episode(&mut agent, &instructions);
-        assert_eq!(agent.kinds, [SubgoalKind::GotoLocation, SubgoalKind::PickupObject]);
+        assert_eq!(
+            agent.kinds,
+            [SubgoalKind::GotoLocation, SubgoalKind::PickupObject]
+        );
         // The pickup policy sent an interaction, and the simulator refused it.
         agent.begin_interaction(1).unwrap();
         agent.awaiting = true;
         let pixels = grey();
-        let view = RgbView { width: 300, height: 300, data: &pixels };
+        let view = RgbView {
+            width: 300,
+            height: 300,
+            data: &pixels,
+        };
         let around = [view; 4];
         let action = agent.act(&observe(5, false, &pixels, &around));
-        assert!(agent.interacting.is_none(), "still interacting after the failure");
+        assert!(
+            agent.interacting.is_none(),
+            "still interacting after the failure"
+        );
         assert_eq!(agent.fails, 1);
         let p = PolicyAction::of_action(&action);
-        assert!(p.is_some_and(PolicyAction::is_navigation), "{action:?} is not navigation");
+        assert!(
+            p.is_some_and(PolicyAction::is_navigation),
+            "{action:?} is not navigation"
+        );
         // The next hand-over resumes the pickup (not yet done), not the segment's start.
         assert_eq!(agent.next_interaction, 1);
     }
@@ -597,19 +722,42 @@ mod tests {
     #[test]
     fn loop_escape_breaks_a_loop_of_identical_views() {
         let models = models();
-        let config = McrAgentConfig { obstruction_evasion: false, ..McrAgentConfig::default() };
-        let instructions = vec!["Walk to the counter.".to_string(), "Pick up the mug.".to_string()];
+        let config = McrAgentConfig {
+            obstruction_evasion: false,
+            ..McrAgentConfig::default()
+        };
+        let instructions = vec![
+            "Walk to the counter.".to_string(),
+            "Pick up the mug.".to_string(),
+        ];
         let pixels = grey();
-        let view = RgbView { width: 300, height: 300, data: &pixels };
+        let view = RgbView {
+            width: 300,
+            height: 300,
+            data: &pixels,
+        };
         let around = [view; 4];
         let run = |window: usize| {
-            let mut agent = McrAgent::new(models.clone(), McrAgentConfig { loop_window: window, ..config.clone() }, "mcr".into());
+            let mut agent = McrAgent::new(
+                models.clone(),
+                McrAgentConfig {
+                    loop_window: window,
+                    ..config.clone()
+                },
+                "mcr".into(),
+            );
             episode(&mut agent, &instructions);
             // The room never changes: every step sees the same views.
-            (0..40).map(|t| agent.act(&observe(t, true, &pixels, &around))).collect::<Vec<_>>()
+            (0..40)
+                .map(|t| agent.act(&observe(t, true, &pixels, &around)))
+                .collect::<Vec<_>>()
         };
         let (with, without) = (run(10), run(0));
-        assert_eq!(with[..19], without[..19], "no loop can be seen before 20 views");
+        assert_eq!(
+            with[..19],
+            without[..19],
+            "no loop can be seen before 20 views"
+        );
         assert_ne!(with, without, "the loop escape never acted");
     }
 }

@@ -51,9 +51,14 @@ fn step_inputs(
     }
     let previous: Vec<i64> = seqs
         .iter()
-        .map(|s| match t.checked_sub(1).and_then(|p| s.actions.get(p)) {
-            Some(a) => a.index() as i64,
-            None => PolicyAction::Start.index() as i64,
+        .map(|s| {
+            match t
+                .checked_sub(1)
+                .and_then(|p| s.taken.as_ref().unwrap_or(&s.actions).get(p))
+            {
+                Some(a) => a.index() as i64,
+                None => PolicyAction::Start.index() as i64,
+            }
         })
         .collect();
     (
@@ -66,7 +71,12 @@ fn step_inputs(
 }
 
 /// Cross-entropy weights: `1 / norm` at each row's target, zero rows where there is none.
-fn target_weights(targets: &[Option<usize>], width: usize, norm: f32, device: &Device) -> Tensor<2> {
+fn target_weights(
+    targets: &[Option<usize>],
+    width: usize,
+    norm: f32,
+    device: &Device,
+) -> Tensor<2> {
     let mut w = vec![0.0f32; targets.len() * width];
     for (b, t) in targets.iter().enumerate() {
         if let Some(k) = t {
@@ -77,9 +87,18 @@ fn target_weights(targets: &[Option<usize>], width: usize, norm: f32, device: &D
 }
 
 /// Of the rows with a target, how many the logits' best allowed entry gets right.
-fn count_right(logits: &Tensor<2>, targets: &[Option<usize>], allow: &dyn Fn(usize) -> bool) -> (usize, usize) {
+fn count_right(
+    logits: &Tensor<2>,
+    targets: &[Option<usize>],
+    allow: &dyn Fn(usize) -> bool,
+) -> (usize, usize) {
     let [b, width] = logits.dims();
-    let v: Vec<f32> = logits.clone().into_data().convert::<f32>().try_to_vec::<f32>().expect("floats");
+    let v: Vec<f32> = logits
+        .clone()
+        .into_data()
+        .convert::<f32>()
+        .try_to_vec::<f32>()
+        .expect("floats");
     let mut right = 0;
     let mut counted = 0;
     for (i, t) in targets.iter().enumerate().take(b) {
@@ -126,7 +145,10 @@ pub fn master_loss(
         let (cells, previous) = step_inputs(data, &seqs, t, &[0, 1, 2, 3, 4], device);
         let out = model.step(&memory, state, cells, previous, object.clone());
         state = out.state;
-        let targets: Vec<Option<usize>> = seqs.iter().map(|s| s.actions.get(t).map(|a| a.index())).collect();
+        let targets: Vec<Option<usize>> = seqs
+            .iter()
+            .map(|s| s.actions.get(t).map(|a| a.index()))
+            .collect();
         let w = target_weights(&targets, PolicyAction::COUNT, steps as f32, device);
         loss = loss + cross_entropy(out.logits.clone(), w);
         let monitor = |pred: Tensor<2>, target: &dyn Fn(&Sequence) -> Option<f32>| {
@@ -144,7 +166,9 @@ pub fn master_loss(
             + monitor(out.subgoal, &|s| s.subgoal.get(t).copied()) * aux.0
             + monitor(out.progress, &|s| s.progress.get(t).copied()) * aux.1;
         if score {
-            let r = count_right(&out.logits, &targets, &|j| allowed(true, PolicyAction::from_index(j)));
+            let r = count_right(&out.logits, &targets, &|j| {
+                allowed(true, PolicyAction::from_index(j))
+            });
             actions = (actions.0 + r.0, actions.1 + r.1);
         }
     }
@@ -179,7 +203,10 @@ pub fn interaction_loss(
         let (cells, previous) = step_inputs(data, &seqs, t, &[FRONT_VIEW], device);
         let out = model.step(&memory, state, cells, previous);
         state = out.state;
-        let targets: Vec<Option<usize>> = seqs.iter().map(|s| s.actions.get(t).map(|a| a.index())).collect();
+        let targets: Vec<Option<usize>> = seqs
+            .iter()
+            .map(|s| s.actions.get(t).map(|a| a.index()))
+            .collect();
         let class_targets: Vec<Option<usize>> = seqs
             .iter()
             .map(|s| s.classes.get(t).copied().flatten().map(MaskClass::index))
@@ -193,11 +220,18 @@ pub fn interaction_loss(
             loss = loss
                 + cross_entropy(
                     out.class_logits.clone(),
-                    target_weights(&class_targets, MaskClass::COUNT, interactions.max(1) as f32, device),
+                    target_weights(
+                        &class_targets,
+                        MaskClass::COUNT,
+                        interactions.max(1) as f32,
+                        device,
+                    ),
                 );
         }
         if score {
-            let r = count_right(&out.logits, &targets, &|j| allowed(false, PolicyAction::from_index(j)));
+            let r = count_right(&out.logits, &targets, &|j| {
+                allowed(false, PolicyAction::from_index(j))
+            });
             actions = (actions.0 + r.0, actions.1 + r.1);
             let r = count_right(&out.class_logits, &class_targets, &|j| j > 0);
             classes = (classes.0 + r.0, classes.1 + r.1);

@@ -7,6 +7,7 @@ mod agent;
 mod attention;
 mod config;
 mod core;
+mod dagger;
 mod data;
 mod dynamic_filters;
 mod features;
@@ -28,6 +29,9 @@ pub use agent::{McrAgent, McrAgentConfig, McrFactory, McrModels, panorama};
 pub use attention::{TokenAttention, TokenAttentionConfig};
 pub use config::{McrEpoch, McrReport, McrTrainConfig, PolicySizes};
 pub use core::{CoreStep, PolicyCore, PolicyCoreConfig};
+pub use dagger::{
+    LearnerMode, VisitedStep, master_label, master_sequences, master_taken, views_first,
+};
 pub use data::{FEATURES_FILE, PolicyData};
 pub use dynamic_filters::{DynamicFilters, DynamicFiltersConfig};
 pub use features::{FRONT_VIEW, FeatureStore, channels_last};
@@ -39,7 +43,7 @@ pub use lstm_cell::{CellState, LstmCell, LstmCellConfig};
 pub use master::{MasterPolicy, MasterPolicyConfig, MasterStep};
 pub use module::PolicyModule;
 pub use obstruction::Obstructions;
-pub use policies::{LoadedPolicy, McrPolicies};
 pub use plan::{Segment, segments, subtask_text};
-pub use sequences::{Sequence, class_of_object, episode_sequences};
+pub use policies::{LoadedPolicy, McrPolicies};
+pub use sequences::{Sequence, class_of_object, episode_sequences, segment_object};
 pub use train::{VOCAB_FILE, tokenize, train_policy};

@@ -18,6 +18,10 @@ pub struct Sequence {
     pub frames: Vec<usize>,
     /// The target action of each step.
     pub actions: Vec<PolicyAction>,
+    /// The action the learner took at each step, when it is not the target (DAgger's
+    /// sequences: the next step's previous-action input is what was done, not what should
+    /// have been); `None`: the targets were taken (a demonstration).
+    pub taken: Option<Vec<PolicyAction>>,
     /// The target class of each step that interacts.
     pub classes: Vec<Option<MaskClass>>,
     /// The instruction: the subtask language (navigation) or the subgoal's instruction.
@@ -50,6 +54,17 @@ pub fn class_of_object(id: &ObjectId) -> Option<MaskClass> {
     MaskClass::from_name(name)
 }
 
+/// The class of the first object acted on after GotoLocation subgoal `k` (the OEM's target of
+/// its segment); the background when none is.
+pub fn segment_object(demo: &Demonstration, k: usize) -> MaskClass {
+    demo.actions
+        .iter()
+        .filter(|a| a.high_idx > k)
+        .find_map(|a| a.object_id.as_ref())
+        .and_then(class_of_object)
+        .unwrap_or(MaskClass::BACKGROUND)
+}
+
 /// The sequences one episode gives the policy of `kind` (GotoLocation: the master policy), one
 /// set per annotation.
 pub fn episode_sequences(
@@ -64,13 +79,7 @@ pub fn episode_sequences(
         if kind == SubgoalKind::GotoLocation {
             for seg in segments(&kinds).iter().filter(|s| s.navigate) {
                 let k = seg.subgoals.start;
-                let object = demo
-                    .actions
-                    .iter()
-                    .filter(|a| a.high_idx > k)
-                    .find_map(|a| a.object_id.as_ref())
-                    .and_then(class_of_object)
-                    .unwrap_or(MaskClass::BACKGROUND);
+                let object = segment_object(demo, k);
                 let mut s = subgoal_sequence(demo, k, episode, PolicyAction::Manipulate);
                 let n = s.len() as f32;
                 s.subgoal = (0..s.len())
@@ -92,7 +101,12 @@ pub fn episode_sequences(
 }
 
 /// Subgoal `k`'s steps and the step after them, labelled `last`.
-fn subgoal_sequence(demo: &Demonstration, k: usize, episode: usize, last: PolicyAction) -> Sequence {
+fn subgoal_sequence(
+    demo: &Demonstration,
+    k: usize,
+    episode: usize,
+    last: PolicyAction,
+) -> Sequence {
     let first = demo.first_action_of(k);
     let mut frames = Vec::new();
     let mut actions = Vec::new();
@@ -121,6 +135,7 @@ fn subgoal_sequence(demo: &Demonstration, k: usize, episode: usize, last: Policy
         subgoal: vec![0.0; n],
         frames,
         actions,
+        taken: None,
         classes,
         text: String::new(),
         object: MaskClass::BACKGROUND,
@@ -133,12 +148,22 @@ mod tests {
 
     #[test]
     fn object_ids_name_their_class() {
-        assert_eq!(class_of_object(&ObjectId("Mug_3".into())).unwrap().name(), "Mug");
         assert_eq!(
-            class_of_object(&ObjectId("AppleSliced_12".into())).unwrap().name(),
+            class_of_object(&ObjectId("Mug_3".into())).unwrap().name(),
+            "Mug"
+        );
+        assert_eq!(
+            class_of_object(&ObjectId("AppleSliced_12".into()))
+                .unwrap()
+                .name(),
             "AppleSliced"
         );
-        assert_eq!(class_of_object(&ObjectId("SinkBasin".into())).unwrap().name(), "SinkBasin");
+        assert_eq!(
+            class_of_object(&ObjectId("SinkBasin".into()))
+                .unwrap()
+                .name(),
+            "SinkBasin"
+        );
         assert!(class_of_object(&ObjectId("Gizmo_1".into())).is_none());
     }
 }

@@ -10,13 +10,21 @@ use hearth_api::RgbView;
 
 use super::image::{normalise, resize_rgb};
 use super::training::{PerceptionFiles, PerceptionKind, PerceptionReport, PerceptionTrainConfig};
-use super::{EncoderTrainer, Instance, MaskModel, VisualEncoder, instances_from_probabilities};
+use super::{
+    EncoderTrainer, Instance, MaskModel, VisualEncoder, instances_from_probabilities,
+    weak_instances,
+};
 use crate::backend::Backend;
 use crate::error::AgentError;
 use crate::training::checkpoint::load_weights;
 
 /// Regions smaller than this many output cells are not instances.
 pub const MIN_INSTANCE_CELLS: usize = 2;
+
+/// The probability at which a class with no region of its own is still reported where it
+/// reaches it, as a weak instance ([`super::weak_instances`]). Chosen on valid_seen frames
+/// (see the README's perception section).
+pub const WEAK_THRESHOLD: f32 = 0.1;
 
 /// A model folder's configuration and progress, checked to be of `kind`.
 fn read_folder(
@@ -45,7 +53,6 @@ fn read_folder(
     }
     Ok((config, report))
 }
-
 
 /// Refuses a view of another size than the model was trained on.
 fn check_view(view: &RgbView<'_>, frame_size: (usize, usize)) -> Result<(), AgentError> {
@@ -93,6 +100,9 @@ pub struct MaskPredictor {
     model: MaskModel,
     device: Device,
     frame_size: (usize, usize),
+    /// Weak instances' probability threshold; `None` reports only the likeliest class's
+    /// regions.
+    weak_threshold: Option<f32>,
 }
 
 impl MaskPredictor {
@@ -115,7 +125,19 @@ impl MaskPredictor {
             model: model.valid(),
             device,
             frame_size,
+            weak_threshold: Some(WEAK_THRESHOLD),
         }
+    }
+
+    /// Weak instances' probability threshold; `None` when none are reported.
+    pub fn weak_threshold(&self) -> Option<f32> {
+        self.weak_threshold
+    }
+
+    /// The same predictor reporting weak instances at `threshold` (`None`: none).
+    pub fn with_weak_threshold(mut self, threshold: Option<f32>) -> MaskPredictor {
+        self.weak_threshold = threshold;
+        self
     }
 
     /// Each output cell's class probabilities: `[119, side, side]` and `side`.
@@ -136,16 +158,18 @@ impl MaskPredictor {
         Ok((values, side))
     }
 
-    /// The instances in a frame, largest first.
+    /// The instances in a frame: the likeliest class's regions, largest first, then the weak
+    /// instances of the classes that have none.
     pub fn instances(&self, view: &RgbView<'_>) -> Result<Vec<Instance>, AgentError> {
         let (p, side) = self.probabilities(view)?;
-        Ok(instances_from_probabilities(
-            &p,
-            side,
-            view.width as usize,
-            view.height as usize,
-            MIN_INSTANCE_CELLS,
-        ))
+        let frame = (view.width as usize, view.height as usize);
+        let mut found =
+            instances_from_probabilities(&p, side, frame.0, frame.1, MIN_INSTANCE_CELLS);
+        if let Some(t) = self.weak_threshold {
+            let weak = weak_instances(&p, side, frame, &found, t, MIN_INSTANCE_CELLS);
+            found.extend(weak);
+        }
+        Ok(found)
     }
 }
 
@@ -222,9 +246,12 @@ pub fn compact_perception(dir: &Path, out: &Path) -> Result<(u64, u64), AgentErr
     let device = Device::flex();
     let names = ["config.json", "progress.json", "learning_curve.png"];
     match config.kind {
-        PerceptionKind::Masks => {
-            save_half(load_weights(config.masks.init(&device), dir)?, dir, out, &names)
-        }
+        PerceptionKind::Masks => save_half(
+            load_weights(config.masks.init(&device), dir)?,
+            dir,
+            out,
+            &names,
+        ),
         PerceptionKind::Encoder => save_half(
             load_weights(EncoderTrainer::init(&config.encoder, &device), dir)?,
             dir,

@@ -53,6 +53,67 @@ pub fn instances_from_probabilities(
     instances
 }
 
+/// The low-score instances of the classes that have none in `found`: for each such class, the
+/// regions (4-neighbours, at least `min_cells`) of cells where its probability reaches
+/// `threshold`, though another class is likelier there, scored by that probability's mean.
+/// These are the low-confidence detections a Mask R-CNN reports beside its sure ones (ALFRED's
+/// agents keep every detection above a score of 0.05): an object a class-per-cell labelling
+/// never names, such as a knife lying on a counter top, is still found when asked for.
+pub fn weak_instances(
+    probs: &[f32],
+    side: usize,
+    frame: (usize, usize),
+    found: &[Instance],
+    threshold: f32,
+    min_cells: usize,
+) -> Vec<Instance> {
+    let cells = side * side;
+    let classes = probs.len() / cells.max(1);
+    let mut weak = Vec::new();
+    for k in 1..classes {
+        if found.iter().any(|i| i.class.index() == k) {
+            continue;
+        }
+        let plane = &probs[k * cells..(k + 1) * cells];
+        if !plane.iter().any(|&p| p >= threshold) {
+            continue;
+        }
+        let Some(class) = MaskClass::from_index(k) else {
+            continue;
+        };
+        let label: Vec<u8> = plane.iter().map(|&p| u8::from(p >= threshold)).collect();
+        let mut region = vec![usize::MAX; cells];
+        let mut regions: Vec<(Vec<usize>, f32)> = Vec::new();
+        for start in 0..cells {
+            if label[start] == 0 || region[start] != usize::MAX {
+                continue;
+            }
+            let members = flood(&label, &mut region, start, side, regions.len());
+            let score = members.iter().map(|&c| plane[c]).sum::<f32>() / members.len() as f32;
+            regions.push((members, score));
+        }
+        let mut slot = vec![usize::MAX; regions.len()];
+        let mut kept = 0;
+        for (r, (members, _)) in regions.iter().enumerate() {
+            if members.len() >= min_cells {
+                slot[r] = kept;
+                kept += 1;
+            }
+        }
+        let masks = draw_all(&region, &slot, kept, side, frame.0, frame.1);
+        let scores = regions
+            .iter()
+            .filter(|(m, _)| m.len() >= min_cells)
+            .map(|(_, s)| *s);
+        weak.extend(
+            scores
+                .zip(masks)
+                .map(|(score, mask)| Instance { class, score, mask }),
+        );
+    }
+    weak
+}
+
 /// Each cell's most likely class and its probability.
 fn argmax_cells(probs: &[f32], classes: usize, cells: usize) -> (Vec<u8>, Vec<f32>) {
     let mut label = vec![0u8; cells];
@@ -169,5 +230,29 @@ mod tests {
         assert!((found[0].score - (0.6 + 0.9 + 0.9) / 3.0).abs() < 1e-6);
         assert_eq!(found[1].class.index(), 2);
         assert_eq!(found[1].centroid(), Some((6.5, 1.5)));
+    }
+
+    /// A class that is never the likeliest in any cell is found where its probability reaches
+    /// the threshold, scored by it; a class that has its own region gets no weak one.
+    #[test]
+    fn a_class_second_everywhere_is_found_where_its_probability_reaches_the_threshold() {
+        let side = 3;
+        let cells = side * side;
+        let mut probs = vec![0.0f32; 3 * cells];
+        // Class 1 is likeliest in the top row; class 2 is second in the left column.
+        for c in 0..cells {
+            let (y, x) = (c / side, c % side);
+            probs[cells + c] = if y == 0 { 0.7 } else { 0.0 };
+            probs[2 * cells + c] = if x == 0 { 0.3 } else { 0.05 };
+            probs[c] = 1.0 - probs[cells + c] - probs[2 * cells + c];
+        }
+        let found = instances_from_probabilities(&probs, side, 3, 3, 1);
+        assert!(found.iter().all(|i| i.class.index() != 2), "{found:?}");
+        let weak = weak_instances(&probs, side, (3, 3), &found, 0.2, 2);
+        assert_eq!(weak.len(), 1, "{weak:?}");
+        assert_eq!(weak[0].class.index(), 2);
+        assert_eq!(weak[0].pixels(), 3, "the left column");
+        assert!((weak[0].score - 0.3).abs() < 1e-6);
+        assert!(weak_instances(&probs, side, (3, 3), &found, 0.35, 2).is_empty());
     }
 }

@@ -56,10 +56,47 @@ pub fn solve(
             "the goal is already met at the start".into(),
         ));
     }
+    carry_out(env, task, config, false)
+}
+
+/// Solves `task` from whatever state the environment is in, as DAgger's expert must label the
+/// states a learner reaches: the hand may hold something (kept when it is what the plan picks
+/// up next, put down on the nearest free surface otherwise), the object may already be sliced,
+/// heated, cooled or cleaned (that step is skipped), one of two objects may already be placed,
+/// or the object already in its movable receptacle (only what is left is done). Receptacles a
+/// learner left open are opened or passed as the plan needs. An empty demonstration when the
+/// goal is already met. From a task's start state it plans as [`solve`] does.
+pub fn solve_from_any_state(
+    env: &mut Env,
+    task: &TaskParams,
+    config: &ExpertConfig,
+) -> Result<Demonstration, SimError> {
+    if env.frame().is_none() {
+        return Err(SimError::Expert("the expert needs rendering on".into()));
+    }
+    if evaluate(task, &env.observe()).success {
+        return Ok(Demonstration {
+            task: task.clone(),
+            start: env.agent(),
+            subgoals: Vec::new(),
+            actions: Vec::new(),
+        });
+    }
+    carry_out(env, task, config, true)
+}
+
+/// The plan of `task` from here, checked to meet the goal at the end.
+fn carry_out(
+    env: &mut Env,
+    task: &TaskParams,
+    config: &ExpertConfig,
+    recover: bool,
+) -> Result<Demonstration, SimError> {
     let start = env.agent();
     let mut run = Run {
         env,
         config,
+        recover,
         demo: Demonstration {
             task: task.clone(),
             start,
@@ -97,6 +134,7 @@ pub fn pick_up(env: &mut Env, i: usize, config: &ExpertConfig) -> Result<(), Sim
     let mut run = Run {
         env,
         config,
+        recover: false,
         demo: Demonstration {
             task,
             start,
@@ -134,6 +172,9 @@ struct Option_ {
 struct Run<'a> {
     env: &'a mut Env,
     config: &'a ExpertConfig,
+    /// Planning from any state ([`solve_from_any_state`]): what is already done is skipped and
+    /// a full hand is used or emptied.
+    recover: bool,
     demo: Demonstration,
 }
 
@@ -149,7 +190,10 @@ impl Run<'_> {
     /// the task type's own plan.
     fn plan(&mut self, task: &TaskParams) -> Step {
         let object_type = if task.object_sliced {
-            self.slice_first(task)?;
+            let sliced_already = self.recover && !self.of_type(&task.goal_object()).is_empty();
+            if !sliced_already {
+                self.slice_first(task)?;
+            }
             task.goal_object()
         } else {
             task.object_target.clone()
@@ -218,6 +262,19 @@ impl Run<'_> {
 
     /// pick_two_obj_and_place: two goal objects into one parent that held none.
     fn pick_two_and_place(&mut self, goal: &str, parent: &str) -> Step {
+        if self.recover
+            && let Some(r) = self.of_type(parent).into_iter().find(|&r| {
+                self.contents_of(r)
+                    .iter()
+                    .any(|&c| self.type_name(c) == goal)
+            })
+        {
+            // One is placed already: the second joins it.
+            let placed = self.contents_of(r);
+            self.pickup_any(&[goal], &placed)?;
+            self.place_in(vec![r])?;
+            return Ok(());
+        }
         let first = self.pickup_any(&[goal], &[])?;
         // A receptacle that holds no target yet, so that both placements count.
         let empty: Vec<usize> = self
@@ -282,6 +339,10 @@ impl Run<'_> {
     /// pick_clean_then_place_in_recep: wash it in a sink basin, then place it.
     fn clean_then_place(&mut self, goal: &str, parent: &str) -> Step {
         let x = self.pickup_any(&[goal], &[])?;
+        if self.recover && self.env.object_state(x).was_cleaned {
+            self.place(parent)?;
+            return Ok(());
+        }
         let basins = self.of_type("SinkBasin");
         let options = basins
             .iter()
@@ -312,6 +373,17 @@ impl Run<'_> {
     fn heat_or_cool_then_place(&mut self, task: &TaskParams, goal: &str, parent: &str) -> Step {
         let heat = task.task_type == TaskType::PickHeatThenPlaceInRecep;
         let x = self.pickup_any(&[goal], &[])?;
+        let state = self.env.object_state(x);
+        if self.recover
+            && (if heat {
+                state.was_heated
+            } else {
+                state.was_cooled
+            })
+        {
+            self.place(parent)?;
+            return Ok(());
+        }
         let appliance = if heat { "Microwave" } else { "Fridge" };
         let units = self.of_type(appliance);
         let options = units
@@ -352,6 +424,23 @@ impl Run<'_> {
         goal: &str,
         parent: &str,
     ) -> Step {
+        if self.recover
+            && let Some(m) = self.of_type(&task.mrecep_target).into_iter().find(|&m| {
+                self.contents_of(m)
+                    .iter()
+                    .any(|&c| self.type_name(c) == goal)
+            })
+        {
+            // The object is in its holder already: carry the holder to the parent.
+            let others: Vec<usize> = self
+                .of_type(&task.mrecep_target)
+                .into_iter()
+                .filter(|&o| o != m)
+                .collect();
+            self.pickup_any(&[task.mrecep_target.as_str()], &others)?;
+            self.place(parent)?;
+            return Ok(());
+        }
         let x = self.pickup_any(&[goal], &[])?;
         let holders: Vec<usize> = self.of_type(&task.mrecep_target);
         let options = holders
@@ -392,6 +481,15 @@ impl Run<'_> {
     /// Goes to and picks up the nearest instance of any of `types` (not in `exclude`), opening
     /// and closing the closed receptacle it is in. Returns the instance.
     fn pickup_any(&mut self, types: &[&str], exclude: &[usize]) -> Result<usize, SimError> {
+        if self.recover
+            && let Some(h) = self.env.held()
+        {
+            let name = self.type_name(h);
+            if types.contains(&name.as_str()) && !exclude.contains(&h) {
+                return Ok(h);
+            }
+            self.put_down(h)?;
+        }
         let mut options = Vec::new();
         for t in types {
             for i in self.of_type(t) {
@@ -455,9 +553,10 @@ impl Run<'_> {
         Ok(r)
     }
 
-    /// Puts the held knife on the nearest open surface that takes it.
-    fn put_down(&mut self, knife: usize) -> Step {
-        let name = self.type_name(knife);
+    /// Puts the held object (the knife after slicing) on the nearest open surface that takes
+    /// it.
+    fn put_down(&mut self, held: usize) -> Step {
+        let name = self.type_name(held);
         let n = self.env.entities().len();
         let surfaces: Vec<usize> = (0..n)
             .filter(|&r| {

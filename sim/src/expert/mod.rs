@@ -4,7 +4,7 @@ mod expert;
 mod solvability;
 mod viewpoint;
 
-pub use expert::{ExpertConfig, pick_up, solve};
+pub use expert::{ExpertConfig, pick_up, solve, solve_from_any_state};
 pub use hearth_api::{Demonstration, LowAction, Subgoal, SubgoalContext, SubgoalKind};
 pub use solvability::{
     SOLVABILITY_TRIES, SolvedDraw, solvability_config, solvability_draws, solve_some,

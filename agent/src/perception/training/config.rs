@@ -34,8 +34,11 @@ pub struct PerceptionTrainConfig {
     pub epochs: usize,
     /// Frames per batch. Default: 16.
     pub batch_size: usize,
-    /// Adam's learning rate. Default: 0.002.
+    /// Adam's learning rate at the start. Default: 0.002.
     pub learning_rate: f64,
+    /// The learning rate falls along a half cosine, batch by batch, from `learning_rate` to
+    /// `learning_rate × lr_decay_to` at the last batch; 1 keeps it constant. Default: 0.05.
+    pub lr_decay_to: f64,
     /// Seed of the initial weights and the batch order. Default: 0.
     pub seed: u64,
     /// Every `every`-th frame of each episode is read. Default: 2.
@@ -60,6 +63,7 @@ impl PerceptionTrainConfig {
             epochs: 6,
             batch_size: 16,
             learning_rate: 0.002,
+            lr_decay_to: 0.05,
             seed: 0,
             every: 2,
             max_frames: 12_000,
@@ -69,9 +73,38 @@ impl PerceptionTrainConfig {
         }
     }
 
+    /// The learning rate of batch `step` of `steps` (see `lr_decay_to`).
+    pub fn learning_rate_at(&self, step: usize, steps: usize) -> f64 {
+        let t = step as f64 / steps.saturating_sub(1).max(1) as f64;
+        let cosine = 0.5 * (1.0 + (std::f64::consts::PI * t.min(1.0)).cos());
+        self.learning_rate * (self.lr_decay_to + (1.0 - self.lr_decay_to) * cosine)
+    }
+
     /// The configuration as JSON, for saving and for comparing with a saved run.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("config serialises")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_learning_rate_falls_along_a_cosine_to_its_floor() {
+        let c = PerceptionTrainConfig::default();
+        assert_eq!(c.learning_rate_at(0, 101), c.learning_rate);
+        let mid = c.learning_rate_at(50, 101);
+        assert!(
+            (mid - c.learning_rate * (0.05 + 0.95 * 0.5)).abs() < 1e-12,
+            "{mid}"
+        );
+        assert!((c.learning_rate_at(100, 101) - c.learning_rate * 0.05).abs() < 1e-12);
+        let constant = PerceptionTrainConfig {
+            lr_decay_to: 1.0,
+            ..c
+        };
+        assert_eq!(constant.learning_rate_at(77, 101), constant.learning_rate);
     }
 }
 

@@ -102,7 +102,8 @@ fn fit<M: Module>(
             let batch = loss_fn(&model, train, ids, false, device);
             loss_sum += batch.loss.clone().into_scalar::<f32>() as f64 * ids.len() as f64;
             let grads = GradientsParams::from_grads(batch.loss.backward(), &model);
-            model = optim.step(config.learning_rate, model, grads);
+            let lr = config.learning_rate_at(epoch * batches + n, config.epochs * batches);
+            model = optim.step(lr, model, grads);
             progress(epoch * batches + n + 1, config.epochs * batches);
         }
         let seconds = started.elapsed().as_secs_f64();
