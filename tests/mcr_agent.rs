@@ -138,7 +138,7 @@ fn rollouts(dir: &std::path::Path) -> Vec<serde_json::Value> {
 }
 
 #[test]
-fn dagger_rolls_the_agent_out_labels_its_states_and_retrains_on_the_grown_set() {
+fn dagger_rolls_the_agent_out_in_shards_labels_its_states_and_retrains_on_the_grown_set() {
     let dir = common::temp_dir("mcr-dagger");
     let scenes = dir.join("scenes");
     std::fs::create_dir_all(&scenes).unwrap();
@@ -152,10 +152,18 @@ fn dagger_rolls_the_agent_out_labels_its_states_and_retrains_on_the_grown_set() 
     // Two epochs: an agent that still wanders, so that its rollouts leave the expert's paths.
     let train = [
         "train", "mcr", "--data", &data, "--out", &policies, "--epochs", "2", "--valid-split", "",
-        "--eval-every", "0", "--dagger", "1", "--dagger-runs", "12", "--dagger-epochs", "1",
+        "--eval-every", "0",
     ];
-    let (out, err) = common::hearth_ok(&[&train[..], &common_args[..]].concat());
+    common::hearth_ok(&[&train[..], &common_args[..]].concat());
+    let dagger = ["--dagger", "1", "--dagger-runs", "12", "--dagger-epochs", "1"];
+    // One shard of two rolls out its half of the round and stops; the run without --shard rolls
+    // out the other half and retrains.
+    let shard = [&train[..], &dagger[..], &["--shard", "1/2"], &common_args[..]].concat();
+    common::hearth_ok(&shard);
     let round = dir.join("mcr/dagger/round_1");
+    assert_eq!(rollouts(&round.join("rollouts")).len(), 6);
+    assert!(!round.join("nav").exists(), "a shard only rolls out");
+    let (out, err) = common::hearth_ok(&[&train[..], &dagger[..], &common_args[..]].concat());
     let runs = rollouts(&round.join("rollouts"));
     assert_eq!(runs.len(), 12, "{out}\n{err}");
     let (mut navigating, mut labelled) = (0, 0);

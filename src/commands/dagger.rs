@@ -41,6 +41,11 @@ pub struct DaggerArgs {
     /// Most actions of one rollout.
     #[arg(long, default_value_t = 150)]
     pub dagger_max_steps: usize,
+    /// `I/N`: roll out only every N-th run (from the I-th) of the first round not trained yet,
+    /// then stop, for Slurm or Kubernetes job arrays over one folder; a run without --shard
+    /// then rolls out whatever is missing and retrains. Needs the imitation run finished.
+    #[arg(long)]
+    pub shard: Option<super::generate::Shard>,
 }
 
 /// One labelled rollout, saved as `steps.json` beside its `features.npy`.
@@ -80,14 +85,37 @@ pub fn run_rounds(
 ) -> anyhow::Result<()> {
     let runs = training_runs(a)?;
     anyhow::ensure!(!runs.is_empty(), "no training runs to roll out");
+    let epochs = a.dagger.dagger_epochs.unwrap_or(a.epochs);
     for r in 1..=a.dagger.dagger {
         let dir = round_dir(&a.out, r);
+        if a.dagger.shard.is_some() && trained_epochs(&dir) >= epochs {
+            continue;
+        }
         let first = (r - 1) * a.dagger.dagger_runs;
-        let mine: Vec<&Run> = (first..first + a.dagger.dagger_runs.min(runs.len()))
+        let mut mine: Vec<&Run> = (first..first + a.dagger.dagger_runs.min(runs.len()))
             .map(|k| &runs[k % runs.len()])
             .collect();
+        if let Some(shard) = a.dagger.shard {
+            mine = mine
+                .into_iter()
+                .enumerate()
+                .filter(|(k, _)| *k as u64 % shard.count == shard.index)
+                .map(|(_, r)| r)
+                .collect();
+        }
         roll_out(a, &round_dir(&a.out, r - 1), &mine, &dir.join("rollouts"))
             .with_context(|| format!("DAgger round {r}: rollouts"))?;
+        if let Some(shard) = a.dagger.shard {
+            println!(
+                "shard {}/{}: {} rollouts of DAgger round {r} in {}; rerun without --shard to \
+                 roll out what is missing and retrain",
+                shard.index,
+                shard.count,
+                mine.len(),
+                dir.join("rollouts").display()
+            );
+            return Ok(());
+        }
         let mut data = nav.0.clone();
         let (states, agreed) = aggregate(a, r, &mut data)?;
         eprintln!(
@@ -97,7 +125,6 @@ pub fn run_rounds(
             data.sequences.len() - nav.0.sequences.len(),
             hearth_api::percent(agreed as f64, states as f64)
         );
-        let epochs = a.dagger.dagger_epochs.unwrap_or(a.epochs);
         super::train::train_module(a, PolicyModule::Nav, &data, nav.1, epochs, &dir)
             .with_context(|| format!("DAgger round {r}: the nav policy"))?;
         copy_interaction_policies(&a.out, &dir)?;
@@ -108,6 +135,14 @@ pub fn run_rounds(
         a.dagger.dagger
     );
     Ok(())
+}
+
+/// Epochs the master policy in `dir/nav` has finished (0 when none).
+pub fn trained_epochs(dir: &Path) -> usize {
+    std::fs::read_to_string(dir.join("nav").join("progress.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<agent::mcr::McrReport>(&t).ok())
+        .map_or(0, |r| r.epochs.len())
 }
 
 /// Every (episode, annotation) run of the training split (the first `--limit` episodes).

@@ -142,6 +142,21 @@ fn run_mcr(a: McrArgs) -> anyhow::Result<ExitCode> {
             !empty
         })
         .collect();
+    if a.dagger.shard.is_some() {
+        anyhow::ensure!(
+            a.dagger.dagger > 0,
+            "--shard splits DAgger's rollouts: it needs --dagger ROUNDS"
+        );
+        anyhow::ensure!(
+            super::dagger::trained_epochs(&a.out) >= a.epochs,
+            "--shard: {} has no finished imitation run of {} epochs; train it first without \
+             --shard",
+            a.out.display(),
+            a.epochs
+        );
+        dagger(&a, &modules, &train, &valid)?;
+        return Ok(ExitCode::SUCCESS);
+    }
     // Round by round, every policy one epoch further, so that the whole agent can be scored
     // closed-loop as it learns.
     for epoch in 1..=a.epochs {
@@ -165,13 +180,23 @@ fn run_mcr(a: McrArgs) -> anyhow::Result<ExitCode> {
     }
     println!("wrote {} (one folder per policy)", a.out.display());
     if a.dagger.dagger > 0 {
-        let nav = modules
-            .iter()
-            .position(|m| *m == PolicyModule::Nav)
-            .context("--dagger retrains the nav policy: train it (--module nav or all)")?;
-        super::dagger::run_rounds(&a, (&train[nav], &valid[nav]))?;
+        dagger(&a, &modules, &train, &valid)?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// DAgger's rounds over the master policy's data among `modules`' `train` and `valid`.
+fn dagger(
+    a: &McrArgs,
+    modules: &[PolicyModule],
+    train: &[PolicyData],
+    valid: &[PolicyData],
+) -> anyhow::Result<()> {
+    let nav = modules
+        .iter()
+        .position(|m| *m == PolicyModule::Nav)
+        .context("--dagger retrains the nav policy: train it (--module nav or all)")?;
+    super::dagger::run_rounds(a, (&train[nav], &valid[nav]))
 }
 
 /// Trains one policy up to `epochs` into `root/<module>` (resuming what that folder holds).
