@@ -48,15 +48,21 @@ pub fn solve(
     task: &TaskParams,
     config: &ExpertConfig,
 ) -> Result<Demonstration, SimError> {
-    if env.frame().is_none() {
-        return Err(SimError::Expert("the expert needs rendering on".into()));
-    }
-    if evaluate(task, &env.observe()).success {
+    if goal_met_now(env, task)? {
         return Err(SimError::Expert(
             "the goal is already met at the start".into(),
         ));
     }
     carry_out(env, task, config, false)
+}
+
+/// Whether `task`'s goal holds in the environment now; refused with rendering off (the
+/// expert's masks come from the instance buffer).
+fn goal_met_now(env: &mut Env, task: &TaskParams) -> Result<bool, SimError> {
+    if env.frame().is_none() {
+        return Err(SimError::Expert("the expert needs rendering on".into()));
+    }
+    Ok(evaluate(task, &env.observe()).success)
 }
 
 /// Solves `task` from whatever state the environment is in, as DAgger's expert must label the
@@ -71,10 +77,7 @@ pub fn solve_from_any_state(
     task: &TaskParams,
     config: &ExpertConfig,
 ) -> Result<Demonstration, SimError> {
-    if env.frame().is_none() {
-        return Err(SimError::Expert("the expert needs rendering on".into()));
-    }
-    if evaluate(task, &env.observe()).success {
+    if goal_met_now(env, task)? {
         return Ok(Demonstration {
             task: task.clone(),
             start: env.agent(),
