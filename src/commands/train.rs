@@ -102,6 +102,10 @@ fn run_mcr(a: McrArgs) -> anyhow::Result<ExitCode> {
         "--split {}: unseen scenes never enter training",
         a.split
     );
+    anyhow::ensure!(
+        a.dagger.shard.is_none() || a.dagger.dagger > 0,
+        "--shard splits DAgger's rollouts: it needs --dagger ROUNDS"
+    );
     let modules: Vec<PolicyModule> = if a.module == "all" {
         PolicyModule::ALL.to_vec()
     } else {
@@ -143,10 +147,6 @@ fn run_mcr(a: McrArgs) -> anyhow::Result<ExitCode> {
         })
         .collect();
     if a.dagger.shard.is_some() {
-        anyhow::ensure!(
-            a.dagger.dagger > 0,
-            "--shard splits DAgger's rollouts: it needs --dagger ROUNDS"
-        );
         anyhow::ensure!(
             super::dagger::trained_epochs(&a.out) >= a.epochs,
             "--shard: {} has no finished imitation run of {} epochs; train it first without \
