@@ -125,9 +125,11 @@ pub fn run_rounds(
             data.sequences.len() - nav.0.sequences.len(),
             hearth_api::percent(agreed as f64, states as f64)
         );
+        // The interaction policies first: a round whose nav policy is trained is a whole agent
+        // even when the run was killed right after training.
+        copy_interaction_policies(&a.out, &dir)?;
         super::train::train_module(a, PolicyModule::Nav, &data, nav.1, epochs, &dir)
             .with_context(|| format!("DAgger round {r}: the nav policy"))?;
-        copy_interaction_policies(&a.out, &dir)?;
     }
     println!(
         "wrote {} (the agent after DAgger round {})",
