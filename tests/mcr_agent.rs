@@ -79,6 +79,15 @@ const TOY_ROOM: &str = r#"Scene(
     agent: (position: (2.75, 1.0), rotation_deg: 270.0, horizon_deg: 30.0),
 )"#;
 
+/// A fresh folder `name` whose `scenes/` holds the toy room alone.
+fn toy_room_folder(name: &str) -> std::path::PathBuf {
+    let dir = common::temp_dir(name);
+    let scenes = dir.join("scenes");
+    std::fs::create_dir_all(&scenes).unwrap();
+    std::fs::write(scenes.join("toy_living_room.ron"), TOY_ROOM).unwrap();
+    dir
+}
+
 /// The SR (percent) in the `results.json` at `path`.
 fn success_rate(path: &std::path::Path) -> f64 {
     let json: serde_json::Value =
@@ -88,10 +97,7 @@ fn success_rate(path: &std::path::Path) -> f64 {
 
 #[test]
 fn a_tiny_mcr_agent_trained_on_a_toy_room_beats_the_random_agent_closed_loop() {
-    let dir = common::temp_dir("mcr-toy");
-    let scenes = dir.join("scenes");
-    std::fs::create_dir_all(&scenes).unwrap();
-    std::fs::write(scenes.join("toy_living_room.ron"), TOY_ROOM).unwrap();
+    let dir = toy_room_folder("mcr-toy");
     let path = |name: &str| dir.join(name).to_str().unwrap().to_string();
     let (s, train, held_out, policies) = (path("scenes"), path("train"), path("held_out"), path("mcr"));
     let common_args = ["--scenes", s.as_str(), "--split", "all"];
@@ -139,10 +145,7 @@ fn rollouts(dir: &std::path::Path) -> Vec<serde_json::Value> {
 
 #[test]
 fn dagger_rolls_the_agent_out_in_shards_labels_its_states_and_retrains_on_the_grown_set() {
-    let dir = common::temp_dir("mcr-dagger");
-    let scenes = dir.join("scenes");
-    std::fs::create_dir_all(&scenes).unwrap();
-    std::fs::write(scenes.join("toy_living_room.ron"), TOY_ROOM).unwrap();
+    let dir = toy_room_folder("mcr-dagger");
     let path = |name: &str| dir.join(name).to_str().unwrap().to_string();
     let (s, data, policies) = (path("scenes"), path("data"), path("mcr"));
     let common_args = ["--scenes", s.as_str(), "--split", "all"];
