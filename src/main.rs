@@ -46,6 +46,9 @@ enum Command {
     /// Hearth's data in other tools' formats (ALFRED's layout files).
     #[command(subcommand)]
     Export(commands::export::ExportCommand),
+    /// Collect finished evaluations into tables (the ablation table over seeds).
+    #[command(subcommand)]
+    Report(commands::report::ReportCommand),
 }
 
 fn main() -> ExitCode {
@@ -76,6 +79,7 @@ fn main() -> ExitCode {
         Command::Lang(cmd) => commands::lang::run(cmd),
         Command::Perception(cmd) => commands::perception::run(cmd),
         Command::Train(cmd) => commands::train::run(cmd),
+        Command::Report(cmd) => commands::report::run(cmd),
         Command::Export(cmd) => commands::export::run(cmd),
     };
     match result {

@@ -1,6 +1,7 @@
 //! MCR-Agent end to end as a user runs it: demonstrations generated, their views' features
 //! cached, the eight policies trained, then the agent evaluated closed-loop in the simulator
-//! from colour views alone; a tiny agent trained on a toy room beats the random agent there;
+//! from colour views alone; the ablation rows train, sharing policies, run and are reported;
+//! a tiny agent trained on a toy room beats the random agent there;
 //! DAgger rolls it out, labels the states it visits and retrains on them; a missing policy
 //! folder is refused, naming the command that makes it.
 
@@ -42,6 +43,60 @@ fn mcr_agent_trained_on_a_few_demonstrations_runs_closed_loop_from_colour_views(
         let steps = e["steps"].as_u64().expect("steps");
         assert!((1..=60).contains(&steps), "{e}");
     }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn each_ablation_row_trains_reusing_the_policies_it_shares_runs_closed_loop_and_is_reported() {
+    let dir = common::temp_dir("mcr-ablations");
+    let data = dir.join("data");
+    let d = data.to_str().unwrap();
+    let runs = dir.join("runs");
+    let row = |name: &str| runs.join(name).join("seed0");
+    common::hearth_ok(&["gen", "--split", "train", "--episodes", "18", "--out", d]);
+    common::hearth_ok(&["perception", "features", "--data", d, "--split", "train"]);
+    let train = ["train", "mcr", "--data", d, "--epochs", "1", "--valid-split", "", "--eval-every", "0"];
+    let full = row("full");
+    common::hearth_ok(&[&train[..], &["--out", full.to_str().unwrap()]].concat());
+    let bytes = |p: std::path::PathBuf| std::fs::read(p).unwrap();
+    for (name, copied, trained) in [("wo-oem", "put", "nav"), ("wo-mip", "nav", "interact")] {
+        let out = row(name);
+        let args = ["--ablation", name, "--out", out.to_str().unwrap(), "--reuse", full.to_str().unwrap()];
+        let (_, log) = common::hearth_ok(&[&train[..], &args[..]].concat());
+        assert!(log.contains(&format!("{copied}: copied from")), "{name}:\n{log}");
+        assert_eq!(bytes(out.join(copied).join("model.bpk")), bytes(full.join(copied).join("model.bpk")));
+        assert!(out.join(trained).join("model.bpk").exists(), "{name}:\n{log}");
+    }
+    assert!(!row("wo-mip").join("pickup").exists(), "w/o MIP has one interaction policy");
+    let nav: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(row("wo-oem").join("nav/config.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(nav["sizes"]["object_dim"], 0);
+    for (name, agent) in [("full", "mcr"), ("wo-oem", "mcr-wo-oem"), ("wo-mip", "mcr-wo-mip")] {
+        let (policies, results) = (row(name), row(name).join("valid_seen.json"));
+        let eval = [
+            "eval", "--agent", "mcr", "--mcr", policies.to_str().unwrap(), "--data", d, "--split",
+            "train", "--limit", "2", "--max-steps", "40", "--no-subgoals", "--out",
+            results.to_str().unwrap(),
+        ];
+        common::hearth_ok(&eval);
+        // The report reads results by the split they name.
+        let mut json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&results).unwrap()).unwrap();
+        assert_eq!(json["agent"], agent);
+        assert_eq!(json["episodes"], 6);
+        json["split"] = "valid_seen".into();
+        std::fs::write(&results, json.to_string()).unwrap();
+    }
+    let tables = dir.join("tables");
+    let (table, _) = common::hearth_ok(&[
+        "report", "ablations", "--runs", runs.to_str().unwrap(), "--out", tables.to_str().unwrap(),
+    ]);
+    for label in ["| a) | MCR-Agent |", "| b) | w/o OEM |", "| d) | w/o MIP |"] {
+        assert!(table.contains(label), "{label} missing:\n{table}");
+    }
+    assert!(tables.join("ablations.md").exists() && tables.join("ablations.json").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -129,7 +129,7 @@ fn a_tiny_master_policy_learns_which_way_to_turn_and_when_to_hand_over() {
     .init(&device);
     let ids: Vec<usize> = (0..valid.sequences.len()).collect();
     let tokens = tokenize(&tokenizer, &valid, 80);
-    let before = master_loss(&untrained, &valid, &ids, &tokens, (0.2, 0.2), true, &device);
+    let before = master_loss(&untrained, &valid, &ids, &tokens, (0.2, 0.2), true, true, &device);
     let before = 100.0 * before.actions.0 as f64 / before.actions.1 as f64;
     let dir = tempdir("nav");
     let report = train_policy(&train, &valid, &config, &dir, &mut |_, _| {}).unwrap();

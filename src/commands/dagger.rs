@@ -420,7 +420,8 @@ fn load_features(data: &mut PolicyData, path: &Path, steps: usize) -> anyhow::Re
 fn copy_interaction_policies(out: &Path, dir: &Path) -> anyhow::Result<()> {
     for m in PolicyModule::ALL
         .iter()
-        .filter(|m| **m != PolicyModule::Nav)
+        .chain([&PolicyModule::Interact])
+        .filter(|m| m.interacts())
     {
         let (from, to) = (out.join(m.name()), dir.join(m.name()));
         if !from.exists() || to.exists() {

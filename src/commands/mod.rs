@@ -12,6 +12,7 @@ pub mod lang;
 pub mod perception;
 pub mod play;
 pub mod replay;
+pub mod report;
 pub mod run;
 pub mod scene;
 pub mod train;

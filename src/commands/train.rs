@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use agent::mcr::{McrReport, McrTrainConfig, PolicyData, PolicyModule, train_policy};
+use agent::mcr::{Ablation, McrReport, McrTrainConfig, PolicyData, PolicyModule, train_policy};
 use anyhow::Context;
 use clap::{Args, Subcommand};
 use sim::output::{RgbImage, Series, line_chart, stacked, write_png};
@@ -38,9 +38,19 @@ pub struct McrArgs {
     /// The policies' folder: one subfolder per policy.
     #[arg(long)]
     pub out: PathBuf,
-    /// Which policy: nav, pickup, put, heat, cool, clean, slice, toggle, or all.
+    /// Which policy: nav, pickup, put, heat, cool, clean, slice, toggle, interact (the single
+    /// interaction policy of `--ablation wo-mip`), or all (every policy of the ablation row).
     #[arg(long, default_value = "all")]
     pub module: String,
+    /// The ablation table's row to train: full (MCR-Agent), wo-oem (the master policy without
+    /// the object encoding module and its subgoal monitor), wo-mip (one interaction policy for
+    /// every interaction subgoal).
+    #[arg(long, default_value = "full")]
+    pub ablation: Ablation,
+    /// A finished run of another row (same data, seed and recipe) whose policies this row
+    /// shares: each policy configured alike there is copied instead of trained.
+    #[arg(long)]
+    pub reuse: Option<PathBuf>,
     /// The training split (never an unseen one).
     #[arg(long, default_value = "train")]
     pub split: String,
@@ -106,12 +116,20 @@ fn run_mcr(a: McrArgs) -> anyhow::Result<ExitCode> {
         a.dagger.shard.is_none() || a.dagger.dagger > 0,
         "--shard splits DAgger's rollouts: it needs --dagger ROUNDS"
     );
+    let row = a.ablation.modules();
     let modules: Vec<PolicyModule> = if a.module == "all" {
-        PolicyModule::ALL.to_vec()
+        row.clone()
     } else {
-        vec![a.module.parse()?]
+        let m: PolicyModule = a.module.parse()?;
+        anyhow::ensure!(
+            row.contains(&m),
+            "--module {m}: the {} row trains {}",
+            a.ablation,
+            row.iter().map(|m| m.name()).collect::<Vec<_>>().join(", ")
+        );
+        vec![m]
     };
-    let scored = a.eval_every > 0 && modules.len() == PolicyModule::ALL.len();
+    let scored = a.eval_every > 0 && modules.len() == row.len();
     if scored {
         let episodes = sim::dataset::DatasetDir::new(&a.data).episodes(&a.eval_split)?;
         anyhow::ensure!(
@@ -156,6 +174,13 @@ fn run_mcr(a: McrArgs) -> anyhow::Result<ExitCode> {
         );
         dagger(&a, &modules, &train, &valid)?;
         return Ok(ExitCode::SUCCESS);
+    }
+    if let Some(from) = &a.reuse {
+        for ((&module, t), _) in modules.iter().zip(&train).zip(&keep).filter(|(_, k)| **k) {
+            if reuse_module(&a, module, t, from)? {
+                eprintln!("{module}: copied from {} (configured alike)", from.display());
+            }
+        }
     }
     // Round by round, every policy one epoch further, so that the whole agent can be scored
     // closed-loop as it learns.
@@ -208,14 +233,7 @@ pub fn train_module(
     epochs: usize,
     root: &std::path::Path,
 ) -> anyhow::Result<McrReport> {
-    let config = McrTrainConfig {
-        epochs,
-        batch_size: a.batch_size,
-        learning_rate: a.lr,
-        decay_epochs: a.decay_epochs,
-        seed: a.seed,
-        ..McrTrainConfig::for_module(module)
-    };
+    let config = module_config(a, module, epochs);
     let out = root.join(module.name());
     let bar = super::dataset_dir::progress(1, module.name());
     let report = train_policy(train, valid, &config, &out, &mut |done, total| {
@@ -225,6 +243,57 @@ pub fn train_module(
     bar.finish_and_clear();
     write_png(&out.join("learning_curve.png"), &learning_curve(&report)).context("learning curve")?;
     Ok(report)
+}
+
+/// The training run of `module` up to `epochs` as the arguments and the ablation row define it.
+fn module_config(a: &McrArgs, module: PolicyModule, epochs: usize) -> McrTrainConfig {
+    a.ablation.configure(McrTrainConfig {
+        epochs,
+        batch_size: a.batch_size,
+        learning_rate: a.lr,
+        decay_epochs: a.decay_epochs,
+        seed: a.seed,
+        ..McrTrainConfig::for_module(module)
+    })
+}
+
+/// Copies `from/<module>` into the output when it is this run's policy finished: the same
+/// configuration, all `--epochs` done, on as many sequences and steps as `train` has. Whether
+/// it copied (a folder the output already has is left to resume).
+fn reuse_module(
+    a: &McrArgs,
+    module: PolicyModule,
+    train: &PolicyData,
+    from: &std::path::Path,
+) -> anyhow::Result<bool> {
+    let (src, dst) = (from.join(module.name()), a.out.join(module.name()));
+    if dst.join("progress.json").exists() {
+        return Ok(false);
+    }
+    let read = |name: &str| std::fs::read_to_string(src.join(name)).ok();
+    let same_config = read("config.json")
+        .and_then(|t| serde_json::from_str::<McrTrainConfig>(&t).ok())
+        .is_some_and(|c| c == module_config(a, module, a.epochs));
+    let report = read("progress.json").and_then(|t| serde_json::from_str::<McrReport>(&t).ok());
+    let steps: usize = train.sequences.iter().map(|s| s.len()).sum();
+    let finished = report.is_some_and(|r| {
+        r.epochs.len() == a.epochs && r.sequences == train.sequences.len() && r.steps == steps
+    });
+    if !(same_config && finished) {
+        return Ok(false);
+    }
+    let partial = a.out.join(format!(".{}.copying", module.name()));
+    let _ = std::fs::remove_dir_all(&partial);
+    std::fs::create_dir_all(&partial).with_context(|| partial.display().to_string())?;
+    for entry in std::fs::read_dir(&src).with_context(|| src.display().to_string())? {
+        let path = entry?.path();
+        if path.is_file() {
+            std::fs::copy(&path, partial.join(path.file_name().expect("a file name")))
+                .with_context(|| path.display().to_string())?;
+        }
+    }
+    std::fs::rename(&partial, &dst).with_context(|| dst.display().to_string())?;
+    Ok(true)
 }
 
 /// Scores the agent of the policies as they stand after `epoch` (kept, so a rerun skips it) and

@@ -81,6 +81,12 @@ impl McrFactory {
         if let MaskSource::Oracle = models.masks {
             name.push_str("+oracle-masks");
         }
+        if !models.policies.reads_object() {
+            name.push_str("-wo-oem");
+        }
+        if models.policies.shared.is_some() {
+            name.push_str("-wo-mip");
+        }
         if config.loop_window == 0 {
             name.push_str("-lem");
         }
@@ -233,7 +239,7 @@ impl McrAgent {
             .iter()
             .map(|s| subtask_text(&self.instructions, s))
             .collect();
-        self.objects = if texts.is_empty() {
+        self.objects = if texts.is_empty() || !self.models.policies.reads_object() {
             Vec::new()
         } else {
             self.models
@@ -313,6 +319,17 @@ impl McrAgent {
         })
     }
 
+    /// The OEM's class for the segment being navigated (the background when it named none);
+    /// `None` when the master policy reads no object (the ablation without the OEM).
+    fn target(&self) -> Option<MaskClass> {
+        self.models.policies.reads_object().then(|| {
+            self.objects
+                .get(self.segment)
+                .copied()
+                .unwrap_or(MaskClass::BACKGROUND)
+        })
+    }
+
     /// The master policy's next action, or the hand-over.
     fn navigate(&mut self, obs: &Observation<'_>, cells: &[f32]) -> PolicyAction {
         let p = &self.models.policies.master;
@@ -327,17 +344,15 @@ impl McrAgent {
             TensorData::new(cells.to_vec(), [1, 5 * n, channels]),
             device,
         );
-        let object = self
-            .objects
-            .get(self.segment)
-            .copied()
-            .unwrap_or(MaskClass::BACKGROUND);
+        let object = self.target().map(|c| {
+            Tensor::<1, Int>::from_data(TensorData::new(vec![c.index() as i64], [1]), device)
+        });
         let out = p.model.step(
             memory,
             state,
             x,
             index_tensor(self.nav_previous, device),
-            Tensor::<1, Int>::from_data(TensorData::new(vec![object.index() as i64], [1]), device),
+            object,
         );
         self.nav_state = Some(out.state);
         let logits = row(out.logits);
@@ -366,9 +381,10 @@ impl McrAgent {
             choice = PolicyAction::from_index(self.escape.escape(&nav, at));
         }
         self.escape.acted(choice.index());
-        if choice == PolicyAction::Manipulate {
-            // MCR-Agent hands over only when perception sees the OEM's target.
-            let target = self.objects.get(self.segment).copied();
+        if choice == PolicyAction::Manipulate && self.models.policies.reads_object() {
+            // MCR-Agent hands over only when perception sees the OEM's target (without the OEM
+            // there is no target to look for).
+            let target = self.target();
             let seen = target.is_some_and(|c| self.instances(obs).iter().any(|i| i.class == c));
             if !seen {
                 self.cooldown = self.config.manipulate_cooldown;
@@ -637,6 +653,7 @@ mod tests {
             policies: McrPolicies {
                 master,
                 interactions,
+                shared: None,
                 device,
             },
             encoder: FeatureEncoder::load(&assets.join("encoder")).unwrap(),

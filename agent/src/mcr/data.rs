@@ -54,13 +54,15 @@ impl PolicyData {
         for (traj, demo, npy) in episodes(data, split, limit)? {
             if !modules
                 .iter()
-                .any(|m| demo.subgoals.iter().any(|s| s.kind == m.kind()))
+                .any(|m| demo.subgoals.iter().any(|s| m.kinds().contains(&s.kind)))
             {
                 continue;
             }
             let e = load_checked(&mut features, &npy, demo.actions.len())?;
             for (m, seqs) in modules.iter().zip(&mut sequences) {
-                seqs.extend(episode_sequences(&demo, &traj.turk_annotations.anns, e, m.kind()));
+                for &kind in m.kinds() {
+                    seqs.extend(episode_sequences(&demo, &traj.turk_annotations.anns, e, kind));
+                }
             }
         }
         let features = Arc::new(features);

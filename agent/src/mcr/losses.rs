@@ -122,13 +122,16 @@ fn longest(seqs: &[&Sequence]) -> usize {
     seqs.iter().map(|s| s.len()).max().unwrap_or(0)
 }
 
-/// The master policy's loss on sequences `ids` (with their instructions' token ids).
+/// The master policy's loss on sequences `ids` (with their instructions' token ids); `aux` weighs
+/// the subgoal and progress monitors; `reads_object`: the policy has the OEM's class input.
+#[allow(clippy::too_many_arguments)]
 pub fn master_loss(
     model: &MasterPolicy,
     data: &PolicyData,
     ids: &[usize],
     tokens: &[Vec<usize>],
     aux: (f64, f64),
+    reads_object: bool,
     score: bool,
     device: &Device,
 ) -> SequenceLoss {
@@ -138,7 +141,8 @@ pub fn master_loss(
     let memory = model.core.read(&batch_tokens, device);
     let mut state = model.core.start(seqs.len(), device);
     let object: Vec<i64> = seqs.iter().map(|s| s.object.index() as i64).collect();
-    let object = Tensor::<1, Int>::from_data(TensorData::new(object, [seqs.len()]), device);
+    let object = reads_object
+        .then(|| Tensor::<1, Int>::from_data(TensorData::new(object, [seqs.len()]), device));
     let mut loss = Tensor::<1>::zeros([1], device);
     let mut actions = (0, 0);
     for t in 0..longest(&seqs) {

@@ -50,7 +50,8 @@ impl MasterPolicyConfig {
         )
     }
 
-    /// A fresh policy on `device`.
+    /// A fresh policy on `device` (with `core.extra_dim` 0 it reads no object; its embedding
+    /// is then one wide and unused).
     pub fn init(&self, device: &Device) -> MasterPolicy {
         let context = self.core.context_dim();
         MasterPolicy {
@@ -69,28 +70,29 @@ impl MasterPolicy {
     /// # Shapes
     ///
     /// - cells: `[batch, 5 * 49, channels]`
-    /// - previous, object: `[batch]`
+    /// - previous: `[batch]`
+    /// - object: `[batch]`; `None` for a policy without the object input (the config's
+    ///   `extra_dim` 0: the ablation without the OEM), and only then
     pub fn step(
         &self,
         memory: &LanguageMemory,
         state: CellState,
         cells: Tensor<3>,
         previous: Tensor<1, Int>,
-        object: Tensor<1, Int>,
+        object: Option<Tensor<1, Int>>,
     ) -> MasterStep {
-        let [batch] = object.dims();
         let width = self.object_embed.weight.dims()[1];
-        let object = self
-            .object_embed
-            .forward(object.reshape([batch, 1]))
-            .reshape([batch, width]);
+        let object = object.map(|object| {
+            let [batch] = object.dims();
+            self.object_embed
+                .forward(object.reshape([batch, 1]))
+                .reshape([batch, width])
+        });
         let CoreStep {
             logits,
             context,
             state,
-        } = self
-            .core
-            .step(memory, state, cells, previous, Some(object));
+        } = self.core.step(memory, state, cells, previous, object);
         MasterStep {
             logits,
             subgoal: sigmoid(self.subgoal_head.forward(context.clone())),

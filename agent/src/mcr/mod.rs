@@ -1,7 +1,9 @@
 //! MCR-Agent's multi-level policy: the master (navigation) policy over five views, seven
 //! interaction policies, their shared decoder and layers, the training sequences cut from
-//! demonstrations, imitation training, and the agent that runs them closed-loop.
+//! demonstrations, imitation training, the ablation table's trained rows, and the agent that
+//! runs them closed-loop.
 
+mod ablation;
 mod actions;
 mod agent;
 mod attention;
@@ -24,6 +26,7 @@ mod policies;
 mod sequences;
 mod train;
 
+pub use ablation::Ablation;
 pub use actions::PolicyAction;
 pub use agent::{McrAgent, McrAgentConfig, McrFactory, McrModels, panorama};
 pub use attention::{TokenAttention, TokenAttentionConfig};

@@ -1,5 +1,6 @@
-//! MCR-Agent's trainable policies by name: the master policy (`nav`) and the seven interaction
-//! policies.
+//! MCR-Agent's trainable policies by name: the master policy (`nav`), the seven interaction
+//! policies, and the single interaction policy of the ablation without modular interaction
+//! policies (`interact`).
 
 use std::fmt;
 use std::str::FromStr;
@@ -9,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::AgentError;
 
-/// One of the eight policies.
+/// One of the eight policies, or the single interaction policy.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PolicyModule {
@@ -21,6 +22,9 @@ pub enum PolicyModule {
     Clean,
     Slice,
     Toggle,
+    /// One policy for every interaction subgoal (the paper's "w/o MIP"), reading only the
+    /// subgoal's instruction to tell which it is.
+    Interact,
 }
 
 impl PolicyModule {
@@ -36,9 +40,18 @@ impl PolicyModule {
         PolicyModule::Toggle,
     ];
 
-    /// The subgoal type it carries out (GotoLocation for the master policy).
-    pub fn kind(self) -> SubgoalKind {
-        SubgoalKind::ALL[self as usize]
+    /// The subgoal types it carries out (GotoLocation for the master policy; all seven
+    /// interactions for `interact`).
+    pub fn kinds(self) -> &'static [SubgoalKind] {
+        match self {
+            PolicyModule::Interact => SubgoalKind::interactions(),
+            m => std::slice::from_ref(&SubgoalKind::ALL[m as usize]),
+        }
+    }
+
+    /// Whether it is an interaction policy (one of the seven, or `interact`).
+    pub fn interacts(self) -> bool {
+        self != PolicyModule::Nav
     }
 
     /// The policy of a subgoal type.
@@ -57,6 +70,7 @@ impl PolicyModule {
             PolicyModule::Clean => "clean",
             PolicyModule::Slice => "slice",
             PolicyModule::Toggle => "toggle",
+            PolicyModule::Interact => "interact",
         }
     }
 }
@@ -73,10 +87,12 @@ impl FromStr for PolicyModule {
     fn from_str(s: &str) -> Result<PolicyModule, AgentError> {
         PolicyModule::ALL
             .into_iter()
+            .chain([PolicyModule::Interact])
             .find(|m| m.name() == s)
             .ok_or_else(|| {
                 AgentError::Invalid(format!(
-                    "unknown policy {s:?}: one of nav, pickup, put, cool, heat, clean, slice, toggle"
+                    "unknown policy {s:?}: one of nav, pickup, put, cool, heat, clean, slice, \
+                     toggle, interact"
                 ))
             })
     }
@@ -89,10 +105,13 @@ mod tests {
     #[test]
     fn modules_follow_the_subgoal_order() {
         for m in PolicyModule::ALL {
-            assert_eq!(PolicyModule::of_kind(m.kind()), m);
+            assert_eq!(m.kinds().len(), 1);
+            assert_eq!(PolicyModule::of_kind(m.kinds()[0]), m);
             assert_eq!(m.name().parse::<PolicyModule>().unwrap(), m);
         }
-        assert_eq!(PolicyModule::Nav.kind(), SubgoalKind::GotoLocation);
+        assert_eq!(PolicyModule::Nav.kinds(), [SubgoalKind::GotoLocation]);
+        assert_eq!(PolicyModule::Interact.kinds(), SubgoalKind::interactions());
+        assert_eq!("interact".parse::<PolicyModule>().unwrap(), PolicyModule::Interact);
         assert!("walk".parse::<PolicyModule>().is_err());
     }
 }

@@ -45,6 +45,9 @@ pub struct McrPolicies {
     /// In [`SubgoalKind::interactions`] order; `None` where the folder has no such policy (its
     /// training data had no subgoal of that type): the agent then fails those subgoals.
     pub interactions: Vec<Option<LoadedPolicy<InteractionPolicy>>>,
+    /// The single interaction policy of every interaction subgoal (`interact/`, the ablation
+    /// without modular interaction policies); when present, `interactions` are all `None`.
+    pub shared: Option<LoadedPolicy<InteractionPolicy>>,
     pub device: Device,
 }
 
@@ -55,24 +58,44 @@ impl McrPolicies {
         let master = load_policy(dir, PolicyModule::Nav, |c| {
             MasterPolicyConfig::new(c).init(&device).valid()
         })?;
+        let interaction = |module: PolicyModule| {
+            if !dir.join(module.name()).exists() {
+                return Ok(None);
+            }
+            load_policy(dir, module, |c| {
+                InteractionPolicyConfig::new(c).init(&device).valid()
+            })
+            .map(Some)
+        };
+        let shared = interaction(PolicyModule::Interact)?;
         let interactions = SubgoalKind::interactions()
             .iter()
-            .map(|&k| {
-                let module = PolicyModule::of_kind(k);
-                if !dir.join(module.name()).exists() {
-                    return Ok(None);
-                }
-                load_policy(dir, module, |c| {
-                    InteractionPolicyConfig::new(c).init(&device).valid()
-                })
-                .map(Some)
-            })
+            .map(|&k| interaction(PolicyModule::of_kind(k)))
             .collect::<Result<Vec<_>, _>>()?;
+        if shared.is_some()
+            && let Some(m) = interactions.iter().flatten().next()
+        {
+            return Err(AgentError::Model {
+                path: dir.display().to_string(),
+                message: format!(
+                    "holds both the single interaction policy (interact/) and the {} policy: \
+                     one or the other",
+                    m.config.module
+                ),
+            });
+        }
         Ok(McrPolicies {
             master,
             interactions,
+            shared,
             device,
         })
+    }
+
+    /// Whether the master policy reads the OEM's class (every agent but the ablation without
+    /// the OEM).
+    pub fn reads_object(&self) -> bool {
+        self.master.config.sizes.object_dim > 0
     }
 
     /// Copies the policies folder `dir` to `out` with every weight in half precision (f16), as
@@ -81,7 +104,7 @@ impl McrPolicies {
         let device = Device::flex();
         let names = ["config.json", VOCAB_FILE, "progress.json", "learning_curve.png"];
         let mut total = (0, 0);
-        for module in PolicyModule::ALL {
+        for module in PolicyModule::ALL.into_iter().chain([PolicyModule::Interact]) {
             let (from, to) = (dir.join(module.name()), out.join(module.name()));
             if module != PolicyModule::Nav && !from.exists() {
                 continue;
@@ -105,11 +128,15 @@ impl McrPolicies {
     /// The interaction policy of `kind`; `None` for navigation and for a policy the folder
     /// lacks.
     pub fn interaction(&self, kind: SubgoalKind) -> Option<&LoadedPolicy<InteractionPolicy>> {
-        kind.interaction_index().and_then(|i| self.interactions[i].as_ref())
+        let i = kind.interaction_index()?;
+        self.shared.as_ref().or(self.interactions[i].as_ref())
     }
 
     /// The interaction policies the folder lacks.
     pub fn missing(&self) -> Vec<PolicyModule> {
+        if self.shared.is_some() {
+            return Vec::new();
+        }
         SubgoalKind::interactions()
             .iter()
             .zip(&self.interactions)

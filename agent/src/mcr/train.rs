@@ -94,8 +94,9 @@ pub fn train_policy(
     if config.module == PolicyModule::Nav {
         let model = MasterPolicyConfig::new(core).init(&device);
         let aux = (config.subgoal_aux, config.progress_aux);
+        let reads_object = config.sizes.object_dim > 0;
         let loss = move |m: &MasterPolicy, d: &PolicyData, ids: &[usize], t: &[Vec<usize>], score, dev: &Device| {
-            master_loss(m, d, ids, t, aux, score, dev)
+            master_loss(m, d, ids, t, aux, reads_object, score, dev)
         };
         run.fit(model, report, &device, progress, &loss)
     } else {

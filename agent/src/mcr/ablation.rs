@@ -1,0 +1,110 @@
+//! The rows of MCR-Agent's ablation table that change what is trained: which policies a row
+//! has and how each is configured. (The rows that change only how the agent runs, without the
+//! loop escape module or with oracle perception, are evaluation switches of the full agent.)
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+
+use super::config::McrTrainConfig;
+use super::module::PolicyModule;
+use crate::error::AgentError;
+
+/// A trained row of the ablation table.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Ablation {
+    /// MCR-Agent: the master policy with the OEM's class, seven interaction policies (row a).
+    #[default]
+    Full,
+    /// Without the object encoding module (row b): the master policy reads no object class and
+    /// has no subgoal monitor (the paper ablates both), and hands over whenever it predicts
+    /// `Manipulate`, having no target to look for.
+    WoOem,
+    /// Without modular interaction policies (row d): one interaction policy learns every
+    /// interaction subgoal from its instruction.
+    WoMip,
+}
+
+impl Ablation {
+    /// Every trained row, in the paper's order.
+    pub const ALL: [Ablation; 3] = [Ablation::Full, Ablation::WoOem, Ablation::WoMip];
+
+    /// Its name on the command line and as a folder.
+    pub fn name(self) -> &'static str {
+        match self {
+            Ablation::Full => "full",
+            Ablation::WoOem => "wo-oem",
+            Ablation::WoMip => "wo-mip",
+        }
+    }
+
+    /// Its name in tables, as the paper names it.
+    pub fn label(self) -> &'static str {
+        match self {
+            Ablation::Full => "MCR-Agent",
+            Ablation::WoOem => "w/o OEM",
+            Ablation::WoMip => "w/o MIP",
+        }
+    }
+
+    /// The policies it trains: the master policy first.
+    pub fn modules(self) -> Vec<PolicyModule> {
+        match self {
+            Ablation::WoMip => vec![PolicyModule::Nav, PolicyModule::Interact],
+            _ => PolicyModule::ALL.to_vec(),
+        }
+    }
+
+    /// `config` (one policy's training run) as this row trains it; rows share a policy exactly
+    /// when they configure it alike.
+    pub fn configure(self, mut config: McrTrainConfig) -> McrTrainConfig {
+        if self == Ablation::WoOem && config.module == PolicyModule::Nav {
+            config.sizes.object_dim = 0;
+            config.subgoal_aux = 0.0;
+        }
+        config
+    }
+}
+
+impl fmt::Display for Ablation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Ablation {
+    type Err = AgentError;
+
+    fn from_str(s: &str) -> Result<Ablation, AgentError> {
+        Ablation::ALL
+            .into_iter()
+            .find(|a| a.name() == s)
+            .ok_or_else(|| {
+                AgentError::Invalid(format!("unknown ablation {s:?}: one of full, wo-oem, wo-mip"))
+            })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_share_the_policies_they_configure_alike() {
+        let nav = McrTrainConfig::for_module(PolicyModule::Nav);
+        let put = McrTrainConfig::for_module(PolicyModule::Put);
+        assert_eq!(Ablation::WoMip.configure(nav.clone()), Ablation::Full.configure(nav.clone()));
+        assert_ne!(Ablation::WoOem.configure(nav.clone()), Ablation::Full.configure(nav.clone()));
+        assert_eq!(Ablation::WoOem.configure(nav).sizes.object_dim, 0);
+        assert_eq!(Ablation::WoOem.configure(put.clone()), put);
+        assert_eq!(
+            Ablation::WoMip.modules(),
+            [PolicyModule::Nav, PolicyModule::Interact]
+        );
+        for a in Ablation::ALL {
+            assert_eq!(a.name().parse::<Ablation>().unwrap(), a);
+        }
+        assert!("wo-lem".parse::<Ablation>().is_err());
+    }
+}
