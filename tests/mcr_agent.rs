@@ -59,21 +59,48 @@ fn each_ablation_row_trains_reusing_the_policies_it_shares_runs_closed_loop_and_
     let full = row("full");
     common::hearth_ok(&[&train[..], &["--out", full.to_str().unwrap()]].concat());
     let bytes = |p: std::path::PathBuf| std::fs::read(p).unwrap();
-    for (name, copied, trained) in [("wo-oem", "put", "nav"), ("wo-mip", "nav", "interact")] {
+    // Each row copies what an earlier row trained alike (from the first --reuse that has it),
+    // and trains the rest.
+    let rows = [
+        ("wo-oem", vec!["full"], vec![("put", "full")], "nav"),
+        ("wo-mip", vec!["full"], vec![("nav", "full")], "interact"),
+        ("wo-nih", vec!["full"], vec![("slice", "full")], "flat"),
+        ("oem-only", vec!["wo-nih"], vec![("flat", "wo-nih")], ""),
+        ("nih-only", vec!["wo-oem", "wo-mip"], vec![("nav", "wo-oem"), ("interact", "wo-mip")], ""),
+    ];
+    for (name, reuse, copied, trained) in rows {
         let out = row(name);
-        let args = ["--ablation", name, "--out", out.to_str().unwrap(), "--reuse", full.to_str().unwrap()];
+        let mut args = vec!["--ablation".to_string(), name.into(), "--out".into(), out.to_str().unwrap().into()];
+        for r in reuse {
+            args.extend(["--reuse".into(), row(r).to_str().unwrap().to_string()]);
+        }
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
         let (_, log) = common::hearth_ok(&[&train[..], &args[..]].concat());
-        assert!(log.contains(&format!("{copied}: copied from")), "{name}:\n{log}");
-        assert_eq!(bytes(out.join(copied).join("model.bpk")), bytes(full.join(copied).join("model.bpk")));
-        assert!(out.join(trained).join("model.bpk").exists(), "{name}:\n{log}");
+        for (module, from) in copied {
+            assert!(log.contains(&format!("{module}: copied from")), "{name}:\n{log}");
+            let file = |r: &str| row(r).join(module).join("model.bpk");
+            assert_eq!(bytes(file(name)), bytes(file(from)), "{name}: {module}");
+        }
+        if !trained.is_empty() {
+            assert!(out.join(trained).join("model.bpk").exists(), "{name}:\n{log}");
+        }
     }
     assert!(!row("wo-mip").join("pickup").exists(), "w/o MIP has one interaction policy");
+    assert!(!row("oem-only").join("pickup").exists(), "OEM only is the flat policy alone");
     let nav: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(row("wo-oem").join("nav/config.json")).unwrap(),
     )
     .unwrap();
     assert_eq!(nav["sizes"]["object_dim"], 0);
-    for (name, agent) in [("full", "mcr"), ("wo-oem", "mcr-wo-oem"), ("wo-mip", "mcr-wo-mip")] {
+    let agents = [
+        ("full", "mcr"),
+        ("wo-oem", "mcr-wo-oem"),
+        ("wo-nih", "mcr-wo-nih"),
+        ("wo-mip", "mcr-wo-mip"),
+        ("oem-only", "mcr-oem-only"),
+        ("nih-only", "mcr-wo-oem-wo-mip"),
+    ];
+    for (name, agent) in agents {
         let (policies, results) = (row(name), row(name).join("valid_seen.json"));
         let eval = [
             "eval", "--agent", "mcr", "--mcr", policies.to_str().unwrap(), "--data", d, "--split",
@@ -93,7 +120,11 @@ fn each_ablation_row_trains_reusing_the_policies_it_shares_runs_closed_loop_and_
     let (table, _) = common::hearth_ok(&[
         "report", "ablations", "--runs", runs.to_str().unwrap(), "--out", tables.to_str().unwrap(),
     ]);
-    for label in ["| a) | MCR-Agent |", "| b) | w/o OEM |", "| d) | w/o MIP |"] {
+    let labels = [
+        "| a) | MCR-Agent |", "| b) | w/o OEM |", "| c) | w/o NIH |", "| d) | w/o MIP |", "| e) | OEM only |",
+        "| f) | NIH only |",
+    ];
+    for label in labels {
         assert!(table.contains(label), "{label} missing:\n{table}");
     }
     assert!(tables.join("ablations.md").exists() && tables.join("ablations.json").exists());

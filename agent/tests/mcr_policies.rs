@@ -57,6 +57,7 @@ fn nav_toy(first: u64, n: usize) -> PolicyData {
             classes: vec![None; len],
             text: format!("turn {} to the table", if left { "left" } else { "right" }),
             object: MaskClass::from_name("Mug").unwrap(),
+            objects: Vec::new(),
             subgoal: vec![0.5; len],
             progress: (1..=len).map(|t| t as f32 / len as f32).collect(),
             actions,
@@ -92,6 +93,7 @@ fn pickup_toy(first: u64, n: usize) -> PolicyData {
             classes: vec![Some(class), None],
             text: "pick up the thing in front of you".into(),
             object: MaskClass::BACKGROUND,
+            objects: Vec::new(),
             subgoal: vec![0.0; 2],
             progress: vec![0.5, 1.0],
         });

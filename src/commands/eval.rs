@@ -206,13 +206,23 @@ pub fn factory(args: &EvalArgs) -> anyhow::Result<Box<dyn AgentFactory>> {
                 model,
             ))))
         }
-        AgentKind::Mcr => Box::new(mcr_factory(args)?),
+        AgentKind::Mcr => {
+            let dir = model_dir(&args.mcr, "mcr");
+            if agent::mcr::FlatPolicies::in_folder(&dir) {
+                let policies = agent::mcr::FlatPolicies::load(&dir)?;
+                Box::new(agent::mcr::FlatFactory::new(
+                    mcr_models(args, policies)?,
+                    mcr_config(args),
+                ))
+            } else {
+                Box::new(mcr_factory(args)?)
+            }
+        }
     })
 }
 
-/// MCR-Agent's models, as `args` names them.
-pub fn mcr_factory(args: &EvalArgs) -> anyhow::Result<agent::mcr::McrFactory> {
-    use agent::mcr::{McrAgentConfig, McrFactory, McrModels, McrPolicies};
+/// The networks every MCR agent shares beside its `policies`, as `args` names them.
+fn mcr_models<P>(args: &EvalArgs, policies: P) -> anyhow::Result<agent::mcr::McrModels<P>> {
     use agent::perception::{FeatureEncoder, MaskPredictor, MaskSource};
     let masks = match args.perception {
         Perception::Oracle => MaskSource::Oracle,
@@ -221,7 +231,28 @@ pub fn mcr_factory(args: &EvalArgs) -> anyhow::Result<agent::mcr::McrFactory> {
             "masks",
         ))?)),
     };
-    let policies = McrPolicies::load(&model_dir(&args.mcr, "mcr"))?;
+    Ok(agent::mcr::McrModels {
+        policies,
+        encoder: FeatureEncoder::load(&model_dir(&args.encoder, "encoder"))?,
+        masks,
+        pcc: agent::LanguageModel::load(&model_dir(&args.pcc, "pcc-hearth"))?,
+        oem: agent::LanguageModel::load(&model_dir(&args.oem, "oem-hearth"))?,
+    })
+}
+
+/// The evaluation switches of MCR agents.
+fn mcr_config(args: &EvalArgs) -> agent::mcr::McrAgentConfig {
+    agent::mcr::McrAgentConfig {
+        loop_window: if args.no_loop_escape { 0 } else { 10 },
+        obstruction_evasion: !args.no_obstruction_evasion,
+        seed: args.seed,
+        ..agent::mcr::McrAgentConfig::default()
+    }
+}
+
+/// MCR-Agent (the hierarchy's policies, the ablation rows' included), as `args` names it.
+pub fn mcr_factory(args: &EvalArgs) -> anyhow::Result<agent::mcr::McrFactory> {
+    let policies = agent::mcr::McrPolicies::load(&model_dir(&args.mcr, "mcr"))?;
     let missing = policies.missing();
     if !missing.is_empty() {
         let names: Vec<&str> = missing.iter().map(|m| m.name()).collect();
@@ -230,20 +261,10 @@ pub fn mcr_factory(args: &EvalArgs) -> anyhow::Result<agent::mcr::McrFactory> {
             names.join(", ")
         );
     }
-    let models = McrModels {
-        policies,
-        encoder: FeatureEncoder::load(&model_dir(&args.encoder, "encoder"))?,
-        masks,
-        pcc: agent::LanguageModel::load(&model_dir(&args.pcc, "pcc-hearth"))?,
-        oem: agent::LanguageModel::load(&model_dir(&args.oem, "oem-hearth"))?,
-    };
-    let config = McrAgentConfig {
-        loop_window: if args.no_loop_escape { 0 } else { 10 },
-        obstruction_evasion: !args.no_obstruction_evasion,
-        seed: args.seed,
-        ..McrAgentConfig::default()
-    };
-    Ok(McrFactory::new(models, config))
+    Ok(agent::mcr::McrFactory::new(
+        mcr_models(args, policies)?,
+        mcr_config(args),
+    ))
 }
 
 pub fn run(args: EvalArgs) -> anyhow::Result<ExitCode> {

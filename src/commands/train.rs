@@ -42,15 +42,17 @@ pub struct McrArgs {
     /// interaction policy of `--ablation wo-mip`), or all (every policy of the ablation row).
     #[arg(long, default_value = "all")]
     pub module: String,
-    /// The ablation table's row to train: full (MCR-Agent), wo-oem (the master policy without
-    /// the object encoding module and its subgoal monitor), wo-mip (one interaction policy for
-    /// every interaction subgoal).
+    /// The ablation table's row to train: full (MCR-Agent, row a), wo-oem (the master policy
+    /// without the object encoding module and its subgoal monitor, b), wo-nih (the flat policy
+    /// over the whole instruction, classes from the modular interaction policies, c), wo-mip
+    /// (one interaction policy for every interaction subgoal, d), oem-only (the flat policy
+    /// alone, e), nih-only (the hierarchy without the OEM, one interaction policy, f).
     #[arg(long, default_value = "full")]
     pub ablation: Ablation,
-    /// A finished run of another row (same data, seed and recipe) whose policies this row
-    /// shares: each policy configured alike there is copied instead of trained.
+    /// Finished runs of other rows (same data, seed and recipe) whose policies this row
+    /// shares: each policy configured alike there is copied instead of trained. Repeatable.
     #[arg(long)]
-    pub reuse: Option<PathBuf>,
+    pub reuse: Vec<PathBuf>,
     /// The training split (never an unseen one).
     #[arg(long, default_value = "train")]
     pub split: String,
@@ -157,7 +159,7 @@ fn run_mcr(a: McrArgs) -> anyhow::Result<ExitCode> {
         .iter()
         .zip(&train)
         .map(|(m, d)| {
-            let empty = d.sequences.is_empty() && modules.len() > 1 && *m != PolicyModule::Nav;
+            let empty = d.sequences.is_empty() && modules.len() > 1 && m.interacts();
             if empty {
                 eprintln!("{m}: no such subgoals in {}: not trained", a.split);
             }
@@ -175,10 +177,11 @@ fn run_mcr(a: McrArgs) -> anyhow::Result<ExitCode> {
         dagger(&a, &modules, &train, &valid)?;
         return Ok(ExitCode::SUCCESS);
     }
-    if let Some(from) = &a.reuse {
-        for ((&module, t), _) in modules.iter().zip(&train).zip(&keep).filter(|(_, k)| **k) {
+    for ((&module, t), _) in modules.iter().zip(&train).zip(&keep).filter(|(_, k)| **k) {
+        for from in &a.reuse {
             if reuse_module(&a, module, t, from)? {
                 eprintln!("{module}: copied from {} (configured alike)", from.display());
+                break;
             }
         }
     }
@@ -315,8 +318,8 @@ fn closed_loop(a: &McrArgs, epoch: usize) -> anyhow::Result<()> {
                 a.env.clone(),
             )
         };
-        let factory = super::eval::mcr_factory(&args)?;
-        super::eval::evaluate(&args, &factory)?;
+        let factory = super::eval::factory(&args)?;
+        super::eval::evaluate(&args, factory.as_ref())?;
     }
     let mut points: Vec<(usize, f64, f64)> = Vec::new();
     for e in 1..=epoch {

@@ -1,5 +1,5 @@
-//! The rows of MCR-Agent's ablation table that change what is trained: which policies a row
-//! has and how each is configured. (The rows that change only how the agent runs, without the
+//! The rows of MCR-Agent's ablation table (a–f) that change what is trained: which policies a
+//! row has and how each is configured. (The rows that change only how the agent runs, without the
 //! loop escape module or with oracle perception, are evaluation switches of the full agent.)
 
 use std::fmt;
@@ -21,21 +21,39 @@ pub enum Ablation {
     /// has no subgoal monitor (the paper ablates both), and hands over whenever it predicts
     /// `Manipulate`, having no target to look for.
     WoOem,
+    /// Without the navigation–interaction hierarchy (row c): the flat policy takes every
+    /// action over the concatenated instructions, the five views and the OEM's class; the
+    /// modular interaction policies' class heads name its targets.
+    WoNih,
     /// Without modular interaction policies (row d): one interaction policy learns every
     /// interaction subgoal from its instruction.
     WoMip,
+    /// The OEM alone (row e): the flat policy, naming its targets with its own class head.
+    OemOnly,
+    /// The hierarchy alone (row f): the master policy without the OEM, one interaction policy.
+    NihOnly,
 }
 
 impl Ablation {
     /// Every trained row, in the paper's order.
-    pub const ALL: [Ablation; 3] = [Ablation::Full, Ablation::WoOem, Ablation::WoMip];
+    pub const ALL: [Ablation; 6] = [
+        Ablation::Full,
+        Ablation::WoOem,
+        Ablation::WoNih,
+        Ablation::WoMip,
+        Ablation::OemOnly,
+        Ablation::NihOnly,
+    ];
 
     /// Its name on the command line and as a folder.
     pub fn name(self) -> &'static str {
         match self {
             Ablation::Full => "full",
             Ablation::WoOem => "wo-oem",
+            Ablation::WoNih => "wo-nih",
             Ablation::WoMip => "wo-mip",
+            Ablation::OemOnly => "oem-only",
+            Ablation::NihOnly => "nih-only",
         }
     }
 
@@ -44,22 +62,32 @@ impl Ablation {
         match self {
             Ablation::Full => "MCR-Agent",
             Ablation::WoOem => "w/o OEM",
+            Ablation::WoNih => "w/o NIH",
             Ablation::WoMip => "w/o MIP",
+            Ablation::OemOnly => "OEM only",
+            Ablation::NihOnly => "NIH only",
         }
     }
 
     /// The policies it trains: the master policy first.
     pub fn modules(self) -> Vec<PolicyModule> {
+        let mut modular = PolicyModule::ALL.to_vec();
         match self {
-            Ablation::WoMip => vec![PolicyModule::Nav, PolicyModule::Interact],
-            _ => PolicyModule::ALL.to_vec(),
+            Ablation::Full | Ablation::WoOem => modular,
+            Ablation::WoNih => {
+                modular[0] = PolicyModule::Flat;
+                modular
+            }
+            Ablation::WoMip | Ablation::NihOnly => vec![PolicyModule::Nav, PolicyModule::Interact],
+            Ablation::OemOnly => vec![PolicyModule::Flat],
         }
     }
 
     /// `config` (one policy's training run) as this row trains it; rows share a policy exactly
     /// when they configure it alike.
     pub fn configure(self, mut config: McrTrainConfig) -> McrTrainConfig {
-        if self == Ablation::WoOem && config.module == PolicyModule::Nav {
+        let no_oem = matches!(self, Ablation::WoOem | Ablation::NihOnly);
+        if no_oem && config.module == PolicyModule::Nav {
             config.sizes.object_dim = 0;
             config.subgoal_aux = 0.0;
         }
@@ -81,7 +109,9 @@ impl FromStr for Ablation {
             .into_iter()
             .find(|a| a.name() == s)
             .ok_or_else(|| {
-                AgentError::Invalid(format!("unknown ablation {s:?}: one of full, wo-oem, wo-mip"))
+                AgentError::Invalid(format!(
+                    "unknown ablation {s:?}: one of full, wo-oem, wo-nih, wo-mip, oem-only, nih-only"
+                ))
             })
     }
 }
@@ -102,6 +132,16 @@ mod tests {
             Ablation::WoMip.modules(),
             [PolicyModule::Nav, PolicyModule::Interact]
         );
+        // Row f shares its master policy with row b and its interaction policy with row d;
+        // rows c and e share the flat policy.
+        let interact = McrTrainConfig::for_module(PolicyModule::Interact);
+        let nav = McrTrainConfig::for_module(PolicyModule::Nav);
+        assert_eq!(Ablation::NihOnly.configure(nav.clone()), Ablation::WoOem.configure(nav));
+        assert_eq!(Ablation::NihOnly.configure(interact.clone()), Ablation::WoMip.configure(interact));
+        let flat = McrTrainConfig::for_module(PolicyModule::Flat);
+        assert_eq!(Ablation::WoNih.configure(flat.clone()), Ablation::OemOnly.configure(flat));
+        assert_eq!(Ablation::OemOnly.modules(), [PolicyModule::Flat]);
+        assert_eq!(Ablation::WoNih.modules()[1..], PolicyModule::ALL[1..]);
         for a in Ablation::ALL {
             assert_eq!(a.name().parse::<Ablation>().unwrap(), a);
         }

@@ -59,9 +59,10 @@ impl Default for McrAgentConfig {
     }
 }
 
-/// What every MCR agent of a factory shares: the networks.
-pub struct McrModels {
-    pub policies: McrPolicies,
+/// What every MCR agent of a factory shares: the networks (the flat agent of the ablations
+/// holds [`super::FlatPolicies`] instead of the hierarchy's policies).
+pub struct McrModels<P = McrPolicies> {
+    pub policies: P,
     pub encoder: FeatureEncoder,
     pub masks: MaskSource,
     pub pcc: LanguageModel,
@@ -573,15 +574,15 @@ pub fn panorama<'a>(front: RgbView<'a>, surround: &[RgbView<'a>]) -> Option<[Rgb
 }
 
 /// The front view's cells of five views' channels-last features.
-fn front_of(cells: &[f32], n: usize, channels: usize) -> &[f32] {
+pub(super) fn front_of(cells: &[f32], n: usize, channels: usize) -> &[f32] {
     &cells[FRONT_VIEW * n * channels..(FRONT_VIEW + 1) * n * channels]
 }
 
-fn index_tensor(a: PolicyAction, device: &burn::tensor::Device) -> Tensor<1, Int> {
+pub(super) fn index_tensor(a: PolicyAction, device: &burn::tensor::Device) -> Tensor<1, Int> {
     Tensor::from_data(TensorData::new(vec![a.index() as i64], [1]), device)
 }
 
-fn row(t: Tensor<2>) -> Vec<f32> {
+pub(super) fn row(t: Tensor<2>) -> Vec<f32> {
     t.into_data()
         .convert::<f32>()
         .try_into_vec::<f32>()
@@ -589,7 +590,7 @@ fn row(t: Tensor<2>) -> Vec<f32> {
 }
 
 /// The highest-scoring entry not `blocked` (Stop if all are).
-fn best(logits: &[f32], blocked: &dyn Fn(PolicyAction) -> bool) -> PolicyAction {
+pub(super) fn best(logits: &[f32], blocked: &dyn Fn(PolicyAction) -> bool) -> PolicyAction {
     (0..logits.len())
         .map(PolicyAction::from_index)
         .filter(|&a| !blocked(a))

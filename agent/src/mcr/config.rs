@@ -24,6 +24,9 @@ pub struct PolicySizes {
     pub vis_dropout: f64,
     /// Dropout on the decoder's hidden state. Default: 0.3.
     pub hstate_dropout: f64,
+    /// Views the flat policy reads: 5 (left, up, front, down, right, as the master policy) or
+    /// 1 (the egocentric view, as Seq2Seq and MOCA). Default: 5.
+    pub flat_views: usize,
 }
 
 impl Default for PolicySizes {
@@ -36,6 +39,7 @@ impl Default for PolicySizes {
             object_dim: 64,
             vis_dropout: 0.3,
             hstate_dropout: 0.3,
+            flat_views: 5,
         }
     }
 }
@@ -50,12 +54,16 @@ impl PolicySizes {
         channels: usize,
         cells: usize,
     ) -> PolicyCoreConfig {
-        let nav = module == PolicyModule::Nav;
+        let views = match module {
+            PolicyModule::Nav => 5,
+            PolicyModule::Flat => self.flat_views,
+            _ => 1,
+        };
         PolicyCoreConfig::new(vocab_size)
-            .with_views(if nav { 5 } else { 1 })
+            .with_views(views)
             .with_channels(channels)
             .with_cells(cells)
-            .with_extra_dim(if nav { self.object_dim } else { 0 })
+            .with_extra_dim(if module.navigates() { self.object_dim } else { 0 })
             .with_embed_dim(self.embed_dim)
             .with_lang_hidden(self.lang_hidden)
             .with_hidden(self.hidden)

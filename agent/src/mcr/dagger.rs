@@ -125,6 +125,7 @@ fn run_sequence(
         classes: vec![None; n],
         text,
         object,
+        objects: Vec::new(),
         subgoal: progress
             .iter()
             .map(|p| (goto as f32 + p) / subgoals.max(1) as f32)

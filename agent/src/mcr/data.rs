@@ -7,7 +7,7 @@ use hearth_api::dataset::{DatasetDir, TrajData};
 
 use super::features::FeatureStore;
 use super::module::PolicyModule;
-use super::sequences::{Sequence, episode_sequences};
+use super::sequences::{Sequence, episode_sequences, flat_sequences};
 use crate::error::AgentError;
 
 /// The file beside each `traj_data.json` that `hearth perception features` writes.
@@ -59,9 +59,14 @@ impl PolicyData {
                 continue;
             }
             let e = load_checked(&mut features, &npy, demo.actions.len())?;
+            let anns = &traj.turk_annotations.anns;
             for (m, seqs) in modules.iter().zip(&mut sequences) {
+                if *m == PolicyModule::Flat {
+                    seqs.extend(flat_sequences(&demo, anns, e));
+                    continue;
+                }
                 for &kind in m.kinds() {
-                    seqs.extend(episode_sequences(&demo, &traj.turk_annotations.anns, e, kind));
+                    seqs.extend(episode_sequences(&demo, anns, e, kind));
                 }
             }
         }

@@ -8,6 +8,7 @@ use burn::tensor::{Device, Int, Tensor, TensorData};
 use super::actions::PolicyAction;
 use super::data::PolicyData;
 use super::features::FRONT_VIEW;
+use super::flat::FlatPolicy;
 use super::interaction::InteractionPolicy;
 use super::master::MasterPolicy;
 use super::sequences::Sequence;
@@ -181,6 +182,88 @@ pub fn master_loss(
         actions,
         classes: (0, 0),
     }
+}
+
+/// The flat policy's loss on sequences `ids`: actions at every step, classes at interactions,
+/// the monitors weighted by `aux`; `egocentric`: it reads the front view only (else all five).
+#[allow(clippy::too_many_arguments)]
+pub fn flat_loss(
+    model: &FlatPolicy,
+    data: &PolicyData,
+    ids: &[usize],
+    tokens: &[Vec<usize>],
+    aux: (f64, f64),
+    reads_object: bool,
+    egocentric: bool,
+    score: bool,
+    device: &Device,
+) -> SequenceLoss {
+    let seqs: Vec<&Sequence> = ids.iter().map(|&i| &data.sequences[i]).collect();
+    let steps: usize = seqs.iter().map(|s| s.len()).sum();
+    let interactions: usize = seqs.iter().map(|s| s.classes.iter().flatten().count()).sum();
+    let batch_tokens: Vec<Vec<usize>> = ids.iter().map(|&i| tokens[i].clone()).collect();
+    let memory = model.core.read(&batch_tokens, device);
+    let mut state = model.core.start(seqs.len(), device);
+    let views: &[usize] = if egocentric { &[FRONT_VIEW] } else { &[0, 1, 2, 3, 4] };
+    let mut loss = Tensor::<1>::zeros([1], device);
+    let (mut actions, mut classes) = ((0, 0), (0, 0));
+    for t in 0..longest(&seqs) {
+        let (cells, previous) = step_inputs(data, &seqs, t, views, device);
+        let object = reads_object.then(|| {
+            let ids: Vec<i64> = seqs
+                .iter()
+                .map(|s| s.objects.get(t).copied().unwrap_or(s.object).index() as i64)
+                .collect();
+            Tensor::<1, Int>::from_data(TensorData::new(ids, [seqs.len()]), device)
+        });
+        let out = model.step(&memory, state, cells, previous, object);
+        state = out.state;
+        let targets: Vec<Option<usize>> = seqs
+            .iter()
+            .map(|s| s.actions.get(t).map(|a| a.index()))
+            .collect();
+        let class_targets: Vec<Option<usize>> = seqs
+            .iter()
+            .map(|s| s.classes.get(t).copied().flatten().map(MaskClass::index))
+            .collect();
+        let w = target_weights(&targets, PolicyAction::COUNT, steps as f32, device);
+        loss = loss + cross_entropy(out.logits.clone(), w);
+        if class_targets.iter().any(Option::is_some) {
+            let w = target_weights(&class_targets, MaskClass::COUNT, interactions.max(1) as f32, device);
+            loss = loss + cross_entropy(out.class_logits.clone(), w);
+        }
+        loss = loss
+            + monitor_loss(out.subgoal, &seqs, steps, t, |s| &s.subgoal, device) * aux.0
+            + monitor_loss(out.progress, &seqs, steps, t, |s| &s.progress, device) * aux.1;
+        if score {
+            let r = count_right(&out.logits, &targets, &|j| allowed(false, PolicyAction::from_index(j)));
+            actions = (actions.0 + r.0, actions.1 + r.1);
+            let r = count_right(&out.class_logits, &class_targets, &|j| j > 0);
+            classes = (classes.0 + r.0, classes.1 + r.1);
+        }
+    }
+    SequenceLoss { loss, actions, classes }
+}
+
+/// Squared error of a monitor's predictions at step `t` against `target(s)[t]`, over the
+/// batch's `steps`.
+fn monitor_loss(
+    pred: Tensor<2>,
+    seqs: &[&Sequence],
+    steps: usize,
+    t: usize,
+    target: impl Fn(&Sequence) -> &Vec<f32>,
+    device: &Device,
+) -> Tensor<1> {
+    let (mut y, mut m) = (Vec::new(), Vec::new());
+    for s in seqs {
+        let v = target(s).get(t).copied();
+        y.push(v.unwrap_or(0.0));
+        m.push(if v.is_some() { 1.0 / steps as f32 } else { 0.0 });
+    }
+    let y = Tensor::<2>::from_data(TensorData::new(y, [seqs.len(), 1]), device);
+    let m = Tensor::<2>::from_data(TensorData::new(m, [seqs.len(), 1]), device);
+    ((pred - y).powi_scalar(2) * m).sum()
 }
 
 /// An interaction policy's loss on sequences `ids`.

@@ -1,6 +1,6 @@
 //! MCR-Agent's trainable policies by name: the master policy (`nav`), the seven interaction
 //! policies, and the single interaction policy of the ablation without modular interaction
-//! policies (`interact`).
+//! policies (`interact`), and the flat policy of the ablations without the hierarchy (`flat`).
 
 use std::fmt;
 use std::str::FromStr;
@@ -25,6 +25,9 @@ pub enum PolicyModule {
     /// One policy for every interaction subgoal (the paper's "w/o MIP"), reading only the
     /// subgoal's instruction to tell which it is.
     Interact,
+    /// One policy for every action of an episode, navigation and interaction (the paper's
+    /// "w/o NIH"), over the concatenated step-by-step instructions.
+    Flat,
 }
 
 impl PolicyModule {
@@ -45,13 +48,20 @@ impl PolicyModule {
     pub fn kinds(self) -> &'static [SubgoalKind] {
         match self {
             PolicyModule::Interact => SubgoalKind::interactions(),
+            PolicyModule::Flat => &SubgoalKind::ALL,
             m => std::slice::from_ref(&SubgoalKind::ALL[m as usize]),
         }
     }
 
     /// Whether it is an interaction policy (one of the seven, or `interact`).
     pub fn interacts(self) -> bool {
-        self != PolicyModule::Nav
+        !matches!(self, PolicyModule::Nav | PolicyModule::Flat)
+    }
+
+    /// Whether it reads the five surround views and the OEM's class, as the master policy
+    /// does (the flat policy too, by default).
+    pub fn navigates(self) -> bool {
+        matches!(self, PolicyModule::Nav | PolicyModule::Flat)
     }
 
     /// The policy of a subgoal type.
@@ -71,6 +81,7 @@ impl PolicyModule {
             PolicyModule::Slice => "slice",
             PolicyModule::Toggle => "toggle",
             PolicyModule::Interact => "interact",
+            PolicyModule::Flat => "flat",
         }
     }
 }
@@ -87,12 +98,12 @@ impl FromStr for PolicyModule {
     fn from_str(s: &str) -> Result<PolicyModule, AgentError> {
         PolicyModule::ALL
             .into_iter()
-            .chain([PolicyModule::Interact])
+            .chain([PolicyModule::Interact, PolicyModule::Flat])
             .find(|m| m.name() == s)
             .ok_or_else(|| {
                 AgentError::Invalid(format!(
                     "unknown policy {s:?}: one of nav, pickup, put, cool, heat, clean, slice, \
-                     toggle, interact"
+                     toggle, interact, flat"
                 ))
             })
     }

@@ -8,6 +8,7 @@ use burn::tensor::Device;
 use hearth_api::SubgoalKind;
 
 use super::config::{McrReport, McrTrainConfig};
+use super::flat::{FlatPolicy, FlatPolicyConfig};
 use super::interaction::{InteractionPolicy, InteractionPolicyConfig};
 use super::master::{MasterPolicy, MasterPolicyConfig};
 use super::module::PolicyModule;
@@ -104,12 +105,18 @@ impl McrPolicies {
         let device = Device::flex();
         let names = ["config.json", VOCAB_FILE, "progress.json", "learning_curve.png"];
         let mut total = (0, 0);
-        for module in PolicyModule::ALL.into_iter().chain([PolicyModule::Interact]) {
+        for module in PolicyModule::ALL
+            .into_iter()
+            .chain([PolicyModule::Interact, PolicyModule::Flat])
+        {
             let (from, to) = (dir.join(module.name()), out.join(module.name()));
-            if module != PolicyModule::Nav && !from.exists() {
+            if !from.exists() && (module != PolicyModule::Nav || FlatPolicies::in_folder(dir)) {
                 continue;
             }
-            let sizes = if module == PolicyModule::Nav {
+            let sizes = if module == PolicyModule::Flat {
+                let p = load_policy(dir, module, |c| FlatPolicyConfig::new(c).init(&device))?;
+                save_half(p.model, &from, &to, &names)?
+            } else if module == PolicyModule::Nav {
                 let p = load_policy(dir, module, |c| MasterPolicyConfig::new(c).init(&device))?;
                 save_half(p.model, &from, &to, &names)?
             } else {
@@ -143,6 +150,72 @@ impl McrPolicies {
             .filter(|(_, p)| p.is_none())
             .map(|(&k, _)| PolicyModule::of_kind(k))
             .collect()
+    }
+}
+
+/// The flat policy of the ablations without the hierarchy (`flat/`) and, for the row that keeps
+/// modular interaction policies, the seven interaction policies whose class heads name its
+/// targets.
+#[derive(Debug)]
+pub struct FlatPolicies {
+    pub flat: LoadedPolicy<FlatPolicy>,
+    /// In [`SubgoalKind::interactions`] order; `None` where the folder has none (the flat
+    /// policy's own class head names those targets).
+    pub interactions: Vec<Option<LoadedPolicy<InteractionPolicy>>>,
+    pub device: Device,
+}
+
+impl FlatPolicies {
+    /// Whether `dir` holds a flat policy.
+    pub fn in_folder(dir: &Path) -> bool {
+        dir.join(PolicyModule::Flat.name()).is_dir()
+    }
+
+    /// Loads `dir/flat` and whatever interaction policies `dir` has.
+    pub fn load(dir: &Path) -> Result<FlatPolicies, AgentError> {
+        let device = Backend::from_env()?.device()?;
+        let flat = load_policy(dir, PolicyModule::Flat, |c| {
+            FlatPolicyConfig::new(c).init(&device).valid()
+        })?;
+        let interactions = SubgoalKind::interactions()
+            .iter()
+            .map(|&k| {
+                let module = PolicyModule::of_kind(k);
+                if !dir.join(module.name()).exists() {
+                    return Ok(None);
+                }
+                load_policy(dir, module, |c| {
+                    InteractionPolicyConfig::new(c).init(&device).valid()
+                })
+                .map(Some)
+            })
+            .collect::<Result<Vec<_>, AgentError>>()?;
+        Ok(FlatPolicies {
+            flat,
+            interactions,
+            device,
+        })
+    }
+
+    /// Whether the flat policy reads the OEM's class.
+    pub fn reads_object(&self) -> bool {
+        self.flat.config.sizes.object_dim > 0
+    }
+
+    /// Whether it reads the front view alone (else all five).
+    pub fn egocentric(&self) -> bool {
+        self.flat.config.sizes.flat_views == 1
+    }
+
+    /// Whether modular interaction policies name the targets (else the flat policy's head).
+    pub fn modular_classes(&self) -> bool {
+        self.interactions.iter().any(Option::is_some)
+    }
+
+    /// The interaction policy naming the targets of `kind`'s subgoals, if the folder has it.
+    pub fn interaction(&self, kind: SubgoalKind) -> Option<&LoadedPolicy<InteractionPolicy>> {
+        kind.interaction_index()
+            .and_then(|i| self.interactions[i].as_ref())
     }
 }
 

@@ -1,7 +1,8 @@
 //! Training sequences cut from demonstrations, as MCR-Agent's code cuts them: for the master
 //! policy, each navigation segment's steps and the first step after it (labelled
 //! `Manipulate`); for an interaction policy, each subgoal of its type and the step after it
-//! (labelled `<<stop>>`), with the interacted object's class at every interaction.
+//! (labelled `<<stop>>`), with the interacted object's class at every interaction; for the
+//! flat policy of the ablations, each annotation's whole episode.
 
 use hearth_api::{Annotation, Demonstration, ObjectId, SubgoalKind};
 
@@ -28,6 +29,9 @@ pub struct Sequence {
     pub text: String,
     /// The class of the first object acted on after a navigation segment (the OEM's target).
     pub object: MaskClass,
+    /// The OEM's target at each step (the flat policy's sequences, which cross segments);
+    /// empty: `object` at every step.
+    pub objects: Vec<MaskClass>,
     /// Share of the plan's subgoals done after each step (the subgoal monitor's target).
     pub subgoal: Vec<f32>,
     /// Share of the sequence's steps done after each step (the progress monitor's target).
@@ -139,7 +143,81 @@ fn subgoal_sequence(
         classes,
         text: String::new(),
         object: MaskClass::BACKGROUND,
+        objects: Vec::new(),
     }
+}
+
+/// The flat policy's sequence of each annotation: every step of the episode and the step
+/// after its last action (labelled `<<stop>>`), the instruction the step-by-step instructions
+/// joined, and at each step the class of the first object acted on from its segment's start
+/// on (what the OEM names for the segment).
+pub fn flat_sequences(demo: &Demonstration, annotations: &[Annotation], episode: usize) -> Vec<Sequence> {
+    let kinds: Vec<SubgoalKind> = demo.subgoals.iter().map(|s| s.kind).collect();
+    let steps: Vec<(usize, PolicyAction)> = demo
+        .actions
+        .iter()
+        .enumerate()
+        .filter_map(|(t, a)| PolicyAction::of_action(&a.action).map(|p| (t, p)))
+        .collect();
+    let last = kinds.len().saturating_sub(1);
+    let high = |t: usize| demo.actions.get(t).map_or(last, |a| a.high_idx.min(last));
+    let mut frames: Vec<usize> = steps.iter().map(|s| s.0).collect();
+    let mut actions: Vec<PolicyAction> = steps.iter().map(|s| s.1).collect();
+    let mut classes: Vec<Option<MaskClass>> = steps
+        .iter()
+        .map(|&(t, p)| match p {
+            PolicyAction::Interact(_) => demo.actions[t].object_id.as_ref().and_then(class_of_object),
+            _ => None,
+        })
+        .collect();
+    frames.push(demo.actions.len());
+    actions.push(PolicyAction::Stop);
+    classes.push(None);
+    let objects: Vec<MaskClass> = frames.iter().map(|&t| step_object(demo, &kinds, high(t))).collect();
+    let mut per_subgoal = vec![0usize; last + 1];
+    for &t in &frames {
+        per_subgoal[high(t)] += 1;
+    }
+    let mut seen = vec![0usize; per_subgoal.len()];
+    let subgoal: Vec<f32> = frames
+        .iter()
+        .map(|&t| {
+            let h = high(t);
+            seen[h] += 1;
+            (h as f32 + seen[h] as f32 / per_subgoal[h] as f32) / per_subgoal.len() as f32
+        })
+        .collect();
+    let n = frames.len();
+    annotations
+        .iter()
+        .map(|ann| Sequence {
+            episode,
+            frames: frames.clone(),
+            actions: actions.clone(),
+            taken: None,
+            classes: classes.clone(),
+            text: ann.high_descs.join(" "),
+            object: objects[0],
+            objects: objects.clone(),
+            subgoal: subgoal.clone(),
+            progress: (1..=n).map(|t| t as f32 / n as f32).collect(),
+        })
+        .collect()
+}
+
+/// The OEM's target for a step of subgoal `h`: the first object acted on from the start of
+/// the segment holding `h` (its last GotoLocation at or before `h`).
+fn step_object(demo: &Demonstration, kinds: &[SubgoalKind], h: usize) -> MaskClass {
+    let start = (0..=h)
+        .rev()
+        .find(|&k| kinds.get(k) == Some(&SubgoalKind::GotoLocation))
+        .unwrap_or(0);
+    demo.actions
+        .iter()
+        .filter(|a| a.high_idx >= start)
+        .find_map(|a| a.object_id.as_ref())
+        .and_then(class_of_object)
+        .unwrap_or(MaskClass::BACKGROUND)
 }
 
 #[cfg(test)]

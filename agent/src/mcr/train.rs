@@ -12,7 +12,8 @@ use burn::tensor::Device;
 use super::config::{McrEpoch, McrReport, McrTrainConfig};
 use super::data::PolicyData;
 use super::interaction::InteractionPolicyConfig;
-use super::losses::{SequenceLoss, interaction_loss, master_loss};
+use super::flat::{FlatPolicy, FlatPolicyConfig};
+use super::losses::{SequenceLoss, flat_loss, interaction_loss, master_loss};
 use super::master::{MasterPolicy, MasterPolicyConfig};
 use super::module::PolicyModule;
 use crate::backend::Backend;
@@ -97,6 +98,15 @@ pub fn train_policy(
         let reads_object = config.sizes.object_dim > 0;
         let loss = move |m: &MasterPolicy, d: &PolicyData, ids: &[usize], t: &[Vec<usize>], score, dev: &Device| {
             master_loss(m, d, ids, t, aux, reads_object, score, dev)
+        };
+        run.fit(model, report, &device, progress, &loss)
+    } else if config.module == PolicyModule::Flat {
+        let model = FlatPolicyConfig::new(core).init(&device);
+        let aux = (config.subgoal_aux, config.progress_aux);
+        let reads_object = config.sizes.object_dim > 0;
+        let egocentric = config.sizes.flat_views == 1;
+        let loss = move |m: &FlatPolicy, d: &PolicyData, ids: &[usize], t: &[Vec<usize>], score, dev: &Device| {
+            flat_loss(m, d, ids, t, aux, reads_object, egocentric, score, dev)
         };
         run.fit(model, report, &device, progress, &loss)
     } else {
