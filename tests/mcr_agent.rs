@@ -285,3 +285,39 @@ fn dagger_rolls_the_agent_out_in_shards_labels_its_states_and_retrains_on_the_gr
     assert!(json["episodes"].as_u64().unwrap() >= 4, "{json}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_flat_policys_sequence_is_the_whole_episode_ending_with_stop_and_each_segments_object() {
+    use agent::mcr::{PolicyAction, class_of_object, flat_sequences};
+    let dir = common::temp_dir("mcr-flat-sequences");
+    common::hearth_ok(&["gen", "--split", "train", "--episodes", "6", "--out", dir.to_str().unwrap()]);
+    let paths = hearth_api::dataset::DatasetDir::new(&dir).episodes("train").unwrap();
+    for path in &paths {
+        let traj = hearth_api::dataset::TrajData::load(path).unwrap();
+        let demo = traj.demonstration().unwrap();
+        let anns = &traj.turk_annotations.anns;
+        let seqs = flat_sequences(&demo, anns, 0);
+        assert_eq!(seqs.len(), anns.len());
+        let s = &seqs[0];
+        assert_eq!(s.text, anns[0].high_descs.join(" "));
+        assert_eq!(s.len(), demo.actions.len() + 1, "every action is one the policies take");
+        assert_eq!(*s.actions.last().unwrap(), PolicyAction::Stop);
+        assert_eq!(*s.frames.last().unwrap(), demo.actions.len());
+        // At each interaction, the segment's object is the first acted on since its GotoLocation,
+        // so the step that first touches an object after a GotoLocation is told that object.
+        let mut since_goto = true;
+        for (t, a) in demo.actions.iter().enumerate() {
+            if demo.subgoals[a.high_idx].kind == hearth_api::SubgoalKind::GotoLocation {
+                since_goto = true;
+            } else if let Some(id) = &a.object_id {
+                if since_goto {
+                    assert_eq!(Some(s.objects[t]), class_of_object(id), "{}: step {t}", path.display());
+                }
+                since_goto = false;
+            }
+        }
+        let monotone = |v: &[f32]| v.windows(2).all(|w| w[0] <= w[1]) && (v[v.len() - 1] - 1.0).abs() < 1e-6;
+        assert!(monotone(&s.subgoal) && monotone(&s.progress));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
