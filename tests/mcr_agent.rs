@@ -1,6 +1,7 @@
 //! MCR-Agent end to end as a user runs it: demonstrations generated, their views' features
 //! cached, the eight policies trained, then the agent evaluated closed-loop in the simulator
-//! from colour views alone; the ablation rows train, sharing policies, run and are reported;
+//! from colour views alone; the ablation rows and the Seq2Seq and MOCA baselines train (the rows
+//! sharing policies), run closed-loop and are reported;
 //! a tiny agent trained on a toy room beats the random agent there;
 //! DAgger rolls it out, labels the states it visits and retrains on them; a missing policy
 //! folder is refused, naming the command that makes it.
@@ -47,7 +48,7 @@ fn mcr_agent_trained_on_a_few_demonstrations_runs_closed_loop_from_colour_views(
 }
 
 #[test]
-fn each_ablation_row_trains_reusing_the_policies_it_shares_runs_closed_loop_and_is_reported() {
+fn each_ablation_row_and_baseline_trains_reusing_shared_policies_runs_closed_loop_and_is_reported() {
     let dir = common::temp_dir("mcr-ablations");
     let data = dir.join("data");
     let d = data.to_str().unwrap();
@@ -92,7 +93,26 @@ fn each_ablation_row_trains_reusing_the_policies_it_shares_runs_closed_loop_and_
     )
     .unwrap();
     assert_eq!(nav["sizes"]["object_dim"], 0);
+    // The baselines train as their own commands and evaluate as their own agents.
+    for name in ["seq2seq", "moca"] {
+        let out = row(name);
+        let args = ["train", name, "--data", d, "--epochs", "1", "--valid-split", "", "--eval-every", "0"];
+        common::hearth_ok(&[&args[..], &["--out", out.to_str().unwrap()]].concat());
+        let config: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("flat/config.json")).unwrap()).unwrap();
+        assert_eq!(config["sizes"]["flat_views"], 1, "{name} sees the egocentric view");
+        assert_eq!(config["sizes"]["flat_factorized"], name == "moca");
+    }
+    let wrong = common::hearth()
+        .args(["eval", "--agent", "moca", "--mcr", row("seq2seq").to_str().unwrap(), "--data", d])
+        .args(["--split", "train", "--limit", "1"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&wrong.stderr);
+    assert!(!wrong.status.success() && err.contains("holds the seq2seq agent, not moca"), "{err}");
     let agents = [
+        ("seq2seq", "seq2seq"),
+        ("moca", "moca"),
         ("full", "mcr"),
         ("wo-oem", "mcr-wo-oem"),
         ("wo-nih", "mcr-wo-nih"),
@@ -102,8 +122,9 @@ fn each_ablation_row_trains_reusing_the_policies_it_shares_runs_closed_loop_and_
     ];
     for (name, agent) in agents {
         let (policies, results) = (row(name), row(name).join("valid_seen.json"));
+        let kind = if agent == name { name } else { "mcr" };
         let eval = [
-            "eval", "--agent", "mcr", "--mcr", policies.to_str().unwrap(), "--data", d, "--split",
+            "eval", "--agent", kind, "--mcr", policies.to_str().unwrap(), "--data", d, "--split",
             "train", "--limit", "2", "--max-steps", "40", "--no-subgoals", "--out",
             results.to_str().unwrap(),
         ];
@@ -122,7 +143,7 @@ fn each_ablation_row_trains_reusing_the_policies_it_shares_runs_closed_loop_and_
     ]);
     let labels = [
         "| a) | MCR-Agent |", "| b) | w/o OEM |", "| c) | w/o NIH |", "| d) | w/o MIP |", "| e) | OEM only |",
-        "| f) | NIH only |",
+        "| f) | NIH only |", "|  | Seq2Seq |", "|  | MOCA |",
     ];
     for label in labels {
         assert!(table.contains(label), "{label} missing:\n{table}");

@@ -1,7 +1,7 @@
 //! `hearth eval`: run an agent closed-loop on a dataset split and score it with ALFRED's metrics.
 
 use std::collections::HashMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 use std::time::Instant;
@@ -20,7 +20,7 @@ use sim::{Scene, SimError};
 
 use super::dataset_dir::{load_dataset_scenes, progress};
 
-#[derive(Clone, Copy, Debug, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum AgentKind {
     /// Replays the expert's demonstration (privileged: masks from the instance buffer).
     Expert,
@@ -32,8 +32,13 @@ pub enum AgentKind {
     /// As expert-oracle-masks, with the instances of the mask model `--masks` names.
     ExpertModelMasks,
     /// MCR-Agent (`--mcr` policies, `--encoder` features, the shipped PCC and OEM; masks from
-    /// `--perception`), from the colour views alone.
+    /// `--perception`), from the colour views alone. A `--mcr` folder of an ablation row runs
+    /// that row's agent (the flat agent for rows with a `flat/` policy).
     Mcr,
+    /// The Seq2Seq baseline of a `hearth train seq2seq` folder (`--mcr`).
+    Seq2seq,
+    /// The MOCA baseline of a `hearth train moca` folder (`--mcr`).
+    Moca,
 }
 
 /// Where MCR-Agent's masks come from.
@@ -209,16 +214,40 @@ pub fn factory(args: &EvalArgs) -> anyhow::Result<Box<dyn AgentFactory>> {
         AgentKind::Mcr => {
             let dir = model_dir(&args.mcr, "mcr");
             if agent::mcr::FlatPolicies::in_folder(&dir) {
-                let policies = agent::mcr::FlatPolicies::load(&dir)?;
-                Box::new(agent::mcr::FlatFactory::new(
-                    mcr_models(args, policies)?,
-                    mcr_config(args),
-                ))
+                Box::new(flat_factory(args, &dir, None)?)
             } else {
                 Box::new(mcr_factory(args)?)
             }
         }
+        AgentKind::Seq2seq | AgentKind::Moca => {
+            let name = if args.agent == AgentKind::Seq2seq { "seq2seq" } else { "moca" };
+            let dir = args.mcr.clone().with_context(|| {
+                format!("--agent {name} needs --mcr DIR (a `hearth train {name}` folder)")
+            })?;
+            Box::new(flat_factory(args, &dir, Some(name))?)
+        }
     })
+}
+
+/// The flat agent of the policies in `dir`; `expect`: the baseline they must be.
+fn flat_factory(
+    args: &EvalArgs,
+    dir: &Path,
+    expect: Option<&str>,
+) -> anyhow::Result<agent::mcr::FlatFactory> {
+    let policies = agent::mcr::FlatPolicies::load(dir)?;
+    if let Some(name) = expect {
+        anyhow::ensure!(
+            policies.name() == name,
+            "{}: holds the {} agent, not {name} (train it with `hearth train {name}`)",
+            dir.display(),
+            policies.name()
+        );
+    }
+    Ok(agent::mcr::FlatFactory::new(
+        mcr_models(args, policies)?,
+        mcr_config(args),
+    ))
 }
 
 /// The networks every MCR agent shares beside its `policies`, as `args` names them.
@@ -433,7 +462,7 @@ fn load_episodes(args: &EvalArgs, pool: &rayon::ThreadPool) -> anyhow::Result<Ve
             .map(|p| TrajData::load(p))
             .collect::<Result<_, _>>()
     })?;
-    let reads_language = matches!(args.agent, AgentKind::Mcr);
+    let reads_language = matches!(args.agent, AgentKind::Mcr | AgentKind::Seq2seq | AgentKind::Moca);
     let all = args.annotations.unwrap_or(if reads_language {
         Annotations::All
     } else {

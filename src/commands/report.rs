@@ -21,7 +21,7 @@ pub enum ReportCommand {
 #[derive(Args)]
 pub struct AblationArgs {
     /// The folder of rows: `<row>/seed<k>/valid_seen.json` and `valid_unseen.json`, rows named
-    /// full, wo-oem, wo-nih, wo-mip, oem-only, nih-only, wo-lem, oracle.
+    /// full, wo-oem, wo-nih, wo-mip, oem-only, nih-only, seq2seq, moca, wo-lem, oracle.
     #[arg(long)]
     pub runs: PathBuf,
     /// Where the tables go.
@@ -64,7 +64,7 @@ struct RowSpec {
     agent_has: Option<&'static str>,
 }
 
-const ROWS: [RowSpec; 8] = [
+const ROWS: [RowSpec; 10] = [
     RowSpec {
         name: "full",
         label: "MCR-Agent",
@@ -106,6 +106,20 @@ const ROWS: [RowSpec; 8] = [
         paper: Some(('f', [false, true, false])),
         paper_unseen_sr: Some(10.30),
         agent_has: None,
+    },
+    RowSpec {
+        name: "seq2seq",
+        label: "Seq2Seq",
+        paper: None,
+        paper_unseen_sr: None,
+        agent_has: Some("seq2seq"),
+    },
+    RowSpec {
+        name: "moca",
+        label: "MOCA",
+        paper: None,
+        paper_unseen_sr: None,
+        agent_has: Some("moca"),
     },
     RowSpec {
         name: "wo-lem",

@@ -15,6 +15,12 @@ pub enum TrainCommand {
     /// split's demonstrations (every annotation, as ALFRED); each policy goes to OUT/<module>/.
     /// Seeded and resumable: rerun with the same arguments to continue.
     Mcr(McrArgs),
+    /// The Seq2Seq baseline (ALFRED's): `train mcr --ablation seq2seq`, the flat policy on the
+    /// egocentric view, one decoder for the action and the target class.
+    Seq2seq(McrArgs),
+    /// The MOCA baseline: `train mcr --ablation moca`, as Seq2Seq with a perception stream of
+    /// its own for the target class.
+    Moca(McrArgs),
     /// Copy a `train mcr` folder with every policy's weights in half precision (f16), as
     /// shipped in assets/models/mcr; the agent loads it as it loads the f32 original.
     Compact(CompactArgs),
@@ -97,6 +103,8 @@ pub struct McrArgs {
 pub fn run(cmd: TrainCommand) -> anyhow::Result<ExitCode> {
     match cmd {
         TrainCommand::Mcr(a) => run_mcr(a),
+        TrainCommand::Seq2seq(a) => run_mcr(baseline(a, Ablation::Seq2Seq)?),
+        TrainCommand::Moca(a) => run_mcr(baseline(a, Ablation::Moca)?),
         TrainCommand::Compact(a) => {
             let (before, after) = agent::mcr::McrPolicies::compact(&a.model, &a.out)?;
             println!(
@@ -106,6 +114,16 @@ pub fn run(cmd: TrainCommand) -> anyhow::Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
     }
+}
+
+/// The arguments of a baseline's training: its row.
+fn baseline(mut a: McrArgs, row: Ablation) -> anyhow::Result<McrArgs> {
+    anyhow::ensure!(
+        a.ablation == Ablation::Full,
+        "--ablation is for `train mcr`; `train {row}` trains the {row} baseline"
+    );
+    a.ablation = row;
+    Ok(a)
 }
 
 fn run_mcr(a: McrArgs) -> anyhow::Result<ExitCode> {

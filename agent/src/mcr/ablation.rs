@@ -1,5 +1,5 @@
-//! The rows of MCR-Agent's ablation table (a–f) that change what is trained: which policies a
-//! row has and how each is configured. (The rows that change only how the agent runs, without the
+//! The rows of MCR-Agent's ablation table (a–f) and the baselines (Seq2Seq, MOCA): which
+//! policies a row has and how each is configured. (The rows that change only how the agent runs, without the
 //! loop escape module or with oracle perception, are evaluation switches of the full agent.)
 
 use std::fmt;
@@ -32,17 +32,25 @@ pub enum Ablation {
     OemOnly,
     /// The hierarchy alone (row f): the master policy without the OEM, one interaction policy.
     NihOnly,
+    /// ALFRED's Seq2Seq baseline: the flat policy on the egocentric view alone, without the
+    /// OEM and the monitors; one decoder predicts the action and the target class.
+    Seq2Seq,
+    /// The MOCA baseline: as Seq2Seq, with the class predicted by a perception stream of its
+    /// own (factorised action and perception).
+    Moca,
 }
 
 impl Ablation {
     /// Every trained row, in the paper's order.
-    pub const ALL: [Ablation; 6] = [
+    pub const ALL: [Ablation; 8] = [
         Ablation::Full,
         Ablation::WoOem,
         Ablation::WoNih,
         Ablation::WoMip,
         Ablation::OemOnly,
         Ablation::NihOnly,
+        Ablation::Seq2Seq,
+        Ablation::Moca,
     ];
 
     /// Its name on the command line and as a folder.
@@ -54,6 +62,8 @@ impl Ablation {
             Ablation::WoMip => "wo-mip",
             Ablation::OemOnly => "oem-only",
             Ablation::NihOnly => "nih-only",
+            Ablation::Seq2Seq => "seq2seq",
+            Ablation::Moca => "moca",
         }
     }
 
@@ -66,6 +76,8 @@ impl Ablation {
             Ablation::WoMip => "w/o MIP",
             Ablation::OemOnly => "OEM only",
             Ablation::NihOnly => "NIH only",
+            Ablation::Seq2Seq => "Seq2Seq",
+            Ablation::Moca => "MOCA",
         }
     }
 
@@ -79,7 +91,7 @@ impl Ablation {
                 modular
             }
             Ablation::WoMip | Ablation::NihOnly => vec![PolicyModule::Nav, PolicyModule::Interact],
-            Ablation::OemOnly => vec![PolicyModule::Flat],
+            Ablation::OemOnly | Ablation::Seq2Seq | Ablation::Moca => vec![PolicyModule::Flat],
         }
     }
 
@@ -90,6 +102,14 @@ impl Ablation {
         if no_oem && config.module == PolicyModule::Nav {
             config.sizes.object_dim = 0;
             config.subgoal_aux = 0.0;
+        }
+        let baseline = matches!(self, Ablation::Seq2Seq | Ablation::Moca);
+        if baseline && config.module == PolicyModule::Flat {
+            config.sizes.flat_views = 1;
+            config.sizes.object_dim = 0;
+            config.sizes.flat_factorized = self == Ablation::Moca;
+            config.subgoal_aux = 0.0;
+            config.progress_aux = 0.0;
         }
         config
     }
@@ -110,7 +130,8 @@ impl FromStr for Ablation {
             .find(|a| a.name() == s)
             .ok_or_else(|| {
                 AgentError::Invalid(format!(
-                    "unknown ablation {s:?}: one of full, wo-oem, wo-nih, wo-mip, oem-only, nih-only"
+                    "unknown row {s:?}: one of full, wo-oem, wo-nih, wo-mip, oem-only, nih-only, \
+                     seq2seq, moca"
                 ))
             })
     }
@@ -141,6 +162,10 @@ mod tests {
         let flat = McrTrainConfig::for_module(PolicyModule::Flat);
         assert_eq!(Ablation::WoNih.configure(flat.clone()), Ablation::OemOnly.configure(flat));
         assert_eq!(Ablation::OemOnly.modules(), [PolicyModule::Flat]);
+        let s2s = Ablation::Seq2Seq.configure(McrTrainConfig::for_module(PolicyModule::Flat));
+        let moca = Ablation::Moca.configure(McrTrainConfig::for_module(PolicyModule::Flat));
+        assert_eq!((s2s.sizes.flat_views, s2s.sizes.object_dim, s2s.sizes.flat_factorized), (1, 0, false));
+        assert!(moca.sizes.flat_factorized && moca.sizes.flat_views == 1);
         assert_eq!(Ablation::WoNih.modules()[1..], PolicyModule::ALL[1..]);
         for a in Ablation::ALL {
             assert_eq!(a.name().parse::<Ablation>().unwrap(), a);

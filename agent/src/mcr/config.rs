@@ -27,6 +27,9 @@ pub struct PolicySizes {
     /// Views the flat policy reads: 5 (left, up, front, down, right, as the master policy) or
     /// 1 (the egocentric view, as Seq2Seq and MOCA). Default: 5.
     pub flat_views: usize,
+    /// The flat policy's class head reads a decoder of its own (MOCA's factorised perception
+    /// stream). Default: false.
+    pub flat_factorized: bool,
 }
 
 impl Default for PolicySizes {
@@ -40,6 +43,7 @@ impl Default for PolicySizes {
             vis_dropout: 0.3,
             hstate_dropout: 0.3,
             flat_views: 5,
+            flat_factorized: false,
         }
     }
 }
@@ -92,7 +96,8 @@ pub struct McrTrainConfig {
     pub seed: u64,
     /// Words seen fewer times in the training instructions are unknown. Default: 2.
     pub min_count: usize,
-    /// Instructions are cut to this many tokens. Default: 80.
+    /// Instructions are cut to this many tokens. Default: 80 (the flat policy, which reads
+    /// every step-by-step instruction: 200; 28% of Hearth's exceed 80).
     pub max_tokens: usize,
     /// Weight of the subgoal monitor's loss (master policy). Default: 0.2.
     pub subgoal_aux: f64,
@@ -125,6 +130,7 @@ impl McrTrainConfig {
     pub fn for_module(module: PolicyModule) -> McrTrainConfig {
         McrTrainConfig {
             module,
+            max_tokens: if module == PolicyModule::Flat { 200 } else { 80 },
             ..McrTrainConfig::default()
         }
     }

@@ -2,7 +2,9 @@
 //! for every low-level action of an episode (navigation, interactions, and `<<stop>>` to end
 //! it) over the concatenated step-by-step instructions, the views, and the OEM's class of the
 //! segment it is in; an object-class head at interactions, and the subgoal and progress
-//! monitors.
+//! monitors. The same network, egocentric and without the OEM, is the Seq2Seq baseline; with a
+//! second decoder of its own for the class head (MOCA's factorised perception stream, which
+//! attends to the instruction on its own), the MOCA baseline.
 
 use burn::config::Config;
 use burn::module::Module;
@@ -23,12 +25,18 @@ pub struct FlatPolicyConfig {
     /// Hidden units of the object-class head. Default: 256.
     #[config(default = 256)]
     pub class_hidden: usize,
+    /// A second decoder, of the same sizes, feeds the class head (MOCA's factorised action and
+    /// perception streams); otherwise the action decoder does. Default: false.
+    #[config(default = false)]
+    pub factorized: bool,
 }
 
 /// The flat policy.
 #[derive(Module, Debug)]
 pub struct FlatPolicy {
     pub core: PolicyCore,
+    /// The perception stream (factorised policies only).
+    perception: Option<PolicyCore>,
     object_embed: Embedding,
     class_hidden: Linear,
     class_out: Linear,
@@ -46,7 +54,21 @@ pub struct FlatStep {
     pub subgoal: Tensor<2>,
     /// Predicted share of the episode's steps done: `[batch, 1]`.
     pub progress: Tensor<2>,
-    pub state: CellState,
+    pub state: FlatState,
+}
+
+/// The instruction as each stream read it.
+#[derive(Clone, Debug)]
+pub struct FlatMemory {
+    action: LanguageMemory,
+    perception: Option<LanguageMemory>,
+}
+
+/// Each stream's recurrent state.
+#[derive(Clone, Debug)]
+pub struct FlatState {
+    action: CellState,
+    perception: Option<CellState>,
 }
 
 impl FlatPolicyConfig {
@@ -55,6 +77,7 @@ impl FlatPolicyConfig {
         let context = self.core.context_dim();
         FlatPolicy {
             core: self.core.init(device),
+            perception: self.factorized.then(|| self.core.init(device)),
             object_embed: EmbeddingConfig::new(MaskClass::COUNT, self.core.extra_dim.max(1))
                 .init(device),
             class_hidden: LinearConfig::new(context, self.class_hidden).init(device),
@@ -66,6 +89,22 @@ impl FlatPolicyConfig {
 }
 
 impl FlatPolicy {
+    /// Encodes a batch of instructions for each stream.
+    pub fn read(&self, tokens: &[Vec<usize>], device: &Device) -> FlatMemory {
+        FlatMemory {
+            action: self.core.read(tokens, device),
+            perception: self.perception.as_ref().map(|p| p.read(tokens, device)),
+        }
+    }
+
+    /// A zero state for `batch` sequences.
+    pub fn start(&self, batch: usize, device: &Device) -> FlatState {
+        FlatState {
+            action: self.core.start(batch, device),
+            perception: self.perception.as_ref().map(|p| p.start(batch, device)),
+        }
+    }
+
     /// One step.
     ///
     /// # Shapes
@@ -75,8 +114,8 @@ impl FlatPolicy {
     /// - object: `[batch]`, only for a policy with the object input (`extra_dim` > 0)
     pub fn step(
         &self,
-        memory: &LanguageMemory,
-        state: CellState,
+        memory: &FlatMemory,
+        state: FlatState,
         cells: Tensor<3>,
         previous: Tensor<1, Int>,
         object: Option<Tensor<1, Int>>,
@@ -88,19 +127,33 @@ impl FlatPolicy {
                 .forward(object.reshape([batch, 1]))
                 .reshape([batch, width])
         });
+        let perceived = match (&self.perception, &memory.perception, state.perception) {
+            (Some(p), Some(m), Some(s)) => {
+                let out = p.step(m, s, cells.clone(), previous.clone(), object.clone());
+                Some((out.context, out.state))
+            }
+            _ => None,
+        };
         let CoreStep {
             logits,
             context,
             state,
-        } = self.core.step(memory, state, cells, previous, object);
+        } = self.core.step(&memory.action, state.action, cells, previous, object);
+        let (class_context, perception) = match perceived {
+            Some((c, s)) => (c, Some(s)),
+            None => (context.clone(), None),
+        };
         FlatStep {
             logits,
             class_logits: self
                 .class_out
-                .forward(relu(self.class_hidden.forward(context.clone()))),
+                .forward(relu(self.class_hidden.forward(class_context))),
             subgoal: sigmoid(self.subgoal_head.forward(context.clone())),
             progress: sigmoid(self.progress_head.forward(context)),
-            state,
+            state: FlatState {
+                action: state,
+                perception,
+            },
         }
     }
 }

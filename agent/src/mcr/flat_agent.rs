@@ -15,6 +15,7 @@ use hearth_api::{Action, Agent, AgentFactory, EpisodeInfo, Observation, SubgoalK
 use super::actions::PolicyAction;
 use super::agent::{McrAgentConfig, McrModels, best, front_of, index_tensor, panorama, row};
 use super::features::channels_last;
+use super::flat::{FlatMemory, FlatState};
 use super::language::LanguageMemory;
 use super::loop_escape::{LoopEscape, unchanged};
 use super::losses::allowed;
@@ -47,11 +48,7 @@ pub struct FlatFactory {
 impl FlatFactory {
     pub fn new(models: McrModels<FlatPolicies>, config: McrAgentConfig) -> FlatFactory {
         let p = &models.policies;
-        let mut name = match (p.reads_object(), p.modular_classes()) {
-            (true, true) => "mcr-wo-nih".to_string(),
-            (true, false) => "mcr-oem-only".to_string(),
-            (false, _) => "flat".to_string(),
-        };
+        let mut name = p.name().to_string();
         if let MaskSource::Oracle = models.masks {
             name.push_str("+oracle-masks");
         }
@@ -100,8 +97,8 @@ pub struct FlatAgent {
     objects: Vec<MaskClass>,
     /// The plan's interaction subgoal the agent is at (the plan's length when past the last).
     subgoal: usize,
-    memory: Option<LanguageMemory>,
-    state: Option<CellState>,
+    memory: Option<FlatMemory>,
+    state: Option<FlatState>,
     previous: PolicyAction,
     class_run: Option<ClassRun>,
     selector: InstanceSelector,
@@ -168,7 +165,7 @@ impl FlatAgent {
                 .collect()
         };
         let p = &self.models.policies.flat;
-        self.memory = Some(p.model.core.read(
+        self.memory = Some(p.model.read(
             &[p.tokens(&instructions.join(" "))],
             &self.models.policies.device,
         ));
@@ -275,7 +272,7 @@ impl FlatAgent {
         let device = &models.policies.device;
         let (channels, n) = p.shape;
         let views = cells.len() / (n * channels);
-        let state = self.state.take().unwrap_or_else(|| p.model.core.start(1, device));
+        let state = self.state.take().unwrap_or_else(|| p.model.start(1, device));
         let x = Tensor::<3>::from_data(TensorData::new(cells.to_vec(), [1, views * n, channels]), device);
         let object = self
             .target()

@@ -202,8 +202,8 @@ pub fn flat_loss(
     let steps: usize = seqs.iter().map(|s| s.len()).sum();
     let interactions: usize = seqs.iter().map(|s| s.classes.iter().flatten().count()).sum();
     let batch_tokens: Vec<Vec<usize>> = ids.iter().map(|&i| tokens[i].clone()).collect();
-    let memory = model.core.read(&batch_tokens, device);
-    let mut state = model.core.start(seqs.len(), device);
+    let memory = model.read(&batch_tokens, device);
+    let mut state = model.start(seqs.len(), device);
     let views: &[usize] = if egocentric { &[FRONT_VIEW] } else { &[0, 1, 2, 3, 4] };
     let mut loss = Tensor::<1>::zeros([1], device);
     let (mut actions, mut classes) = ((0, 0), (0, 0));

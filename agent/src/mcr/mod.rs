@@ -40,7 +40,7 @@ pub use dagger::{
 pub use data::{FEATURES_FILE, PolicyData};
 pub use dynamic_filters::{DynamicFilters, DynamicFiltersConfig};
 pub use features::{FRONT_VIEW, FeatureStore, channels_last};
-pub use flat::{FlatPolicy, FlatPolicyConfig, FlatStep};
+pub use flat::{FlatMemory, FlatPolicy, FlatPolicyConfig, FlatState, FlatStep};
 pub use flat_agent::{FlatAgent, FlatFactory, ending_verb};
 pub use interaction::{InteractionPolicy, InteractionPolicyConfig, InteractionStep};
 pub use language::{LanguageMemory, encode_instructions};

@@ -56,14 +56,14 @@ impl McrPolicies {
     /// Loads every policy of `dir`; a missing or corrupt one is refused, naming its folder.
     pub fn load(dir: &Path) -> Result<McrPolicies, AgentError> {
         let device = Backend::from_env()?.device()?;
-        let master = load_policy(dir, PolicyModule::Nav, |c| {
+        let master = load_policy(dir, PolicyModule::Nav, |c, _| {
             MasterPolicyConfig::new(c).init(&device).valid()
         })?;
         let interaction = |module: PolicyModule| {
             if !dir.join(module.name()).exists() {
                 return Ok(None);
             }
-            load_policy(dir, module, |c| {
+            load_policy(dir, module, |c, _| {
                 InteractionPolicyConfig::new(c).init(&device).valid()
             })
             .map(Some)
@@ -114,13 +114,13 @@ impl McrPolicies {
                 continue;
             }
             let sizes = if module == PolicyModule::Flat {
-                let p = load_policy(dir, module, |c| FlatPolicyConfig::new(c).init(&device))?;
+                let p = load_policy(dir, module, |c, t| flat_config(c, t).init(&device))?;
                 save_half(p.model, &from, &to, &names)?
             } else if module == PolicyModule::Nav {
-                let p = load_policy(dir, module, |c| MasterPolicyConfig::new(c).init(&device))?;
+                let p = load_policy(dir, module, |c, _| MasterPolicyConfig::new(c).init(&device))?;
                 save_half(p.model, &from, &to, &names)?
             } else {
-                let p = load_policy(dir, module, |c| InteractionPolicyConfig::new(c).init(&device))?;
+                let p = load_policy(dir, module, |c, _| InteractionPolicyConfig::new(c).init(&device))?;
                 save_half(p.model, &from, &to, &names)?
             };
             total = (total.0 + sizes.0, total.1 + sizes.1);
@@ -174,8 +174,8 @@ impl FlatPolicies {
     /// Loads `dir/flat` and whatever interaction policies `dir` has.
     pub fn load(dir: &Path) -> Result<FlatPolicies, AgentError> {
         let device = Backend::from_env()?.device()?;
-        let flat = load_policy(dir, PolicyModule::Flat, |c| {
-            FlatPolicyConfig::new(c).init(&device).valid()
+        let flat = load_policy(dir, PolicyModule::Flat, |c, t| {
+            flat_config(c, t).init(&device).valid()
         })?;
         let interactions = SubgoalKind::interactions()
             .iter()
@@ -184,7 +184,7 @@ impl FlatPolicies {
                 if !dir.join(module.name()).exists() {
                     return Ok(None);
                 }
-                load_policy(dir, module, |c| {
+                load_policy(dir, module, |c, _| {
                     InteractionPolicyConfig::new(c).init(&device).valid()
                 })
                 .map(Some)
@@ -207,6 +207,19 @@ impl FlatPolicies {
         self.flat.config.sizes.flat_views == 1
     }
 
+    /// The agent these policies make: `mcr-wo-nih` (row c), `mcr-oem-only` (row e), `seq2seq`,
+    /// `moca`, or `flat` for other configurations.
+    pub fn name(&self) -> &'static str {
+        let factorized = self.flat.config.sizes.flat_factorized;
+        match (self.reads_object(), self.egocentric(), self.modular_classes(), factorized) {
+            (true, false, true, false) => "mcr-wo-nih",
+            (true, false, false, false) => "mcr-oem-only",
+            (false, true, false, false) => "seq2seq",
+            (false, true, false, true) => "moca",
+            _ => "flat",
+        }
+    }
+
     /// Whether modular interaction policies name the targets (else the flat policy's head).
     pub fn modular_classes(&self) -> bool {
         self.interactions.iter().any(Option::is_some)
@@ -219,10 +232,15 @@ impl FlatPolicies {
     }
 }
 
+/// The flat policy's sizes from its decoder's and its run's configuration.
+pub fn flat_config(core: super::core::PolicyCoreConfig, run: &McrTrainConfig) -> FlatPolicyConfig {
+    FlatPolicyConfig::new(core).with_factorized(run.sizes.flat_factorized)
+}
+
 fn load_policy<M: Module>(
     dir: &Path,
     module: PolicyModule,
-    init: impl Fn(super::core::PolicyCoreConfig) -> M,
+    init: impl Fn(super::core::PolicyCoreConfig, &McrTrainConfig) -> M,
 ) -> Result<LoadedPolicy<M>, AgentError> {
     let folder = dir.join(module.name());
     let files = RunFiles::of(&folder);
@@ -248,7 +266,7 @@ fn load_policy<M: Module>(
     let core = config
         .sizes
         .core(module, tokenizer.len(), report.channels, report.cells);
-    let model = load_weights(init(core), &folder)?;
+    let model = load_weights(init(core, &config), &folder)?;
     Ok(LoadedPolicy {
         model,
         tokenizer,

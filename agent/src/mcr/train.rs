@@ -12,7 +12,7 @@ use burn::tensor::Device;
 use super::config::{McrEpoch, McrReport, McrTrainConfig};
 use super::data::PolicyData;
 use super::interaction::InteractionPolicyConfig;
-use super::flat::{FlatPolicy, FlatPolicyConfig};
+use super::flat::FlatPolicy;
 use super::losses::{SequenceLoss, flat_loss, interaction_loss, master_loss};
 use super::master::{MasterPolicy, MasterPolicyConfig};
 use super::module::PolicyModule;
@@ -101,7 +101,7 @@ pub fn train_policy(
         };
         run.fit(model, report, &device, progress, &loss)
     } else if config.module == PolicyModule::Flat {
-        let model = FlatPolicyConfig::new(core).init(&device);
+        let model = super::policies::flat_config(core, config).init(&device);
         let aux = (config.subgoal_aux, config.progress_aux);
         let reads_object = config.sizes.object_dim > 0;
         let egocentric = config.sizes.flat_views == 1;
