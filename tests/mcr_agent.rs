@@ -149,6 +149,20 @@ fn each_ablation_row_and_baseline_trains_reusing_shared_policies_runs_closed_loo
         assert!(table.contains(label), "{label} missing:\n{table}");
     }
     assert!(tables.join("ablations.md").exists() && tables.join("ablations.json").exists());
+    // The learning-efficiency figure reads each run's per-epoch closed-loop scores.
+    for name in ["full", "wo-nih"] {
+        let scores = row(name).join("closed_loop");
+        std::fs::create_dir_all(&scores).unwrap();
+        std::fs::copy(row(name).join("valid_seen.json"), scores.join("epoch_1.json")).unwrap();
+    }
+    let figure = tables.join("learning_efficiency.png");
+    let hierarchical = format!("hierarchical={}", row("full").display());
+    let flat = format!("flat={}", row("wo-nih").display());
+    let (printed, _) = common::hearth_ok(&[
+        "report", "curves", "--run", &hierarchical, "--run", &flat, "--out", figure.to_str().unwrap(),
+    ]);
+    assert!(printed.contains("| hierarchical | 1 |") && printed.contains("| flat | 1 |"), "{printed}");
+    assert!(std::fs::metadata(&figure).unwrap().len() > 10_000);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -1,6 +1,7 @@
 //! `hearth report ablations`: finished evaluations of the ablation table's rows, over seeds,
 //! into the README's Markdown tables (mean and standard deviation, as the paper reports them)
-//! and JSON.
+//! and JSON; `hearth report curves`: runs' closed-loop scores per epoch as one figure (the
+//! paper's learning-efficiency comparison of the hierarchical and the flat agent).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -16,6 +17,20 @@ pub enum ReportCommand {
     /// Collect `RUNS/<row>/seed<k>/<split>.json` (what `hearth eval --out` wrote for each row
     /// and seed) into OUT/ablations.md and OUT/ablations.json, and print the tables.
     Ablations(AblationArgs),
+    /// The learning-efficiency figure: each run's closed-loop SR and GC per epoch (what `train
+    /// mcr --eval-every K` scored into RUN/closed_loop/), as one PNG, and a table.
+    Curves(CurvesArgs),
+}
+
+#[derive(Args)]
+pub struct CurvesArgs {
+    /// A run to draw, as LABEL=DIR (a `train mcr` folder with closed_loop/epoch_N.json).
+    /// Repeat for each run.
+    #[arg(long = "run", required = true)]
+    pub runs: Vec<String>,
+    /// The PNG to write.
+    #[arg(long)]
+    pub out: PathBuf,
 }
 
 #[derive(Args)]
@@ -31,6 +46,7 @@ pub struct AblationArgs {
 
 pub fn run(cmd: ReportCommand) -> anyhow::Result<ExitCode> {
     match cmd {
+        ReportCommand::Curves(a) => curves(&a),
         ReportCommand::Ablations(a) => {
             let rows = collect(&a.runs)?;
             anyhow::ensure!(
@@ -50,6 +66,81 @@ pub fn run(cmd: ReportCommand) -> anyhow::Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
     }
+}
+
+/// One run's closed-loop scores: (epoch, SR, GC), and the split and runs they were scored on.
+fn closed_loop_scores(dir: &Path) -> anyhow::Result<(Vec<(usize, f64, f64)>, String, usize)> {
+    let folder = dir.join("closed_loop");
+    let mut points = Vec::new();
+    let mut about = (String::new(), 0);
+    for entry in std::fs::read_dir(&folder).with_context(|| {
+        format!("{}: no closed-loop scores (train with --eval-every K)", folder.display())
+    })? {
+        let path = entry?.path();
+        let Some(epoch) = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .and_then(|s| s.strip_prefix("epoch_"))
+            .and_then(|s| s.parse::<usize>().ok())
+        else {
+            continue;
+        };
+        let text = std::fs::read_to_string(&path).with_context(|| path.display().to_string())?;
+        let m: SplitMetrics = serde_json::from_str(&text)
+            .with_context(|| format!("{}: not `hearth eval` results", path.display()))?;
+        about = (m.split.clone(), m.episodes);
+        points.push((epoch, m.sr, m.gc));
+    }
+    anyhow::ensure!(!points.is_empty(), "{}: no epoch_N.json", folder.display());
+    points.sort_by_key(|p| p.0);
+    Ok((points, about.0, about.1))
+}
+
+fn curves(a: &CurvesArgs) -> anyhow::Result<ExitCode> {
+    use sim::output::{Series, line_chart, stacked, write_png};
+    const COLOURS: [[u8; 3]; 6] =
+        [[220, 40, 40], [30, 90, 200], [30, 150, 60], [200, 120, 0], [130, 50, 170], [90, 90, 90]];
+    let mut runs = Vec::new();
+    for spec in &a.runs {
+        let (label, dir) = spec
+            .split_once('=')
+            .with_context(|| format!("--run {spec:?}: expected LABEL=DIR"))?;
+        let (points, split, episodes) = closed_loop_scores(Path::new(dir))?;
+        runs.push((label.to_string(), points, split, episodes));
+    }
+    let last = runs.iter().flat_map(|r| r.1.iter().map(|p| p.0)).max().unwrap_or(0);
+    let series = |pick: fn(&(usize, f64, f64)) -> f64| -> Vec<Series> {
+        runs.iter()
+            .enumerate()
+            .map(|(k, (label, points, _, _))| Series {
+                name: label.clone(),
+                colour: COLOURS[k % COLOURS.len()],
+                values: (1..=last)
+                    .map(|e| points.iter().find(|p| p.0 == e).map(pick))
+                    .collect(),
+            })
+            .collect()
+    };
+    let about: Vec<String> = runs
+        .iter()
+        .map(|r| format!("{} runs of {}", r.3, r.2))
+        .collect::<std::collections::BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    let title = format!("Closed-loop learning efficiency ({})", about.join("; "));
+    let image = stacked(&[
+        line_chart(&title, "epoch", "success rate %", &series(|p| p.1)),
+        line_chart(&title, "epoch", "goal conditions %", &series(|p| p.2)),
+    ]);
+    write_png(&a.out, &image).with_context(|| a.out.display().to_string())?;
+    println!("| run | epoch | SR | GC |\n|---|---:|---:|---:|");
+    for (label, points, _, _) in &runs {
+        for (e, sr, gc) in points {
+            println!("| {label} | {e} | {sr:.2} | {gc:.2} |");
+        }
+    }
+    println!("wrote {}", a.out.display());
+    Ok(ExitCode::SUCCESS)
 }
 
 /// A row of the paper's ablation table (or an evaluation switch of the full agent).
