@@ -1,11 +1,12 @@
-//! MCR-Agent's policies learn: a tiny master policy and a tiny interaction policy, trained for
-//! seconds on toy sequences whose right action depends on the instruction and the views, beat
-//! their untrained selves on held-out sequences; a run resumes from its checkpoint.
+//! MCR-Agent's policies learn: a tiny master policy, interaction policy and flat policy (one
+//! stream or MOCA's two), trained for seconds on toy sequences whose right action depends on
+//! the instruction and the views, beat their untrained selves on held-out sequences; a run
+//! resumes from its checkpoint.
 
 use agent::mcr::{
     InteractionPolicyConfig, MasterPolicyConfig, McrReport, McrTrainConfig, PolicyAction,
-    PolicyData, PolicyModule, PolicySizes, Sequence, interaction_loss, master_loss, tokenize,
-    train_policy,
+    PolicyData, PolicyModule, PolicySizes, Sequence, flat_loss, interaction_loss, master_loss,
+    tokenize, train_policy,
 };
 use agent::perception::MaskClass;
 use agent::tokenizer::Tokenizer;
@@ -24,6 +25,7 @@ fn tiny_sizes() -> PolicySizes {
         object_dim: 8,
         vis_dropout: 0.0,
         hstate_dropout: 0.0,
+        ..PolicySizes::default()
     }
 }
 
@@ -131,7 +133,16 @@ fn a_tiny_master_policy_learns_which_way_to_turn_and_when_to_hand_over() {
     .init(&device);
     let ids: Vec<usize> = (0..valid.sequences.len()).collect();
     let tokens = tokenize(&tokenizer, &valid, 80);
-    let before = master_loss(&untrained, &valid, &ids, &tokens, (0.2, 0.2), true, true, &device);
+    let before = master_loss(
+        &untrained,
+        &valid,
+        &ids,
+        &tokens,
+        (0.2, 0.2),
+        true,
+        true,
+        &device,
+    );
     let before = 100.0 * before.actions.0 as f64 / before.actions.1 as f64;
     let dir = tempdir("nav");
     let report = train_policy(&train, &valid, &config, &dir, &mut |_, _| {}).unwrap();
@@ -190,6 +201,106 @@ fn a_tiny_interaction_policy_learns_the_class_it_sees_and_to_stop() {
         classes >= 95.0 && classes > classes_before + 40.0,
         "classes: untrained {classes_before:.1}%, trained {classes:.1}%"
     );
+}
+
+/// Toy episode for the flat policy: turn the way the instruction says until the front view
+/// shows the object (channel 1: an apple, 2: a mug), pick it up, stop.
+fn flat_toy(first: u64, n: usize) -> PolicyData {
+    let mut data = PolicyData::empty();
+    for k in 0..n as u64 {
+        let seed = first + k;
+        let (left, apple) = (seed % 2 == 0, (seed / 2) % 2 == 0);
+        let turns = 1 + (seed % 3) as usize;
+        let len = turns + 2;
+        let mut values = vec![0.0f32; len * 5 * CHANNELS * CELLS];
+        let ch = if apple { 1 } else { 2 };
+        for row in turns..len {
+            for p in 0..CELLS {
+                values[((row * 5 + 2) * CHANNELS + ch) * CELLS + p] = 1.0;
+            }
+        }
+        let e = data.insert_features(len, CHANNELS, CELLS, &values).unwrap();
+        let turn = if left {
+            PolicyAction::RotateLeft
+        } else {
+            PolicyAction::RotateRight
+        };
+        let mut actions = vec![turn; turns];
+        actions.extend([
+            PolicyAction::Interact(Verb::PickupObject),
+            PolicyAction::Stop,
+        ]);
+        let class = MaskClass::from_name(if apple { "Apple" } else { "Mug" }).unwrap();
+        let mut classes = vec![None; len];
+        classes[turns] = Some(class);
+        data.sequences.push(Sequence {
+            episode: e,
+            frames: (0..len).collect(),
+            actions,
+            taken: None,
+            classes,
+            text: format!(
+                "turn {} and pick it up",
+                if left { "left" } else { "right" }
+            ),
+            object: class,
+            objects: vec![class; len],
+            subgoal: (1..=len).map(|t| t as f32 / len as f32).collect(),
+            progress: (1..=len).map(|t| t as f32 / len as f32).collect(),
+        });
+    }
+    data
+}
+
+#[test]
+fn a_tiny_flat_policy_learns_to_navigate_interact_and_stop_with_one_stream_or_two() {
+    let (train, valid) = (flat_toy(0, 48), flat_toy(1000, 16));
+    let device = Device::flex();
+    let tokenizer = vocab(&train);
+    let ids: Vec<usize> = (0..valid.sequences.len()).collect();
+    let tokens = tokenize(&tokenizer, &valid, 80);
+    let pct = |(r, c): (usize, usize)| 100.0 * r as f64 / c as f64;
+    // Five views with the OEM's class (the ablations' flat policy), and MOCA's factorised
+    // streams on the egocentric view.
+    for (views, factorized) in [(5, false), (1, true)] {
+        let mut config = config(PolicyModule::Flat);
+        config.sizes.flat_views = views;
+        config.sizes.flat_factorized = factorized;
+        let core = config
+            .sizes
+            .core(PolicyModule::Flat, tokenizer.len(), CHANNELS, CELLS);
+        let untrained = agent::mcr::FlatPolicyConfig::new(core)
+            .with_factorized(factorized)
+            .init(&device);
+        let before = flat_loss(
+            &untrained,
+            &valid,
+            &ids,
+            &tokens,
+            (0.2, 0.2),
+            true,
+            views == 1,
+            true,
+            &device,
+        );
+        let dir = tempdir(&format!("flat-{views}"));
+        let report = train_policy(&train, &valid, &config, &dir, &mut |_, _| {}).unwrap();
+        let last = report.epochs.last().unwrap();
+        let (actions, classes) = (
+            last.valid_action_accuracy.unwrap(),
+            last.valid_class_accuracy.unwrap(),
+        );
+        assert!(
+            actions >= 90.0 && actions > pct(before.actions) + 30.0,
+            "{views} views: actions untrained {:.1}%, trained {actions:.1}%",
+            pct(before.actions)
+        );
+        assert!(
+            classes >= 90.0 && classes > pct(before.classes) + 30.0,
+            "{views} views: classes untrained {:.1}%, trained {classes:.1}%",
+            pct(before.classes)
+        );
+    }
 }
 
 fn tempdir(name: &str) -> std::path::PathBuf {

@@ -74,7 +74,10 @@ fn closed_loop_scores(dir: &Path) -> anyhow::Result<(Vec<(usize, f64, f64)>, Str
     let mut points = Vec::new();
     let mut about = (String::new(), 0);
     for entry in std::fs::read_dir(&folder).with_context(|| {
-        format!("{}: no closed-loop scores (train with --eval-every K)", folder.display())
+        format!(
+            "{}: no closed-loop scores (train with --eval-every K)",
+            folder.display()
+        )
     })? {
         let path = entry?.path();
         let Some(epoch) = path
@@ -98,8 +101,14 @@ fn closed_loop_scores(dir: &Path) -> anyhow::Result<(Vec<(usize, f64, f64)>, Str
 
 fn curves(a: &CurvesArgs) -> anyhow::Result<ExitCode> {
     use sim::output::{Series, line_chart, stacked, write_png};
-    const COLOURS: [[u8; 3]; 6] =
-        [[220, 40, 40], [30, 90, 200], [30, 150, 60], [200, 120, 0], [130, 50, 170], [90, 90, 90]];
+    const COLOURS: [[u8; 3]; 6] = [
+        [220, 40, 40],
+        [30, 90, 200],
+        [30, 150, 60],
+        [200, 120, 0],
+        [130, 50, 170],
+        [90, 90, 90],
+    ];
     let mut runs = Vec::new();
     for spec in &a.runs {
         let (label, dir) = spec
@@ -108,7 +117,11 @@ fn curves(a: &CurvesArgs) -> anyhow::Result<ExitCode> {
         let (points, split, episodes) = closed_loop_scores(Path::new(dir))?;
         runs.push((label.to_string(), points, split, episodes));
     }
-    let last = runs.iter().flat_map(|r| r.1.iter().map(|p| p.0)).max().unwrap_or(0);
+    let last = runs
+        .iter()
+        .flat_map(|r| r.1.iter().map(|p| p.0))
+        .max()
+        .unwrap_or(0);
     let series = |pick: fn(&(usize, f64, f64)) -> f64| -> Vec<Series> {
         runs.iter()
             .enumerate()
@@ -255,7 +268,9 @@ impl Spread {
     fn cell(s: Option<&Spread>) -> String {
         match s {
             None => "–".into(),
-            Some(Spread { mean, sd: Some(sd), .. }) => format!("{mean:.2} ({sd:.2})"),
+            Some(Spread {
+                mean, sd: Some(sd), ..
+            }) => format!("{mean:.2} ({sd:.2})"),
             Some(Spread { mean, .. }) => format!("{mean:.2}"),
         }
     }
@@ -290,7 +305,11 @@ pub fn collect(runs: &Path) -> anyhow::Result<Vec<RowResult>> {
         if !path.is_dir() {
             continue;
         }
-        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or_default()
+            .to_string();
         let Some(k) = ROWS.iter().position(|r| r.name == name) else {
             anyhow::bail!(
                 "{}: no such row (one of {})",
@@ -311,8 +330,13 @@ fn row_result(spec: &RowSpec, dir: &Path) -> anyhow::Result<Option<RowResult>> {
     let mut seeds: Vec<(u64, PathBuf)> = Vec::new();
     for entry in std::fs::read_dir(dir).with_context(|| dir.display().to_string())? {
         let path = entry?.path();
-        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default();
-        if let Some(seed) = name.strip_prefix("seed").and_then(|s| s.parse::<u64>().ok())
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or_default();
+        if let Some(seed) = name
+            .strip_prefix("seed")
+            .and_then(|s| s.parse::<u64>().ok())
             && path.is_dir()
         {
             seeds.push((seed, path));
@@ -328,7 +352,8 @@ fn row_result(spec: &RowSpec, dir: &Path) -> anyhow::Result<Option<RowResult>> {
             if !file.is_file() {
                 continue;
             }
-            let text = std::fs::read_to_string(&file).with_context(|| file.display().to_string())?;
+            let text =
+                std::fs::read_to_string(&file).with_context(|| file.display().to_string())?;
             let m: SplitMetrics = serde_json::from_str(&text)
                 .with_context(|| format!("{}: not `hearth eval` results", file.display()))?;
             anyhow::ensure!(
@@ -421,7 +446,8 @@ pub fn markdown(rows: &[RowResult]) -> String {
             Spread::cell(unseen.map(|s| &s.sr)),
             Spread::cell(unseen.map(|s| &s.gc)),
             Spread::cell(unseen.map(|s| &s.plwsr)),
-            spec.paper_unseen_sr.map_or(String::new(), |v| format!("{v:.2}")),
+            spec.paper_unseen_sr
+                .map_or(String::new(), |v| format!("{v:.2}")),
         ));
     }
     s.push_str("\nvalid_unseen SR per task type (mean over seeds):\n\n");
@@ -444,7 +470,10 @@ pub fn markdown(rows: &[RowResult]) -> String {
                 .splits
                 .get("valid_unseen")
                 .and_then(|u| u.by_task_type.get(t));
-            s.push_str(&format!(" {} |", v.map_or("–".into(), |v| format!("{:.2}", v.mean))));
+            s.push_str(&format!(
+                " {} |",
+                v.map_or("–".into(), |v| format!("{:.2}", v.mean))
+            ));
         }
         s.push('\n');
     }

@@ -145,8 +145,14 @@ mod tests {
     fn rows_share_the_policies_they_configure_alike() {
         let nav = McrTrainConfig::for_module(PolicyModule::Nav);
         let put = McrTrainConfig::for_module(PolicyModule::Put);
-        assert_eq!(Ablation::WoMip.configure(nav.clone()), Ablation::Full.configure(nav.clone()));
-        assert_ne!(Ablation::WoOem.configure(nav.clone()), Ablation::Full.configure(nav.clone()));
+        assert_eq!(
+            Ablation::WoMip.configure(nav.clone()),
+            Ablation::Full.configure(nav.clone())
+        );
+        assert_ne!(
+            Ablation::WoOem.configure(nav.clone()),
+            Ablation::Full.configure(nav.clone())
+        );
         assert_eq!(Ablation::WoOem.configure(nav).sizes.object_dim, 0);
         assert_eq!(Ablation::WoOem.configure(put.clone()), put);
         assert_eq!(
@@ -157,14 +163,30 @@ mod tests {
         // rows c and e share the flat policy.
         let interact = McrTrainConfig::for_module(PolicyModule::Interact);
         let nav = McrTrainConfig::for_module(PolicyModule::Nav);
-        assert_eq!(Ablation::NihOnly.configure(nav.clone()), Ablation::WoOem.configure(nav));
-        assert_eq!(Ablation::NihOnly.configure(interact.clone()), Ablation::WoMip.configure(interact));
+        assert_eq!(
+            Ablation::NihOnly.configure(nav.clone()),
+            Ablation::WoOem.configure(nav)
+        );
+        assert_eq!(
+            Ablation::NihOnly.configure(interact.clone()),
+            Ablation::WoMip.configure(interact)
+        );
         let flat = McrTrainConfig::for_module(PolicyModule::Flat);
-        assert_eq!(Ablation::WoNih.configure(flat.clone()), Ablation::OemOnly.configure(flat));
+        assert_eq!(
+            Ablation::WoNih.configure(flat.clone()),
+            Ablation::OemOnly.configure(flat)
+        );
         assert_eq!(Ablation::OemOnly.modules(), [PolicyModule::Flat]);
         let s2s = Ablation::Seq2Seq.configure(McrTrainConfig::for_module(PolicyModule::Flat));
         let moca = Ablation::Moca.configure(McrTrainConfig::for_module(PolicyModule::Flat));
-        assert_eq!((s2s.sizes.flat_views, s2s.sizes.object_dim, s2s.sizes.flat_factorized), (1, 0, false));
+        assert_eq!(
+            (
+                s2s.sizes.flat_views,
+                s2s.sizes.object_dim,
+                s2s.sizes.flat_factorized
+            ),
+            (1, 0, false)
+        );
         assert!(moca.sizes.flat_factorized && moca.sizes.flat_views == 1);
         assert_eq!(Ablation::WoNih.modules()[1..], PolicyModule::ALL[1..]);
         for a in Ablation::ALL {

@@ -138,7 +138,9 @@ impl FlatPolicy {
             logits,
             context,
             state,
-        } = self.core.step(&memory.action, state.action, cells, previous, object);
+        } = self
+            .core
+            .step(&memory.action, state.action, cells, previous, object);
         let (class_context, perception) = match perceived {
             Some((c, s)) => (c, Some(s)),
             None => (context.clone(), None),

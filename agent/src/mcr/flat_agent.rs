@@ -10,7 +10,9 @@
 use std::sync::Arc;
 
 use burn::tensor::{Int, Tensor, TensorData};
-use hearth_api::{Action, Agent, AgentFactory, EpisodeInfo, Observation, SubgoalKind, Target, Verb};
+use hearth_api::{
+    Action, Agent, AgentFactory, EpisodeInfo, Observation, SubgoalKind, Target, Verb,
+};
 
 use super::actions::PolicyAction;
 use super::agent::{McrAgentConfig, McrModels, best, front_of, index_tensor, panorama, row};
@@ -113,7 +115,11 @@ pub struct FlatAgent {
 }
 
 impl FlatAgent {
-    fn new(models: Arc<McrModels<FlatPolicies>>, config: McrAgentConfig, name: String) -> FlatAgent {
+    fn new(
+        models: Arc<McrModels<FlatPolicies>>,
+        config: McrAgentConfig,
+        name: String,
+    ) -> FlatAgent {
         FlatAgent {
             escape: LoopEscape::new(config.loop_window, config.seed),
             obstructions: Obstructions::default(),
@@ -186,7 +192,10 @@ impl FlatAgent {
                 .iter()
                 .position(|s| s.subgoals.contains(&self.subgoal))
                 .unwrap_or(self.plan.len().saturating_sub(1));
-            self.objects.get(k).copied().unwrap_or(MaskClass::BACKGROUND)
+            self.objects
+                .get(k)
+                .copied()
+                .unwrap_or(MaskClass::BACKGROUND)
         })
     }
 
@@ -239,8 +248,16 @@ impl FlatAgent {
         let modular = kind.and_then(|k| models.policies.interaction(k));
         let logits = match modular {
             Some(p) => {
-                if self.class_run.as_ref().is_none_or(|r| r.subgoal != self.subgoal) {
-                    let text = self.instructions.get(self.subgoal).cloned().unwrap_or_default();
+                if self
+                    .class_run
+                    .as_ref()
+                    .is_none_or(|r| r.subgoal != self.subgoal)
+                {
+                    let text = self
+                        .instructions
+                        .get(self.subgoal)
+                        .cloned()
+                        .unwrap_or_default();
                     self.class_run = Some(ClassRun {
                         subgoal: self.subgoal,
                         memory: p.model.core.read(&[p.tokens(&text)], &device),
@@ -250,9 +267,14 @@ impl FlatAgent {
                 }
                 let run = self.class_run.as_mut().expect("begun");
                 let (channels, n) = p.shape;
-                let x = Tensor::<3>::from_data(TensorData::new(front.to_vec(), [1, n, channels]), &device);
+                let x = Tensor::<3>::from_data(
+                    TensorData::new(front.to_vec(), [1, n, channels]),
+                    &device,
+                );
                 let state = std::mem::replace(&mut run.state, p.model.core.start(1, &device));
-                let out = p.model.step(&run.memory, state, x, index_tensor(run.previous, &device));
+                let out = p
+                    .model
+                    .step(&run.memory, state, x, index_tensor(run.previous, &device));
                 run.state = out.state;
                 run.previous = PolicyAction::Interact(verb);
                 row(out.class_logits)
@@ -272,13 +294,25 @@ impl FlatAgent {
         let device = &models.policies.device;
         let (channels, n) = p.shape;
         let views = cells.len() / (n * channels);
-        let state = self.state.take().unwrap_or_else(|| p.model.start(1, device));
-        let x = Tensor::<3>::from_data(TensorData::new(cells.to_vec(), [1, views * n, channels]), device);
-        let object = self
-            .target()
-            .map(|c| Tensor::<1, Int>::from_data(TensorData::new(vec![c.index() as i64], [1]), device));
+        let state = self
+            .state
+            .take()
+            .unwrap_or_else(|| p.model.start(1, device));
+        let x = Tensor::<3>::from_data(
+            TensorData::new(cells.to_vec(), [1, views * n, channels]),
+            device,
+        );
+        let object = self.target().map(|c| {
+            Tensor::<1, Int>::from_data(TensorData::new(vec![c.index() as i64], [1]), device)
+        });
         let memory = self.memory.as_ref().expect("an episode is begun");
-        let out = p.model.step(memory, state, x, index_tensor(self.previous, device), object);
+        let out = p.model.step(
+            memory,
+            state,
+            x,
+            index_tensor(self.previous, device),
+            object,
+        );
         self.state = Some(out.state);
         let logits = row(out.logits);
         let front = self.front(cells).to_vec();
@@ -288,26 +322,33 @@ impl FlatAgent {
         let repeated = self.last.as_ref().map(|l| l.1);
         let known = self.obstructions.clone();
         let blocked = move |a: PolicyAction| {
-            !allowed(false, a)
-                || (obstructed && Some(a) == repeated)
-                || (evade && known.blocks(a))
+            !allowed(false, a) || (obstructed && Some(a) == repeated) || (evade && known.blocks(a))
         };
         let mut choice = best(&logits, &blocked);
         self.escape.observe(cells);
         if choice != PolicyAction::Stop
             && let Some(at) = self.escape.loop_start()
         {
-            let nav: Vec<usize> = PolicyAction::navigation().iter().map(|a| a.index()).collect();
+            let nav: Vec<usize> = PolicyAction::navigation()
+                .iter()
+                .map(|a| a.index())
+                .collect();
             choice = PolicyAction::from_index(self.escape.escape(&nav, at));
         }
         if let PolicyAction::Interact(verb) = choice {
             let class = self.class_for(verb, &row(out.class_logits), &front);
             let instances = self.instances(obs);
-            if let Some(mask) = self.selector.select(&instances, class).map(|i| i.mask.clone()) {
+            if let Some(mask) = self
+                .selector
+                .select(&instances, class)
+                .map(|i| i.mask.clone())
+            {
                 self.escape.acted(choice.index());
                 self.previous = choice;
                 self.awaiting = Some(verb);
-                return choice.to_action(Target::Mask(mask)).expect("an interaction");
+                return choice
+                    .to_action(Target::Mask(mask))
+                    .expect("an interaction");
             }
             // Nothing of the class in view: a failed interaction; navigate instead.
             self.fails += 1;
@@ -375,8 +416,14 @@ mod tests {
     #[test]
     fn each_interaction_subgoal_ends_with_one_verb() {
         assert_eq!(ending_verb(SubgoalKind::GotoLocation), None);
-        assert_eq!(ending_verb(SubgoalKind::HeatObject), Some(Verb::PickupObject));
-        assert_eq!(ending_verb(SubgoalKind::ToggleObject), Some(Verb::ToggleObjectOn));
+        assert_eq!(
+            ending_verb(SubgoalKind::HeatObject),
+            Some(Verb::PickupObject)
+        );
+        assert_eq!(
+            ending_verb(SubgoalKind::ToggleObject),
+            Some(Verb::ToggleObjectOn)
+        );
         for &k in SubgoalKind::interactions() {
             assert!(ending_verb(k).is_some(), "{k:?}");
         }
