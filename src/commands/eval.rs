@@ -149,6 +149,10 @@ pub struct EvalArgs {
     /// MCR-Agent without obstruction evasion.
     #[arg(long)]
     pub no_obstruction_evasion: bool,
+    /// MCR-Agent hands over to the interaction policies whenever the master policy predicts
+    /// `Manipulate`, without first checking that perception sees the OEM's target.
+    #[arg(long)]
+    pub no_handover_check: bool,
 }
 
 impl EvalArgs {
@@ -184,6 +188,7 @@ impl EvalArgs {
             perception: Perception::Learned,
             no_loop_escape: false,
             no_obstruction_evasion: false,
+            no_handover_check: false,
         }
     }
 }
@@ -274,6 +279,7 @@ fn mcr_config(args: &EvalArgs) -> agent::mcr::McrAgentConfig {
     agent::mcr::McrAgentConfig {
         loop_window: if args.no_loop_escape { 0 } else { 10 },
         obstruction_evasion: !args.no_obstruction_evasion,
+        handover_check: !args.no_handover_check,
         seed: args.seed,
         ..agent::mcr::McrAgentConfig::default()
     }

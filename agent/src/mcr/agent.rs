@@ -42,6 +42,9 @@ pub struct McrAgentConfig {
     /// Steps after a failed or refused manipulation during which `Manipulate` is masked
     /// (MCR-Agent: 3).
     pub manipulate_cooldown: usize,
+    /// Hand over only when perception sees the OEM's target in the frame (MCR-Agent's rule);
+    /// off, `Manipulate` always hands over.
+    pub handover_check: bool,
     /// Seed of the loop escape's choices.
     pub seed: u64,
 }
@@ -54,6 +57,7 @@ impl Default for McrAgentConfig {
             max_fails: 10,
             max_interaction_steps: 20,
             manipulate_cooldown: 3,
+            handover_check: true,
             seed: 0,
         }
     }
@@ -90,6 +94,9 @@ impl McrFactory {
         }
         if config.loop_window == 0 {
             name.push_str("-lem");
+        }
+        if !config.handover_check {
+            name.push_str("-unchecked");
         }
         McrFactory {
             models: Arc::new(models),
@@ -382,7 +389,10 @@ impl McrAgent {
             choice = PolicyAction::from_index(self.escape.escape(&nav, at));
         }
         self.escape.acted(choice.index());
-        if choice == PolicyAction::Manipulate && self.models.policies.reads_object() {
+        if choice == PolicyAction::Manipulate
+            && self.config.handover_check
+            && self.models.policies.reads_object()
+        {
             // MCR-Agent hands over only when perception sees the OEM's target (without the OEM
             // there is no target to look for).
             let target = self.target();
