@@ -137,10 +137,11 @@ fn each_ablation_row_and_baseline_trains_reusing_shared_policies_runs_closed_loo
         json["split"] = "valid_seen".into();
         std::fs::write(&results, json.to_string()).unwrap();
     }
-    let tables = dir.join("tables");
-    let (table, _) = common::hearth_ok(&[
-        "report", "ablations", "--runs", runs.to_str().unwrap(), "--out", tables.to_str().unwrap(),
-    ]);
+    // The tables may go inside the runs' folder: a second report reads past them.
+    let tables = runs.join("tables");
+    let report = ["report", "ablations", "--runs", runs.to_str().unwrap(), "--out", tables.to_str().unwrap()];
+    common::hearth_ok(&report);
+    let (table, _) = common::hearth_ok(&report);
     let labels = [
         "| a) | MCR-Agent |", "| b) | w/o OEM |", "| c) | w/o NIH |", "| d) | w/o MIP |", "| e) | OEM only |",
         "| f) | NIH only |", "|  | Seq2Seq |", "|  | MOCA |",

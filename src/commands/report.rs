@@ -48,7 +48,7 @@ pub fn run(cmd: ReportCommand) -> anyhow::Result<ExitCode> {
     match cmd {
         ReportCommand::Curves(a) => curves(&a),
         ReportCommand::Ablations(a) => {
-            let rows = collect(&a.runs)?;
+            let rows = collect(&a.runs, &a.out)?;
             anyhow::ensure!(
                 !rows.is_empty(),
                 "{}: no evaluations found (expected <row>/seed<k>/valid_unseen.json)",
@@ -297,12 +297,14 @@ pub struct RowResult {
     pub splits: BTreeMap<String, SplitSpread>,
 }
 
-/// Every row folder of `runs`, in the table's order.
-pub fn collect(runs: &Path) -> anyhow::Result<Vec<RowResult>> {
+/// Every row folder of `runs`, in the table's order (`out`, where the tables go, may be one of
+/// its folders).
+pub fn collect(runs: &Path, out: &Path) -> anyhow::Result<Vec<RowResult>> {
     let mut found = Vec::new();
+    let out = out.canonicalize().ok();
     for entry in std::fs::read_dir(runs).with_context(|| runs.display().to_string())? {
         let path = entry?.path();
-        if !path.is_dir() {
+        if !path.is_dir() || path.canonicalize().ok() == out {
             continue;
         }
         let name = path

@@ -108,7 +108,7 @@ pub fn run(cmd: TrainCommand) -> anyhow::Result<ExitCode> {
         TrainCommand::Compact(a) => {
             let (before, after) = agent::mcr::McrPolicies::compact(&a.model, &a.out)?;
             println!(
-                "wrote {} (model.bpk of 8 policies: {before} bytes f32 -> {after} bytes f16)",
+                "wrote {} (the policies' model.bpk: {before} bytes f32 -> {after} bytes f16)",
                 a.out.display()
             );
             Ok(ExitCode::SUCCESS)
