@@ -156,20 +156,9 @@ pub fn master_loss(
             .collect();
         let w = target_weights(&targets, PolicyAction::COUNT, steps as f32, device);
         loss = loss + cross_entropy(out.logits.clone(), w);
-        let monitor = |pred: Tensor<2>, target: &dyn Fn(&Sequence) -> Option<f32>| {
-            let (mut y, mut m) = (Vec::new(), Vec::new());
-            for s in &seqs {
-                let v = target(s);
-                y.push(v.unwrap_or(0.0));
-                m.push(if v.is_some() { 1.0 / steps as f32 } else { 0.0 });
-            }
-            let y = Tensor::<2>::from_data(TensorData::new(y, [seqs.len(), 1]), device);
-            let m = Tensor::<2>::from_data(TensorData::new(m, [seqs.len(), 1]), device);
-            ((pred - y).powi_scalar(2) * m).sum()
-        };
         loss = loss
-            + monitor(out.subgoal, &|s| s.subgoal.get(t).copied()) * aux.0
-            + monitor(out.progress, &|s| s.progress.get(t).copied()) * aux.1;
+            + monitor_loss(out.subgoal, &seqs, steps, t, |s| &s.subgoal, device) * aux.0
+            + monitor_loss(out.progress, &seqs, steps, t, |s| &s.progress, device) * aux.1;
         if score {
             let r = count_right(&out.logits, &targets, &|j| {
                 allowed(true, PolicyAction::from_index(j))
