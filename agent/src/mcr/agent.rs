@@ -73,6 +73,36 @@ pub struct McrModels<P = McrPolicies> {
     pub oem: LanguageModel,
 }
 
+impl<P> McrModels<P> {
+    /// What the language modules read from the step-by-step instructions: the PCC's subgoal
+    /// per instruction (a class that is no subgoal type reads as navigation), the plan's
+    /// segments, and, when `objects`, the OEM's class per segment (else none).
+    pub fn read_plan(
+        &self,
+        instructions: &[String],
+        objects: bool,
+    ) -> (Vec<SubgoalKind>, Vec<Segment>, Vec<MaskClass>) {
+        let kinds: Vec<SubgoalKind> = self
+            .pcc
+            .predict(instructions)
+            .iter()
+            .map(|n| SubgoalKind::from_name(n).unwrap_or(SubgoalKind::GotoLocation))
+            .collect();
+        let plan = segments(&kinds);
+        let texts: Vec<String> = plan.iter().map(|s| subtask_text(instructions, s)).collect();
+        let classes = if texts.is_empty() || !objects {
+            Vec::new()
+        } else {
+            self.oem
+                .predict(&texts)
+                .iter()
+                .map(|c| MaskClass::from_name(c).unwrap_or(MaskClass::BACKGROUND))
+                .collect()
+        };
+        (kinds, plan, classes)
+    }
+}
+
 /// Makes [`McrAgent`]s over shared models.
 pub struct McrFactory {
     models: Arc<McrModels>,
@@ -235,28 +265,10 @@ impl McrAgent {
     /// The subgoals the PCC reads from the instructions, one per instruction (a class that is
     /// no subgoal type reads as navigation), and the OEM's class per segment.
     fn predicted_plan(&mut self, instructions: &[String]) {
-        let names = self.models.pcc.predict(instructions);
         self.instructions = instructions.to_vec();
-        self.kinds = names
-            .iter()
-            .map(|n| SubgoalKind::from_name(n).unwrap_or(SubgoalKind::GotoLocation))
-            .collect();
-        self.plan = segments(&self.kinds);
-        let texts: Vec<String> = self
-            .plan
-            .iter()
-            .map(|s| subtask_text(&self.instructions, s))
-            .collect();
-        self.objects = if texts.is_empty() || !self.models.policies.reads_object() {
-            Vec::new()
-        } else {
-            self.models
-                .oem
-                .predict(&texts)
-                .iter()
-                .map(|c| MaskClass::from_name(c).unwrap_or(MaskClass::BACKGROUND))
-                .collect()
-        };
+        (self.kinds, self.plan, self.objects) = self
+            .models
+            .read_plan(instructions, self.models.policies.reads_object());
     }
 
     /// Starts navigating segment `k` afresh, as the master policy was trained: zero state,

@@ -23,7 +23,7 @@ use super::loop_escape::{LoopEscape, unchanged};
 use super::losses::allowed;
 use super::lstm_cell::CellState;
 use super::obstruction::Obstructions;
-use super::plan::{Segment, segments, subtask_text};
+use super::plan::Segment;
 use super::policies::FlatPolicies;
 use crate::perception::{Instance, InstanceSelector, MaskClass, MaskSource, oracle_instances_of};
 
@@ -147,29 +147,9 @@ impl FlatAgent {
     /// flat policy's language: the step-by-step instructions joined.
     fn read(&mut self, instructions: &[String]) {
         self.instructions = instructions.to_vec();
-        self.kinds = self
+        (self.kinds, self.plan, self.objects) = self
             .models
-            .pcc
-            .predict(instructions)
-            .iter()
-            .map(|n| SubgoalKind::from_name(n).unwrap_or(SubgoalKind::GotoLocation))
-            .collect();
-        self.plan = segments(&self.kinds);
-        let texts: Vec<String> = self
-            .plan
-            .iter()
-            .map(|s| subtask_text(&self.instructions, s))
-            .collect();
-        self.objects = if texts.is_empty() || !self.models.policies.reads_object() {
-            Vec::new()
-        } else {
-            self.models
-                .oem
-                .predict(&texts)
-                .iter()
-                .map(|c| MaskClass::from_name(c).unwrap_or(MaskClass::BACKGROUND))
-                .collect()
-        };
+            .read_plan(instructions, self.models.policies.reads_object());
         let p = &self.models.policies.flat;
         self.memory = Some(p.model.read(
             &[p.tokens(&instructions.join(" "))],
