@@ -15,16 +15,13 @@ use hearth_api::{
 use super::actions::PolicyAction;
 use super::dagger::LearnerMode;
 use super::features::{FRONT_VIEW, channels_last};
+use super::guard::NavigationGuard;
 use super::language::LanguageMemory;
-use super::loop_escape::{LoopEscape, unchanged};
 use super::losses::allowed;
 use super::lstm_cell::CellState;
-use super::obstruction::Obstructions;
 use super::plan::{Segment, segments, subtask_text};
 use super::policies::McrPolicies;
-use crate::perception::{
-    FeatureEncoder, Instance, InstanceSelector, MaskClass, MaskSource, oracle_instances_of,
-};
+use crate::perception::{FeatureEncoder, Instance, InstanceSelector, MaskClass, MaskSource};
 use crate::training::LanguageModel;
 
 /// The switches of MCR-Agent's evaluation (the ablations turn them off).
@@ -186,10 +183,7 @@ pub struct McrAgent {
     selector: InstanceSelector,
     fails: usize,
     cooldown: usize,
-    escape: LoopEscape,
-    obstructions: Obstructions,
-    /// The last step's front-view features and action, for obstruction evasion.
-    last: Option<(Vec<f32>, PolicyAction)>,
+    guard: NavigationGuard,
     /// Whether the last action was an interaction whose outcome this observation tells.
     awaiting: bool,
     /// Perception's instances in this observation's frame, found once per step when first
@@ -205,8 +199,7 @@ pub struct McrAgent {
 impl McrAgent {
     fn new(models: Arc<McrModels>, config: McrAgentConfig, name: String) -> McrAgent {
         McrAgent {
-            escape: LoopEscape::new(config.loop_window, config.seed),
-            obstructions: Obstructions::default(),
+            guard: NavigationGuard::new(&config),
             models,
             config,
             name,
@@ -223,7 +216,6 @@ impl McrAgent {
             selector: InstanceSelector::new(),
             fails: 0,
             cooldown: 0,
-            last: None,
             awaiting: false,
             seen: None,
             views: None,
@@ -333,10 +325,7 @@ impl McrAgent {
 
     fn instances(&mut self, obs: &Observation<'_>) -> &[Instance] {
         let masks = &self.models.masks;
-        self.seen.get_or_insert_with(|| match masks {
-            MaskSource::Oracle => oracle_instances_of(obs).unwrap_or_default(),
-            MaskSource::Model(m) => m.instances(&obs.rgb).unwrap_or_default(),
-        })
+        self.seen.get_or_insert_with(|| masks.instances(obs))
     }
 
     /// The OEM's class for the segment being navigated (the background when it named none);
@@ -376,31 +365,16 @@ impl McrAgent {
         );
         self.nav_state = Some(out.state);
         let logits = row(out.logits);
-        let front = front_of(cells, n, channels);
-        let evade = self.config.obstruction_evasion;
-        let obstructed = evade
-            && matches!(&self.last, Some((before, a)) if a.is_navigation() && (!obs.last_success || unchanged(before, front, 1e-3)));
         let cooling = self.cooldown > 0;
-        let repeated = self.last.as_ref().map(|l| l.1);
-        let known = self.obstructions.clone();
+        let evaded = self
+            .guard
+            .blocked(front_of(cells, n, channels), obs.last_success);
         let blocked = move |a: PolicyAction| {
-            !allowed(true, a)
-                || (a == PolicyAction::Manipulate && cooling)
-                || (obstructed && Some(a) == repeated)
-                || (evade && known.blocks(a))
+            !allowed(true, a) || (a == PolicyAction::Manipulate && cooling) || evaded(a)
         };
         let mut choice = best(&logits, &blocked);
-        self.escape.observe(cells);
-        if choice != PolicyAction::Manipulate
-            && let Some(at) = self.escape.loop_start()
-        {
-            let nav: Vec<usize> = PolicyAction::navigation()
-                .iter()
-                .map(|a| a.index())
-                .collect();
-            choice = PolicyAction::from_index(self.escape.escape(&nav, at));
-        }
-        self.escape.acted(choice.index());
+        choice = self.guard.escape(cells, choice, PolicyAction::Manipulate);
+        self.guard.acted(choice);
         if choice == PolicyAction::Manipulate
             && self.config.handover_check
             && self.models.policies.reads_object()
@@ -442,12 +416,7 @@ impl McrAgent {
             choice = PolicyAction::Stop;
         }
         run.previous = choice;
-        let classes = row(out.class_logits);
-        let class = (1..classes.len())
-            .max_by(|&a, &b| classes[a].total_cmp(&classes[b]))
-            .and_then(MaskClass::from_index)
-            .unwrap_or(MaskClass::BACKGROUND);
-        (choice, class)
+        (choice, best_class(&row(out.class_logits)))
     }
 
     /// The next action of the episode from this observation.
@@ -567,9 +536,7 @@ impl Agent for McrAgent {
         if std::mem::take(&mut self.awaiting) && !obs.last_success {
             self.fail();
         }
-        if let Some((_, a)) = &self.last {
-            self.obstructions.record(*a, obs.last_success);
-        }
+        self.guard.record(obs.last_success);
         if self.fails >= self.config.max_fails {
             return Action::Done;
         }
@@ -580,8 +547,7 @@ impl Agent for McrAgent {
         self.decided = self.mode();
         let action = self.decide(obs, &cells);
         let (channels, n) = self.models.policies.master.shape;
-        self.last =
-            PolicyAction::of_action(&action).map(|a| (front_of(&cells, n, channels).to_vec(), a));
+        self.guard.sent(&action, front_of(&cells, n, channels));
         self.views = Some(cells);
         action
     }
@@ -609,6 +575,14 @@ pub(super) fn row(t: Tensor<2>) -> Vec<f32> {
         .convert::<f32>()
         .try_into_vec::<f32>()
         .expect("f32 logits")
+}
+
+/// The highest-scoring class other than the background (the background when there is none).
+pub(super) fn best_class(logits: &[f32]) -> MaskClass {
+    (1..logits.len())
+        .max_by(|&a, &b| logits[a].total_cmp(&logits[b]))
+        .and_then(MaskClass::from_index)
+        .unwrap_or(MaskClass::BACKGROUND)
 }
 
 /// The highest-scoring entry not `blocked` (Stop if all are).

@@ -8,13 +8,14 @@
 
 use burn::config::Config;
 use burn::module::Module;
-use burn::nn::{Embedding, EmbeddingConfig, Linear, LinearConfig};
+use burn::nn::{Embedding, Linear, LinearConfig};
 use burn::tensor::activation::{relu, sigmoid};
 use burn::tensor::{Device, Int, Tensor};
 
 use super::core::{CoreStep, PolicyCore, PolicyCoreConfig};
 use super::language::LanguageMemory;
 use super::lstm_cell::CellState;
+use super::object::{embed_object, object_embedding};
 use crate::perception::MaskClass;
 
 /// Sizes of the flat policy: the decoder's (`views` 5 or 1, `extra_dim` the object
@@ -78,8 +79,7 @@ impl FlatPolicyConfig {
         FlatPolicy {
             core: self.core.init(device),
             perception: self.factorized.then(|| self.core.init(device)),
-            object_embed: EmbeddingConfig::new(MaskClass::COUNT, self.core.extra_dim.max(1))
-                .init(device),
+            object_embed: object_embedding(self.core.extra_dim, device),
             class_hidden: LinearConfig::new(context, self.class_hidden).init(device),
             class_out: LinearConfig::new(self.class_hidden, MaskClass::COUNT).init(device),
             subgoal_head: LinearConfig::new(context, 1).init(device),
@@ -120,13 +120,7 @@ impl FlatPolicy {
         previous: Tensor<1, Int>,
         object: Option<Tensor<1, Int>>,
     ) -> FlatStep {
-        let width = self.object_embed.weight.dims()[1];
-        let object = object.map(|object| {
-            let [batch] = object.dims();
-            self.object_embed
-                .forward(object.reshape([batch, 1]))
-                .reshape([batch, width])
-        });
+        let object = embed_object(&self.object_embed, object);
         let perceived = match (&self.perception, &memory.perception, state.perception) {
             (Some(p), Some(m), Some(s)) => {
                 let out = p.step(m, s, cells.clone(), previous.clone(), object.clone());

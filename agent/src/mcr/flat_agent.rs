@@ -15,17 +15,18 @@ use hearth_api::{
 };
 
 use super::actions::PolicyAction;
-use super::agent::{McrAgentConfig, McrModels, best, front_of, index_tensor, panorama, row};
+use super::agent::{
+    McrAgentConfig, McrModels, best, best_class, front_of, index_tensor, panorama, row,
+};
 use super::features::channels_last;
 use super::flat::{FlatMemory, FlatState};
+use super::guard::NavigationGuard;
 use super::language::LanguageMemory;
-use super::loop_escape::{LoopEscape, unchanged};
 use super::losses::allowed;
 use super::lstm_cell::CellState;
-use super::obstruction::Obstructions;
 use super::plan::Segment;
 use super::policies::FlatPolicies;
-use crate::perception::{Instance, InstanceSelector, MaskClass, MaskSource, oracle_instances_of};
+use crate::perception::{Instance, InstanceSelector, MaskClass, MaskSource};
 
 /// The interaction that completes a subgoal of `kind` (heating, cooling and cleaning end by
 /// taking the object back out; ALFRED's and Hearth's experts close a door after some, which
@@ -107,10 +108,7 @@ pub struct FlatAgent {
     fails: usize,
     /// The interaction sent last, whose outcome this observation tells.
     awaiting: Option<Verb>,
-    escape: LoopEscape,
-    obstructions: Obstructions,
-    /// The last step's front-view features and action, for obstruction evasion.
-    last: Option<(Vec<f32>, PolicyAction)>,
+    guard: NavigationGuard,
     seen: Option<Vec<Instance>>,
 }
 
@@ -121,8 +119,7 @@ impl FlatAgent {
         name: String,
     ) -> FlatAgent {
         FlatAgent {
-            escape: LoopEscape::new(config.loop_window, config.seed),
-            obstructions: Obstructions::default(),
+            guard: NavigationGuard::new(&config),
             models,
             config,
             name,
@@ -138,7 +135,6 @@ impl FlatAgent {
             selector: InstanceSelector::new(),
             fails: 0,
             awaiting: None,
-            last: None,
             seen: None,
         }
     }
@@ -212,10 +208,7 @@ impl FlatAgent {
     fn instances(&mut self, obs: &Observation<'_>) -> Vec<Instance> {
         let masks = &self.models.masks;
         self.seen
-            .get_or_insert_with(|| match masks {
-                MaskSource::Oracle => oracle_instances_of(obs).unwrap_or_default(),
-                MaskSource::Model(m) => m.instances(&obs.rgb).unwrap_or_default(),
-            })
+            .get_or_insert_with(|| masks.instances(obs))
             .clone()
     }
 
@@ -261,10 +254,7 @@ impl FlatAgent {
             }
             None => own.to_vec(),
         };
-        (1..logits.len())
-            .max_by(|&a, &b| logits[a].total_cmp(&logits[b]))
-            .and_then(MaskClass::from_index)
-            .unwrap_or(MaskClass::BACKGROUND)
+        best_class(&logits)
     }
 
     /// The flat policy's next action from this step's features.
@@ -296,25 +286,10 @@ impl FlatAgent {
         self.state = Some(out.state);
         let logits = row(out.logits);
         let front = self.front(cells).to_vec();
-        let evade = self.config.obstruction_evasion;
-        let obstructed = evade
-            && matches!(&self.last, Some((before, a)) if a.is_navigation() && (!obs.last_success || unchanged(before, &front, 1e-3)));
-        let repeated = self.last.as_ref().map(|l| l.1);
-        let known = self.obstructions.clone();
-        let blocked = move |a: PolicyAction| {
-            !allowed(false, a) || (obstructed && Some(a) == repeated) || (evade && known.blocks(a))
-        };
+        let evaded = self.guard.blocked(&front, obs.last_success);
+        let blocked = move |a: PolicyAction| !allowed(false, a) || evaded(a);
         let mut choice = best(&logits, &blocked);
-        self.escape.observe(cells);
-        if choice != PolicyAction::Stop
-            && let Some(at) = self.escape.loop_start()
-        {
-            let nav: Vec<usize> = PolicyAction::navigation()
-                .iter()
-                .map(|a| a.index())
-                .collect();
-            choice = PolicyAction::from_index(self.escape.escape(&nav, at));
-        }
+        choice = self.guard.escape(cells, choice, PolicyAction::Stop);
         if let PolicyAction::Interact(verb) = choice {
             let class = self.class_for(verb, &row(out.class_logits), &front);
             let instances = self.instances(obs);
@@ -323,7 +298,7 @@ impl FlatAgent {
                 .select(&instances, class)
                 .map(|i| i.mask.clone())
             {
-                self.escape.acted(choice.index());
+                self.guard.acted(choice);
                 self.previous = choice;
                 self.awaiting = Some(verb);
                 return choice
@@ -334,7 +309,7 @@ impl FlatAgent {
             self.fails += 1;
             choice = best(&logits, &|a| blocked(a) || !a.is_navigation());
         }
-        self.escape.acted(choice.index());
+        self.guard.acted(choice);
         self.previous = choice;
         choice
             .to_action(Target::ObjectId(String::new()))
@@ -372,9 +347,7 @@ impl Agent for FlatAgent {
                 self.fails += 1;
             }
         }
-        if let Some((_, a)) = &self.last {
-            self.obstructions.record(*a, obs.last_success);
-        }
+        self.guard.record(obs.last_success);
         if self.fails >= self.config.max_fails {
             return Action::Done;
         }
@@ -384,7 +357,7 @@ impl Agent for FlatAgent {
         };
         let action = self.decide(obs, &cells);
         let front = self.front(&cells).to_vec();
-        self.last = PolicyAction::of_action(&action).map(|a| (front, a));
+        self.guard.sent(&action, &front);
         action
     }
 }

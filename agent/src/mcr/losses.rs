@@ -32,43 +32,200 @@ pub fn allowed(master: bool, a: PolicyAction) -> bool {
     }
 }
 
-/// Inputs of step `t` of a batch: the views' cells (zeros past a sequence's end) and the
-/// previous actions.
-fn step_inputs(
-    data: &PolicyData,
-    seqs: &[&Sequence],
-    t: usize,
-    views: &[usize],
-    device: &Device,
-) -> (Tensor<3>, Tensor<1, Int>) {
-    let (channels, cells) = data.features.shape();
-    let per = views.len() * cells * channels;
-    let mut x = Vec::with_capacity(seqs.len() * per);
-    for s in seqs {
-        match s.frames.get(t) {
-            Some(&row) => data.features.append_cells(s.episode, row, views, &mut x),
-            None => x.resize(x.len() + per, 0.0),
+/// A batch of sequences, with what its losses are normalised by.
+struct Batch<'a> {
+    data: &'a PolicyData,
+    seqs: Vec<&'a Sequence>,
+    /// Steps over the batch: the action loss's and the monitors' normaliser.
+    steps: usize,
+    /// Interactions over the batch (at least 1): the class loss's normaliser.
+    interactions: usize,
+    /// The instructions' token ids, per sequence.
+    tokens: Vec<Vec<usize>>,
+}
+
+impl<'a> Batch<'a> {
+    /// Sequences `ids` of `data`, with `tokens[i]` the instruction of sequence `i`.
+    fn new(data: &'a PolicyData, ids: &[usize], tokens: &[Vec<usize>]) -> Batch<'a> {
+        let seqs: Vec<&Sequence> = ids.iter().map(|&i| &data.sequences[i]).collect();
+        Batch {
+            steps: seqs.iter().map(|s| s.len()).sum(),
+            interactions: seqs
+                .iter()
+                .map(|s| s.classes.iter().flatten().count())
+                .sum::<usize>()
+                .max(1),
+            tokens: ids.iter().map(|&i| tokens[i].clone()).collect(),
+            data,
+            seqs,
         }
     }
-    let previous: Vec<i64> = seqs
-        .iter()
-        .map(|s| {
-            match t
-                .checked_sub(1)
-                .and_then(|p| s.taken.as_ref().unwrap_or(&s.actions).get(p))
-            {
-                Some(a) => a.index() as i64,
-                None => PolicyAction::Start.index() as i64,
+
+    fn len(&self) -> usize {
+        self.seqs.len()
+    }
+
+    /// The longest sequence's steps.
+    fn longest(&self) -> usize {
+        self.seqs.iter().map(|s| s.len()).max().unwrap_or(0)
+    }
+
+    /// Inputs of step `t`: the `views`' cells (zeros past a sequence's end) and the previous
+    /// actions (what was taken, where a sequence records it).
+    fn inputs(&self, t: usize, views: &[usize], device: &Device) -> (Tensor<3>, Tensor<1, Int>) {
+        let (channels, cells) = self.data.features.shape();
+        let per = views.len() * cells * channels;
+        let mut x = Vec::with_capacity(self.len() * per);
+        for s in &self.seqs {
+            match s.frames.get(t) {
+                Some(&row) => self
+                    .data
+                    .features
+                    .append_cells(s.episode, row, views, &mut x),
+                None => x.resize(x.len() + per, 0.0),
             }
+        }
+        let previous: Vec<i64> = self
+            .seqs
+            .iter()
+            .map(|s| {
+                match t
+                    .checked_sub(1)
+                    .and_then(|p| s.taken.as_ref().unwrap_or(&s.actions).get(p))
+                {
+                    Some(a) => a.index() as i64,
+                    None => PolicyAction::Start.index() as i64,
+                }
+            })
+            .collect();
+        (
+            Tensor::from_data(
+                TensorData::new(x, [self.len(), views.len() * cells, channels]),
+                device,
+            ),
+            Tensor::from_data(TensorData::new(previous, [self.len()]), device),
+        )
+    }
+
+    /// The OEM's class of every sequence at step `t` (a flat sequence's segment's, else the
+    /// sequence's).
+    fn objects(&self, t: usize, device: &Device) -> Tensor<1, Int> {
+        let ids: Vec<i64> = self
+            .seqs
+            .iter()
+            .map(|s| s.objects.get(t).copied().unwrap_or(s.object).index() as i64)
+            .collect();
+        Tensor::from_data(TensorData::new(ids, [self.len()]), device)
+    }
+
+    /// The expert's actions at step `t` (none past a sequence's end).
+    fn action_targets(&self, t: usize) -> Vec<Option<usize>> {
+        self.seqs
+            .iter()
+            .map(|s| s.actions.get(t).map(|a| a.index()))
+            .collect()
+    }
+
+    /// The target classes at step `t` (none where it is no interaction).
+    fn class_targets(&self, t: usize) -> Vec<Option<usize>> {
+        self.seqs
+            .iter()
+            .map(|s| s.classes.get(t).copied().flatten().map(MaskClass::index))
+            .collect()
+    }
+
+    /// The action head's cross-entropy at one step, over the batch's steps.
+    fn action_loss(
+        &self,
+        logits: &Tensor<2>,
+        targets: &[Option<usize>],
+        device: &Device,
+    ) -> Tensor<1> {
+        let w = target_weights(targets, PolicyAction::COUNT, self.steps as f32, device);
+        cross_entropy(logits.clone(), w)
+    }
+
+    /// The class head's cross-entropy at one step, over the batch's interactions; `None`
+    /// where no sequence interacts at that step.
+    fn class_loss(
+        &self,
+        logits: &Tensor<2>,
+        targets: &[Option<usize>],
+        device: &Device,
+    ) -> Option<Tensor<1>> {
+        targets.iter().any(Option::is_some).then(|| {
+            let w = target_weights(targets, MaskClass::COUNT, self.interactions as f32, device);
+            cross_entropy(logits.clone(), w)
         })
-        .collect();
-    (
-        Tensor::from_data(
-            TensorData::new(x, [seqs.len(), views.len() * cells, channels]),
-            device,
-        ),
-        Tensor::from_data(TensorData::new(previous, [seqs.len()]), device),
-    )
+    }
+
+    /// The subgoal and progress monitors' squared errors at step `t`, weighted by `aux`.
+    fn monitors_loss(
+        &self,
+        subgoal: Tensor<2>,
+        progress: Tensor<2>,
+        t: usize,
+        aux: (f64, f64),
+        device: &Device,
+    ) -> Tensor<1> {
+        self.monitor_loss(subgoal, t, |s| &s.subgoal, device) * aux.0
+            + self.monitor_loss(progress, t, |s| &s.progress, device) * aux.1
+    }
+
+    /// Squared error of a monitor's predictions at step `t` against `target(s)[t]`, over the
+    /// batch's steps.
+    fn monitor_loss(
+        &self,
+        pred: Tensor<2>,
+        t: usize,
+        target: impl Fn(&Sequence) -> &Vec<f32>,
+        device: &Device,
+    ) -> Tensor<1> {
+        let (mut y, mut m) = (Vec::new(), Vec::new());
+        for s in &self.seqs {
+            let v = target(s).get(t).copied();
+            y.push(v.unwrap_or(0.0));
+            m.push(if v.is_some() {
+                1.0 / self.steps as f32
+            } else {
+                0.0
+            });
+        }
+        let y = Tensor::<2>::from_data(TensorData::new(y, [self.len(), 1]), device);
+        let m = Tensor::<2>::from_data(TensorData::new(m, [self.len(), 1]), device);
+        ((pred - y).powi_scalar(2) * m).sum()
+    }
+}
+
+/// Held-out counts of the heads' right answers: (right, counted).
+#[derive(Default)]
+struct Scores {
+    actions: (usize, usize),
+    classes: (usize, usize),
+}
+
+impl Scores {
+    /// Counts the action head at one step; `master`: the master policy's actions are allowed.
+    fn actions(&mut self, logits: &Tensor<2>, targets: &[Option<usize>], master: bool) {
+        let r = count_right(logits, targets, &|j| {
+            allowed(master, PolicyAction::from_index(j))
+        });
+        self.actions = (self.actions.0 + r.0, self.actions.1 + r.1);
+    }
+
+    /// Counts the class head at one step (the background is never an answer).
+    fn classes(&mut self, logits: &Tensor<2>, targets: &[Option<usize>]) {
+        let r = count_right(logits, targets, &|j| j > 0);
+        self.classes = (self.classes.0 + r.0, self.classes.1 + r.1);
+    }
+
+    fn with(self, loss: Tensor<1>) -> SequenceLoss {
+        SequenceLoss {
+            loss,
+            actions: self.actions,
+            classes: self.classes,
+        }
+    }
 }
 
 /// Cross-entropy weights: `1 / norm` at each row's target, zero rows where there is none.
@@ -119,10 +276,6 @@ fn cross_entropy(logits: Tensor<2>, weights: Tensor<2>) -> Tensor<1> {
     (log_softmax(logits, 1) * weights).sum().neg()
 }
 
-fn longest(seqs: &[&Sequence]) -> usize {
-    seqs.iter().map(|s| s.len()).max().unwrap_or(0)
-}
-
 /// The master policy's loss on sequences `ids` (with their instructions' token ids); `aux` weighs
 /// the subgoal and progress monitors; `reads_object`: the policy has the OEM's class input.
 #[allow(clippy::too_many_arguments)]
@@ -136,41 +289,24 @@ pub fn master_loss(
     score: bool,
     device: &Device,
 ) -> SequenceLoss {
-    let seqs: Vec<&Sequence> = ids.iter().map(|&i| &data.sequences[i]).collect();
-    let steps: usize = seqs.iter().map(|s| s.len()).sum();
-    let batch_tokens: Vec<Vec<usize>> = ids.iter().map(|&i| tokens[i].clone()).collect();
-    let memory = model.core.read(&batch_tokens, device);
-    let mut state = model.core.start(seqs.len(), device);
-    let object: Vec<i64> = seqs.iter().map(|s| s.object.index() as i64).collect();
-    let object = reads_object
-        .then(|| Tensor::<1, Int>::from_data(TensorData::new(object, [seqs.len()]), device));
+    let batch = Batch::new(data, ids, tokens);
+    let memory = model.core.read(&batch.tokens, device);
+    let mut state = model.core.start(batch.len(), device);
+    let object = reads_object.then(|| batch.objects(0, device));
     let mut loss = Tensor::<1>::zeros([1], device);
-    let mut actions = (0, 0);
-    for t in 0..longest(&seqs) {
-        let (cells, previous) = step_inputs(data, &seqs, t, &[0, 1, 2, 3, 4], device);
+    let mut scores = Scores::default();
+    for t in 0..batch.longest() {
+        let (cells, previous) = batch.inputs(t, &[0, 1, 2, 3, 4], device);
         let out = model.step(&memory, state, cells, previous, object.clone());
         state = out.state;
-        let targets: Vec<Option<usize>> = seqs
-            .iter()
-            .map(|s| s.actions.get(t).map(|a| a.index()))
-            .collect();
-        let w = target_weights(&targets, PolicyAction::COUNT, steps as f32, device);
-        loss = loss + cross_entropy(out.logits.clone(), w);
-        loss = loss
-            + monitor_loss(out.subgoal, &seqs, steps, t, |s| &s.subgoal, device) * aux.0
-            + monitor_loss(out.progress, &seqs, steps, t, |s| &s.progress, device) * aux.1;
+        let targets = batch.action_targets(t);
+        loss = loss + batch.action_loss(&out.logits, &targets, device);
+        loss = loss + batch.monitors_loss(out.subgoal, out.progress, t, aux, device);
         if score {
-            let r = count_right(&out.logits, &targets, &|j| {
-                allowed(true, PolicyAction::from_index(j))
-            });
-            actions = (actions.0 + r.0, actions.1 + r.1);
+            scores.actions(&out.logits, &targets, true);
         }
     }
-    SequenceLoss {
-        loss,
-        actions,
-        classes: (0, 0),
-    }
+    scores.with(loss)
 }
 
 /// The flat policy's loss on sequences `ids`: actions at every step, classes at interactions,
@@ -187,72 +323,33 @@ pub fn flat_loss(
     score: bool,
     device: &Device,
 ) -> SequenceLoss {
-    let seqs: Vec<&Sequence> = ids.iter().map(|&i| &data.sequences[i]).collect();
-    let steps: usize = seqs.iter().map(|s| s.len()).sum();
-    let interactions: usize = seqs.iter().map(|s| s.classes.iter().flatten().count()).sum();
-    let batch_tokens: Vec<Vec<usize>> = ids.iter().map(|&i| tokens[i].clone()).collect();
-    let memory = model.read(&batch_tokens, device);
-    let mut state = model.start(seqs.len(), device);
-    let views: &[usize] = if egocentric { &[FRONT_VIEW] } else { &[0, 1, 2, 3, 4] };
+    let batch = Batch::new(data, ids, tokens);
+    let memory = model.read(&batch.tokens, device);
+    let mut state = model.start(batch.len(), device);
+    let views: &[usize] = if egocentric {
+        &[FRONT_VIEW]
+    } else {
+        &[0, 1, 2, 3, 4]
+    };
     let mut loss = Tensor::<1>::zeros([1], device);
-    let (mut actions, mut classes) = ((0, 0), (0, 0));
-    for t in 0..longest(&seqs) {
-        let (cells, previous) = step_inputs(data, &seqs, t, views, device);
-        let object = reads_object.then(|| {
-            let ids: Vec<i64> = seqs
-                .iter()
-                .map(|s| s.objects.get(t).copied().unwrap_or(s.object).index() as i64)
-                .collect();
-            Tensor::<1, Int>::from_data(TensorData::new(ids, [seqs.len()]), device)
-        });
+    let mut scores = Scores::default();
+    for t in 0..batch.longest() {
+        let (cells, previous) = batch.inputs(t, views, device);
+        let object = reads_object.then(|| batch.objects(t, device));
         let out = model.step(&memory, state, cells, previous, object);
         state = out.state;
-        let targets: Vec<Option<usize>> = seqs
-            .iter()
-            .map(|s| s.actions.get(t).map(|a| a.index()))
-            .collect();
-        let class_targets: Vec<Option<usize>> = seqs
-            .iter()
-            .map(|s| s.classes.get(t).copied().flatten().map(MaskClass::index))
-            .collect();
-        let w = target_weights(&targets, PolicyAction::COUNT, steps as f32, device);
-        loss = loss + cross_entropy(out.logits.clone(), w);
-        if class_targets.iter().any(Option::is_some) {
-            let w = target_weights(&class_targets, MaskClass::COUNT, interactions.max(1) as f32, device);
-            loss = loss + cross_entropy(out.class_logits.clone(), w);
+        let (targets, class_targets) = (batch.action_targets(t), batch.class_targets(t));
+        loss = loss + batch.action_loss(&out.logits, &targets, device);
+        if let Some(l) = batch.class_loss(&out.class_logits, &class_targets, device) {
+            loss = loss + l;
         }
-        loss = loss
-            + monitor_loss(out.subgoal, &seqs, steps, t, |s| &s.subgoal, device) * aux.0
-            + monitor_loss(out.progress, &seqs, steps, t, |s| &s.progress, device) * aux.1;
+        loss = loss + batch.monitors_loss(out.subgoal, out.progress, t, aux, device);
         if score {
-            let r = count_right(&out.logits, &targets, &|j| allowed(false, PolicyAction::from_index(j)));
-            actions = (actions.0 + r.0, actions.1 + r.1);
-            let r = count_right(&out.class_logits, &class_targets, &|j| j > 0);
-            classes = (classes.0 + r.0, classes.1 + r.1);
+            scores.actions(&out.logits, &targets, false);
+            scores.classes(&out.class_logits, &class_targets);
         }
     }
-    SequenceLoss { loss, actions, classes }
-}
-
-/// Squared error of a monitor's predictions at step `t` against `target(s)[t]`, over the
-/// batch's `steps`.
-fn monitor_loss(
-    pred: Tensor<2>,
-    seqs: &[&Sequence],
-    steps: usize,
-    t: usize,
-    target: impl Fn(&Sequence) -> &Vec<f32>,
-    device: &Device,
-) -> Tensor<1> {
-    let (mut y, mut m) = (Vec::new(), Vec::new());
-    for s in seqs {
-        let v = target(s).get(t).copied();
-        y.push(v.unwrap_or(0.0));
-        m.push(if v.is_some() { 1.0 / steps as f32 } else { 0.0 });
-    }
-    let y = Tensor::<2>::from_data(TensorData::new(y, [seqs.len(), 1]), device);
-    let m = Tensor::<2>::from_data(TensorData::new(m, [seqs.len(), 1]), device);
-    ((pred - y).powi_scalar(2) * m).sum()
+    scores.with(loss)
 }
 
 /// An interaction policy's loss on sequences `ids`.
@@ -264,58 +361,24 @@ pub fn interaction_loss(
     score: bool,
     device: &Device,
 ) -> SequenceLoss {
-    let seqs: Vec<&Sequence> = ids.iter().map(|&i| &data.sequences[i]).collect();
-    let steps: usize = seqs.iter().map(|s| s.len()).sum();
-    let interactions: usize = seqs
-        .iter()
-        .map(|s| s.classes.iter().flatten().count())
-        .sum();
-    let batch_tokens: Vec<Vec<usize>> = ids.iter().map(|&i| tokens[i].clone()).collect();
-    let memory = model.core.read(&batch_tokens, device);
-    let mut state = model.core.start(seqs.len(), device);
+    let batch = Batch::new(data, ids, tokens);
+    let memory = model.core.read(&batch.tokens, device);
+    let mut state = model.core.start(batch.len(), device);
     let mut loss = Tensor::<1>::zeros([1], device);
-    let (mut actions, mut classes) = ((0, 0), (0, 0));
-    for t in 0..longest(&seqs) {
-        let (cells, previous) = step_inputs(data, &seqs, t, &[FRONT_VIEW], device);
+    let mut scores = Scores::default();
+    for t in 0..batch.longest() {
+        let (cells, previous) = batch.inputs(t, &[FRONT_VIEW], device);
         let out = model.step(&memory, state, cells, previous);
         state = out.state;
-        let targets: Vec<Option<usize>> = seqs
-            .iter()
-            .map(|s| s.actions.get(t).map(|a| a.index()))
-            .collect();
-        let class_targets: Vec<Option<usize>> = seqs
-            .iter()
-            .map(|s| s.classes.get(t).copied().flatten().map(MaskClass::index))
-            .collect();
-        loss = loss
-            + cross_entropy(
-                out.logits.clone(),
-                target_weights(&targets, PolicyAction::COUNT, steps as f32, device),
-            );
-        if class_targets.iter().any(Option::is_some) {
-            loss = loss
-                + cross_entropy(
-                    out.class_logits.clone(),
-                    target_weights(
-                        &class_targets,
-                        MaskClass::COUNT,
-                        interactions.max(1) as f32,
-                        device,
-                    ),
-                );
+        let (targets, class_targets) = (batch.action_targets(t), batch.class_targets(t));
+        loss = loss + batch.action_loss(&out.logits, &targets, device);
+        if let Some(l) = batch.class_loss(&out.class_logits, &class_targets, device) {
+            loss = loss + l;
         }
         if score {
-            let r = count_right(&out.logits, &targets, &|j| {
-                allowed(false, PolicyAction::from_index(j))
-            });
-            actions = (actions.0 + r.0, actions.1 + r.1);
-            let r = count_right(&out.class_logits, &class_targets, &|j| j > 0);
-            classes = (classes.0 + r.0, classes.1 + r.1);
+            scores.actions(&out.logits, &targets, false);
+            scores.classes(&out.class_logits, &class_targets);
         }
     }
-    SequenceLoss {
-        loss,
-        actions,
-        classes,
-    }
+    scores.with(loss)
 }

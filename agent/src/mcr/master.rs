@@ -4,14 +4,14 @@
 
 use burn::config::Config;
 use burn::module::Module;
-use burn::nn::{Embedding, EmbeddingConfig, Linear, LinearConfig};
+use burn::nn::{Embedding, Linear, LinearConfig};
 use burn::tensor::activation::sigmoid;
 use burn::tensor::{Device, Int, Tensor};
 
 use super::core::{CoreStep, PolicyCore, PolicyCoreConfig};
 use super::language::LanguageMemory;
 use super::lstm_cell::CellState;
-use crate::perception::MaskClass;
+use super::object::{embed_object, object_embedding};
 
 /// Sizes of the master policy: the decoder's (with `views` 5 and `extra_dim` the object
 /// embedding's width).
@@ -56,8 +56,7 @@ impl MasterPolicyConfig {
         let context = self.core.context_dim();
         MasterPolicy {
             core: self.core.init(device),
-            object_embed: EmbeddingConfig::new(MaskClass::COUNT, self.core.extra_dim.max(1))
-                .init(device),
+            object_embed: object_embedding(self.core.extra_dim, device),
             subgoal_head: LinearConfig::new(context, 1).init(device),
             progress_head: LinearConfig::new(context, 1).init(device),
         }
@@ -81,13 +80,7 @@ impl MasterPolicy {
         previous: Tensor<1, Int>,
         object: Option<Tensor<1, Int>>,
     ) -> MasterStep {
-        let width = self.object_embed.weight.dims()[1];
-        let object = object.map(|object| {
-            let [batch] = object.dims();
-            self.object_embed
-                .forward(object.reshape([batch, 1]))
-                .reshape([batch, width])
-        });
+        let object = embed_object(&self.object_embed, object);
         let CoreStep {
             logits,
             context,

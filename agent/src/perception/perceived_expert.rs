@@ -28,6 +28,15 @@ impl MaskSource {
             MaskSource::Model(_) => "model",
         }
     }
+
+    /// The instances this source finds in `observation`'s frame (none where it cannot look:
+    /// the oracle without privileged observations, a frame the model refuses).
+    pub fn instances(&self, observation: &Observation<'_>) -> Vec<Instance> {
+        match self {
+            MaskSource::Oracle => oracle_instances_of(observation).unwrap_or_default(),
+            MaskSource::Model(m) => m.instances(&observation.rgb).unwrap_or_default(),
+        }
+    }
 }
 
 /// Interactions sent and those the simulator carried out, over every agent of a factory, by
@@ -119,10 +128,7 @@ pub struct PerceivedExpert {
 impl PerceivedExpert {
     /// The instances perception finds in the observation's frame.
     fn instances(&self, obs: &Observation<'_>) -> Vec<Instance> {
-        match &self.source {
-            MaskSource::Oracle => oracle_instances_of(obs).unwrap_or_default(),
-            MaskSource::Model(m) => m.instances(&obs.rgb).unwrap_or_default(),
-        }
+        self.source.instances(obs)
     }
 }
 
