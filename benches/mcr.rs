@@ -50,7 +50,7 @@ fn inference(c: &mut Criterion) {
     g.bench_function("master_policy", |b| {
         let x = cells(5, &device);
         b.iter(|| {
-            let out = master.step(&memory, master.core.start(1, &device), x.clone(), index(0, &device), object.clone());
+            let out = master.step(&memory, master.core.start(1, &device), x.clone(), index(0, &device), Some(object.clone()));
             out.logits.into_data()
         })
     });
@@ -63,7 +63,7 @@ fn inference(c: &mut Criterion) {
             let raw = encoder.encode(&[view; 5]).unwrap();
             let x = channels_last(&raw, 5, CHANNELS, CELLS);
             let x = Tensor::<3>::from_data(TensorData::new(x, [1, 5 * CELLS, CHANNELS]), &device);
-            let out = master.step(&memory, master.core.start(1, &device), x, index(0, &device), object.clone());
+            let out = master.step(&memory, master.core.start(1, &device), x, index(0, &device), Some(object.clone()));
             out.logits.into_data()
         })
     });
@@ -97,6 +97,8 @@ fn batch_data() -> (PolicyData, Vec<Vec<usize>>) {
             subgoal: vec![0.5; 10],
             progress: (1..=10).map(|t| t as f32 / 10.0).collect(),
             actions,
+            taken: None,
+            objects: Vec::new(),
         });
         tokens.push((0..24).map(|t| 2 + (t * 13 + k) % (VOCAB - 2)).collect());
     }
@@ -116,7 +118,7 @@ fn training(c: &mut Criterion) {
     g.throughput(Throughput::Elements(16));
     g.bench_function("master_policy_batch16_10_steps", |b| {
         b.iter(|| {
-            let loss = master_loss(&model, &data, &ids, &tokens, (0.2, 0.2), false, &device).loss;
+            let loss = master_loss(&model, &data, &ids, &tokens, (0.2, 0.2), true, false, &device).loss;
             let grads = GradientsParams::from_grads(loss.backward(), &model);
             model = optim.step(1e-3, model.clone(), grads);
         })

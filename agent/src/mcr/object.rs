@@ -40,7 +40,11 @@ mod tests {
         let classes = Tensor::<1, Int>::from_data(TensorData::new(vec![3i64, 3, 5], [3]), &device);
         let v = embed_object(&e, Some(classes)).expect("embedded");
         assert_eq!(v.dims(), [3, 8]);
-        let rows: Vec<f32> = v.into_data().convert::<f32>().to_vec().expect("floats");
+        let rows: Vec<f32> = v
+            .into_data()
+            .convert::<f32>()
+            .try_to_vec::<f32>()
+            .expect("floats");
         assert_eq!(rows[0..8], rows[8..16], "the same class, the same vector");
         assert_ne!(rows[0..8], rows[16..24]);
         assert!(embed_object(&e, None).is_none());
