@@ -256,13 +256,40 @@ fn a_tiny_mcr_agent_trained_on_a_toy_room_beats_the_random_agent_closed_loop() {
 }
 
 /// Every rollout's `steps.json` under a DAgger round's `rollouts` folder.
+/// Every rollout saved in `dir` but the stray one the DAgger test adds.
 fn rollouts(dir: &std::path::Path) -> Vec<serde_json::Value> {
     let mut out = Vec::new();
     for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path().join("steps.json");
-        out.push(serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap());
+        let path = entry.unwrap().path();
+        if path.ends_with(STRAY_ROLLOUT) {
+            continue;
+        }
+        let steps = path.join("steps.json");
+        out.push(serde_json::from_str(&std::fs::read_to_string(steps).unwrap()).unwrap());
     }
     out
+}
+
+/// A rollout of no run of the round (a round stopped and restarted with fewer runs leaves such).
+const STRAY_ROLLOUT: &str = "trial_stray_ann0";
+
+/// The regressions of a round aggregated from a folder with a rollout in which the learner
+/// stopped before its first step (it failed on its empty features) and a rollout of no run of
+/// the round (it was counted): empties the first of `dir`'s rollouts and copies the second
+/// under [`STRAY_ROLLOUT`].
+fn add_empty_and_stray_rollouts(dir: &std::path::Path) {
+    let mut paths: Vec<_> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).collect();
+    paths.sort();
+    let steps = paths[0].join("steps.json");
+    let mut empty: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&steps).unwrap()).unwrap();
+    empty["steps"] = serde_json::json!([]);
+    std::fs::write(&steps, empty.to_string()).unwrap();
+    std::fs::write(paths[0].join(agent::mcr::FEATURES_FILE), hearth_api::npy::write_npy_f16(&[0, 5, 0, 0, 1], &[])).unwrap();
+    let stray = dir.join(STRAY_ROLLOUT);
+    std::fs::create_dir_all(&stray).unwrap();
+    for f in ["steps.json", agent::mcr::FEATURES_FILE] {
+        std::fs::copy(paths[1].join(f), stray.join(f)).unwrap();
+    }
 }
 
 #[test]
@@ -288,6 +315,7 @@ fn dagger_rolls_the_agent_out_in_shards_labels_its_states_and_retrains_on_the_gr
     let round = dir.join("mcr/dagger/round_1");
     assert_eq!(rollouts(&round.join("rollouts")).len(), 6);
     assert!(!round.join("nav").exists(), "a shard only rolls out");
+    add_empty_and_stray_rollouts(&round.join("rollouts"));
     let (out, err) = common::hearth_ok(&[&train[..], &dagger[..], &common_args[..]].concat());
     let runs = rollouts(&round.join("rollouts"));
     assert_eq!(runs.len(), 12, "{out}\n{err}");
@@ -301,7 +329,8 @@ fn dagger_rolls_the_agent_out_in_shards_labels_its_states_and_retrains_on_the_gr
         }
     }
     assert!(navigating > 0 && labelled * 10 >= navigating * 8, "{labelled} of {navigating} labelled");
-    // The retrained master policy saw the demonstrations' steps and every labelled state.
+    // The retrained master policy saw the demonstrations' steps and every labelled state of the
+    // round's runs (the stray rollout's are not).
     let progress = |p: &std::path::Path| -> serde_json::Value {
         serde_json::from_str(&std::fs::read_to_string(p.join("nav/progress.json")).unwrap()).unwrap()
     };

@@ -91,10 +91,7 @@ pub fn run_rounds(
         if a.dagger.shard.is_some() && trained_epochs(&dir) >= epochs {
             continue;
         }
-        let first = (r - 1) * a.dagger.dagger_runs;
-        let mut mine: Vec<&Run> = (first..first + a.dagger.dagger_runs.min(runs.len()))
-            .map(|k| &runs[k % runs.len()])
-            .collect();
+        let mut mine = round_runs(&runs, r, a.dagger.dagger_runs);
         if let Some(shard) = a.dagger.shard {
             mine = mine
                 .into_iter()
@@ -117,7 +114,7 @@ pub fn run_rounds(
             return Ok(());
         }
         let mut data = nav.0.clone();
-        let (states, agreed) = aggregate(a, r, &mut data)?;
+        let (states, agreed) = aggregate(a, &runs, r, &mut data)?;
         eprintln!(
             "DAgger round {r}: {} demonstration + {} rollout sequences; {states} labelled states, \
              the learner agreed with the expert at {:.1}%",
@@ -137,6 +134,14 @@ pub fn run_rounds(
         a.dagger.dagger
     );
     Ok(())
+}
+
+/// The runs round `r` rolls out: the `per_round` after the earlier rounds', wrapping around.
+fn round_runs(runs: &[Run], r: usize, per_round: usize) -> Vec<&Run> {
+    let first = (r - 1) * per_round;
+    (first..first + per_round.min(runs.len()))
+        .map(|k| &runs[k % runs.len()])
+        .collect()
 }
 
 /// Epochs the master policy in `dir/nav` has finished (0 when none).
@@ -362,22 +367,28 @@ fn save_rollout(
 /// states where the learner did what the expert would have).
 fn aggregate(
     a: &super::train::McrArgs,
+    runs: &[Run],
     r: usize,
     data: &mut PolicyData,
 ) -> anyhow::Result<(usize, usize)> {
     let (mut states, mut agreed) = (0, 0);
     for round in 1..=r {
         let dir = round_dir(&a.out, round).join("rollouts");
-        let mut entries: Vec<PathBuf> = std::fs::read_dir(&dir)
-            .with_context(|| dir.display().to_string())?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.join("steps.json").exists())
-            .collect();
-        entries.sort();
-        for path in entries {
+        // Only the round's own runs, in their order: a folder may hold more (a run stopped and
+        // restarted with fewer --dagger-runs).
+        for path in round_runs(runs, round, a.dagger.dagger_runs)
+            .into_iter()
+            .map(|run| rollout_dir(&dir, run))
+        {
             let file = path.join("steps.json");
-            let rollout: Rollout = serde_json::from_str(&std::fs::read_to_string(&file)?)
-                .with_context(|| file.display().to_string())?;
+            let rollout: Rollout = serde_json::from_str(
+                &std::fs::read_to_string(&file).with_context(|| file.display().to_string())?,
+            )
+            .with_context(|| file.display().to_string())?;
+            if rollout.steps.is_empty() {
+                // The learner stopped before its first step: nothing to learn from.
+                continue;
+            }
             let traj = TrajData::load(&a.data.join(&rollout.episode).join("traj_data.json"))?;
             let demo = traj.demonstration()?;
             let instructions = traj
