@@ -4,7 +4,7 @@
 //! the size named.
 
 use agent::perception::frames::{LabelledFrames, Targets, presence_and_depth};
-use agent::perception::image::resize_labels_nearest;
+use agent::perception::image::CellLabels;
 use agent::perception::training::{
     PerceptionKind, PerceptionTrainConfig, encoder_loss, mask_loss, train_perception,
 };
@@ -65,9 +65,9 @@ fn toy_set(first_seed: u64, n: usize, targets: Targets) -> LabelledFrames {
             set.rgb.extend((0..SIDE * SIDE).map(|p| rgb[p * 3 + c]));
         }
         match targets {
-            Targets::ClassGrid { side } => set
-                .labels
-                .extend(resize_labels_nearest(&classes, SIDE, SIDE, side)),
+            Targets::ClassGrid { side, rule } => {
+                set.labels.extend(rule.resize(&classes, SIDE, SIDE, side))
+            }
             Targets::Presence { cells } => {
                 let (p, d) = presence_and_depth(&classes, &depth, SIDE, SIDE, cells);
                 set.labels.extend(p);
@@ -101,7 +101,10 @@ fn tiny_encoder() -> VisualEncoderConfig {
 
 #[test]
 fn a_tiny_mask_model_learns_the_toy_scene_and_beats_its_random_self() {
-    let targets = Targets::ClassGrid { side: SIDE / 2 };
+    let targets = Targets::ClassGrid {
+        side: SIDE / 2,
+        rule: CellLabels::SmallFirst { min_share: 0.25 },
+    };
     let (train, valid) = (toy_set(0, 96, targets), toy_set(10_000, 32, targets));
     let config = PerceptionTrainConfig {
         epochs: 12,
@@ -152,6 +155,62 @@ fn a_tiny_mask_model_learns_the_toy_scene_and_beats_its_random_self() {
     };
     let err = predictor.instances(&small).unwrap_err().to_string();
     assert!(err.contains("16x16") && err.contains("32x32"), "{err}");
+    // Fine-tuning starts from the folder's weights: one epoch at a vanishing learning rate
+    // scores what the trained model scored, far above fresh weights.
+    let tuned_dir = temp_dir("toy-masks-tuned");
+    let tuned = PerceptionTrainConfig {
+        epochs: 1,
+        learning_rate: 1e-12,
+        init: Some(dir.clone()),
+        ..config.clone()
+    };
+    let report = train_perception(&train, &valid, &tuned, &tuned_dir, &mut |_, _| {}).unwrap();
+    let kept = report.epochs[0].valid_accuracy.unwrap();
+    assert!(
+        (kept - trained).abs() < 1.0,
+        "fine-tuned from the trained weights: {kept:.1}%, trained {trained:.1}%"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(&tuned_dir);
+}
+
+#[test]
+fn a_tiny_mask_model_trained_on_crops_labels_whole_frames() {
+    // Trained on 16-pixel quarters of the 32-pixel toy frames, scored on whole frames.
+    let targets = Targets::ClassGrid {
+        side: SIDE / 2,
+        rule: CellLabels::Centre,
+    };
+    let (train, valid) = (toy_set(0, 96, targets), toy_set(10_000, 32, targets));
+    let config = PerceptionTrainConfig {
+        epochs: 12,
+        batch_size: 8,
+        learning_rate: 0.01,
+        masks: tiny_masks(),
+        crop_px: Some(16),
+        ..PerceptionTrainConfig::new(PerceptionKind::Masks)
+    };
+    let device = Device::flex();
+    device.seed(0);
+    let ids: Vec<usize> = (0..valid.len).collect();
+    let random = mask_loss(&tiny_masks().init(&device), &valid, &ids, true, &device);
+    let random_accuracy = 100.0 * random.right as f64 / random.counted as f64;
+    let dir = temp_dir("toy-masks-crops");
+    let report = train_perception(&train, &valid, &config, &dir, &mut |_, _| {}).unwrap();
+    let trained = report.epochs.last().unwrap().valid_accuracy.unwrap();
+    assert!(
+        trained > 70.0 && trained > random_accuracy + 30.0,
+        "object cells labelled right: trained on crops {trained:.1}%, random {random_accuracy:.1}%"
+    );
+    // Crops that are not a multiple of 8 are refused before training.
+    let odd = PerceptionTrainConfig {
+        crop_px: Some(12),
+        ..config
+    };
+    let err = train_perception(&train, &valid, &odd, &temp_dir("toy-odd"), &mut |_, _| {})
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("crops of 12 px"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -193,6 +252,33 @@ fn a_tiny_encoder_learns_the_toy_scene_and_beats_its_random_self() {
         data: &rgb,
     };
     assert_eq!(encoder.encode(&[view, view]).unwrap().len(), 2 * 16 * 8 * 8);
+    // A mask run refuses to start from an encoder's weights, naming the folder.
+    let masks = PerceptionTrainConfig {
+        init: Some(dir.clone()),
+        masks: tiny_masks(),
+        ..PerceptionTrainConfig::new(PerceptionKind::Masks)
+    };
+    let mask_set = toy_set(
+        0,
+        8,
+        Targets::ClassGrid {
+            side: SIDE / 2,
+            rule: CellLabels::Centre,
+        },
+    );
+    let err = train_perception(
+        &mask_set,
+        &mask_set,
+        &masks,
+        &temp_dir("toy-init"),
+        &mut |_, _| {},
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        err.contains("not a masks one") && err.contains("toy-encoder"),
+        "{err}"
+    );
     // The mask model refuses an encoder's folder, and a corrupt weight file names itself.
     let err = MaskPredictor::load(&dir).unwrap_err().to_string();
     assert!(

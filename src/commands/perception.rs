@@ -6,10 +6,13 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use agent::perception::frames::{FrameSelection, LabelledFrames, Targets, load_frames};
+use agent::perception::image::CellLabels;
 use agent::perception::training::{
     PerceptionKind, PerceptionReport, PerceptionTrainConfig, train_perception,
 };
-use agent::perception::{MASK_CLASS_NAMES, MaskPredictor, MaskSource, PerceivedExpertFactory};
+use agent::perception::{
+    MASK_CLASS_NAMES, MaskModelConfig, MaskPredictor, MaskSource, PerceivedExpertFactory,
+};
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
 use serde::Serialize;
@@ -143,6 +146,32 @@ pub struct TrainArgs {
     /// small objects count (0: every pixel alike).
     #[arg(long, default_value_t = 0.5)]
     pub class_weight_power: f64,
+    /// Masks: how each output cell is labelled: `centre` (the class at its centre, which
+    /// misses some objects thinner than a cell) or `small-first` (the smallest object covering
+    /// --small-share of the cell, else its most common class).
+    #[arg(long, value_enum, default_value_t = CellLabelArg::Centre)]
+    pub cell_labels: CellLabelArg,
+    /// Masks, with `--cell-labels small-first`: the share of a cell an object must cover.
+    #[arg(long, default_value_t = 0.25)]
+    pub small_share: f32,
+    /// Masks: start from this mask model folder's weights (fine-tuning) instead of fresh ones.
+    #[arg(long)]
+    pub init: Option<PathBuf>,
+    /// Masks: the side of the network's input in pixels (frames are area-resized to it; the
+    /// class grid is half of it). Default: 144.
+    #[arg(long)]
+    pub input_px: Option<usize>,
+    /// Masks: train on random crops of this many input pixels instead of whole frames (a
+    /// multiple of 8); held-out frames and inference see the whole frame.
+    #[arg(long)]
+    pub crop_px: Option<usize>,
+}
+
+/// `--cell-labels`.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum CellLabelArg {
+    Centre,
+    SmallFirst,
 }
 
 #[derive(Args)]
@@ -224,6 +253,7 @@ fn targets_of(config: &PerceptionTrainConfig) -> (usize, Targets) {
             config.masks.input_px,
             Targets::ClassGrid {
                 side: config.masks.output_px(),
+                rule: config.cell_labels,
             },
         ),
         PerceptionKind::Encoder => (
@@ -269,6 +299,25 @@ fn run_train(a: TrainArgs) -> anyhow::Result<ExitCode> {
         a.split
     );
     anyhow::ensure!(
+        a.small_share > 0.0 && a.small_share <= 1.0,
+        "--small-share {}: a share of the cell in (0, 1]",
+        a.small_share
+    );
+    anyhow::ensure!(
+        a.input_px.is_none_or(|px| px % 8 == 0 && px > 0),
+        "--input-px {:?}: the mask model's input is a multiple of 8 pixels",
+        a.input_px
+    );
+    anyhow::ensure!(
+        (a.init.is_none() && a.input_px.is_none() && a.crop_px.is_none())
+            || kind == PerceptionKind::Masks,
+        "--init, --input-px and --crop-px are the mask model's; the encoder's shape is fixed"
+    );
+    anyhow::ensure!(
+        a.init.is_none() || kind == PerceptionKind::Masks,
+        "--init fine-tunes a mask model; the encoder always starts fresh"
+    );
+    anyhow::ensure!(
         a.lr_decay_to > 0.0 && a.lr_decay_to <= 1.0,
         "--lr-decay-to {}: the final learning rate is a fraction in (0, 1] of the first",
         a.lr_decay_to
@@ -282,6 +331,18 @@ fn run_train(a: TrainArgs) -> anyhow::Result<ExitCode> {
         every: a.every,
         max_frames: a.max_frames,
         class_weight_power: a.class_weight_power,
+        cell_labels: match a.cell_labels {
+            CellLabelArg::Centre => CellLabels::Centre,
+            CellLabelArg::SmallFirst => CellLabels::SmallFirst {
+                min_share: a.small_share,
+            },
+        },
+        init: a.init.clone(),
+        crop_px: a.crop_px,
+        masks: match a.input_px {
+            Some(px) => MaskModelConfig::new().with_input_px(px),
+            None => MaskModelConfig::new(),
+        },
         ..PerceptionTrainConfig::new(kind)
     };
     let selection = FrameSelection {

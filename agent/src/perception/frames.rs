@@ -8,14 +8,14 @@ use hearth_api::MASK_CLASS_NAMES;
 use hearth_api::dataset::DatasetDir;
 use hearth_api::npy::{read_npy_u8, read_npy_u16};
 
-use super::image::{cell_of, resize_labels_nearest, resize_rgb};
+use super::image::{CellLabels, cell_of, resize_rgb};
 use crate::error::AgentError;
 
 /// What each frame is labelled with.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Targets {
-    /// The class at the centre of each cell of a `side × side` grid (the mask model's output).
-    ClassGrid { side: usize },
+    /// The class of each cell of a `side × side` grid (the mask model's output), by `rule`.
+    ClassGrid { side: usize, rule: CellLabels },
     /// For each cell of a `cells × cells` grid, which classes cover at least
     /// [`PRESENCE_MIN_SHARE`] of it, and its mean depth (the encoder's training signal).
     Presence { cells: usize },
@@ -68,7 +68,7 @@ impl LabelledFrames {
     /// Labels per frame.
     pub fn label_len(&self) -> usize {
         match self.targets {
-            Some(Targets::ClassGrid { side }) => side * side,
+            Some(Targets::ClassGrid { side, .. }) => side * side,
             Some(Targets::Presence { cells }) => MASK_CLASS_NAMES.len() * cells * cells,
             None => 0,
         }
@@ -195,9 +195,7 @@ fn read_episode(
         ));
         let labels = &classes[t * px..(t + 1) * px];
         match targets {
-            Targets::ClassGrid { side } => {
-                out.labels.extend(resize_labels_nearest(labels, w, h, side))
-            }
+            Targets::ClassGrid { side, rule } => out.labels.extend(rule.resize(labels, w, h, side)),
             Targets::Presence { cells } => {
                 let (presence, depth_m) =
                     presence_and_depth(labels, &depth[t * px..(t + 1) * px], w, h, cells);

@@ -76,6 +76,69 @@ pub fn resize_labels_nearest(labels: &[u8], w: usize, h: usize, side: usize) -> 
     out
 }
 
+/// How each cell of the mask model's grid is labelled from the frame's class map.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum CellLabels {
+    /// The class at the cell's centre: an object thinner than a cell may label no cell at
+    /// all (21% of the valid_unseen objects under 100 pixels at 72 × 72 cells).
+    Centre,
+    /// Among the objects covering at least `min_share` of the cell, the one with the fewest
+    /// pixels in the frame; the cell's most common class where none does. A fork lying on a
+    /// counter top labels the cells it crosses, not the counter top.
+    SmallFirst {
+        /// Share of the cell an object must cover, 0..1.
+        min_share: f32,
+    },
+}
+
+impl CellLabels {
+    /// The labels of a `side × side` grid over an `h × w` class map.
+    pub fn resize(self, labels: &[u8], w: usize, h: usize, side: usize) -> Vec<u8> {
+        match self {
+            CellLabels::Centre => resize_labels_nearest(labels, w, h, side),
+            CellLabels::SmallFirst { min_share } => {
+                resize_labels_small_first(labels, w, h, side, min_share)
+            }
+        }
+    }
+}
+
+/// [`CellLabels::SmallFirst`]'s labels of a `side × side` grid over an `h × w` class map.
+pub fn resize_labels_small_first(
+    labels: &[u8],
+    w: usize,
+    h: usize,
+    side: usize,
+    min_share: f32,
+) -> Vec<u8> {
+    let mut frame_area = [0u32; 256];
+    for &l in labels {
+        frame_area[l as usize] += 1;
+    }
+    let mut counts = vec![[0u16; 256]; side * side];
+    let mut cell_area = vec![0u32; side * side];
+    for y in 0..h {
+        for x in 0..w {
+            let (r, c) = cell_of(x, y, w, h, side);
+            let l = labels[y * w + x] as usize;
+            counts[r * side + c][l] = counts[r * side + c][l].saturating_add(1);
+            cell_area[r * side + c] += 1;
+        }
+    }
+    counts
+        .iter()
+        .zip(&cell_area)
+        .map(|(n, &area)| {
+            let needed = min_share * area as f32;
+            let small = (1..256)
+                .filter(|&k| n[k] > 0 && n[k] as f32 >= needed)
+                .min_by_key(|&k| (frame_area[k], k));
+            small.unwrap_or_else(|| (0..256).max_by_key(|&k| (n[k], 255 - k)).unwrap_or(0)) as u8
+        })
+        .collect()
+}
+
 /// The `side × side` cell of each pixel of an `h × w` frame: `(row, column)`.
 pub fn cell_of(x: usize, y: usize, w: usize, h: usize, side: usize) -> (usize, usize) {
     ((y * side / h).min(side - 1), (x * side / w).min(side - 1))
@@ -104,6 +167,35 @@ mod tests {
         assert_eq!(
             odd[1], 150,
             "the middle column straddles both halves equally"
+        );
+    }
+
+    #[test]
+    fn small_first_labels_keep_a_thin_object_centre_sampling_misses() {
+        // An 8×8 map, 2×2 cells of 4×4: a counter top (3) everywhere, a one-pixel-wide fork
+        // (9) down column 0, and a wide cloth (5) over the right half's bottom cell.
+        let (w, h) = (8, 8);
+        let mut labels = vec![3u8; w * h];
+        for y in 0..h {
+            labels[y * w] = 9;
+        }
+        for y in 4..8 {
+            for x in 4..8 {
+                labels[y * w + x] = 5;
+            }
+        }
+        assert_eq!(resize_labels_nearest(&labels, w, h, 2), vec![3, 3, 3, 5]);
+        let small = resize_labels_small_first(&labels, w, h, 2, 0.25);
+        assert_eq!(
+            small,
+            vec![9, 3, 9, 5],
+            "the fork covers 25% of the left cells"
+        );
+        let strict = resize_labels_small_first(&labels, w, h, 2, 0.3);
+        assert_eq!(strict, vec![3, 3, 3, 5], "below the share: the majority");
+        assert_eq!(
+            CellLabels::Centre.resize(&labels, w, h, 2),
+            vec![3, 3, 3, 5]
         );
     }
 

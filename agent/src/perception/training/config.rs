@@ -2,6 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use std::path::PathBuf;
+
+use crate::perception::image::CellLabels;
 use crate::perception::{MaskModelConfig, VisualEncoderConfig};
 
 /// Which network a run trains.
@@ -49,6 +52,18 @@ pub struct PerceptionTrainConfig {
     /// loss (clamped to 0.1..10), so small objects count; 0 weighs every pixel alike.
     /// Default: 0.5.
     pub class_weight_power: f64,
+    /// Masks: how each cell of the output grid is labelled from the frame's classes. Default:
+    /// the class at the cell's centre (small objects first measured no better: see the
+    /// README's perception section).
+    pub cell_labels: CellLabels,
+    /// Masks: train on random square crops of this many input pixels (a multiple of 8, at
+    /// most the input; the labels cut alike) instead of whole frames, so a high-resolution
+    /// model trains at the cost of a small one; held-out frames and inference see the whole
+    /// frame. Default: none (whole frames).
+    pub crop_px: Option<usize>,
+    /// Masks: a model folder whose weights the run starts from (fine-tuning) instead of fresh
+    /// ones; it must hold a mask model of the same shape. Default: none.
+    pub init: Option<PathBuf>,
     /// The encoder's shape (kind `encoder`). Default: [`VisualEncoderConfig`]'s.
     pub encoder: VisualEncoderConfig,
     /// The mask model's shape (kind `masks`). Default: [`MaskModelConfig`]'s.
@@ -68,6 +83,9 @@ impl PerceptionTrainConfig {
             every: 2,
             max_frames: 12_000,
             class_weight_power: 0.5,
+            cell_labels: CellLabels::Centre,
+            crop_px: None,
+            init: None,
             encoder: VisualEncoderConfig::new(),
             masks: MaskModelConfig::new(),
         }
@@ -105,6 +123,16 @@ mod tests {
             ..c
         };
         assert_eq!(constant.learning_rate_at(77, 101), constant.learning_rate);
+    }
+
+    #[test]
+    fn a_config_saved_before_cell_labels_reads_as_centre_labels() {
+        let mut json: serde_json::Value =
+            serde_json::from_str(&PerceptionTrainConfig::default().to_json()).unwrap();
+        json.as_object_mut().unwrap().remove("cell_labels");
+        let old: PerceptionTrainConfig = serde_json::from_value(json).unwrap();
+        assert_eq!(old.cell_labels, CellLabels::Centre);
+        assert_eq!(old.init, None);
     }
 }
 

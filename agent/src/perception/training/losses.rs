@@ -25,6 +25,91 @@ pub fn input_batch(frames: &LabelledFrames, ids: &[usize], device: &Device) -> T
     )
 }
 
+/// Square crops of a batch's frames: the side in input pixels and each frame's top-left
+/// corner (even, so the label grid, at half the input's resolution, is cut alike).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Crops {
+    pub side_px: usize,
+    pub origins: Vec<(usize, usize)>,
+}
+
+impl Crops {
+    /// Seeded crops of `side_px` for the frames `ids` of `input_px` inputs, drawn from the batch
+    /// itself: the same batch is cut the same way, so a resumed run trains on what an
+    /// uninterrupted one would.
+    pub fn draw(seed: u64, ids: &[usize], input_px: usize, side_px: usize) -> Crops {
+        let span = (input_px.saturating_sub(side_px)) / 2 + 1;
+        let batch = ids.iter().fold(seed, |h, &i| {
+            crate::rng::SplitMix(h ^ (i as u64).wrapping_mul(0xD6E8_FEB8_6659_FD93)).next()
+        });
+        let mut rng = crate::rng::SplitMix(batch);
+        let origins = ids
+            .iter()
+            .map(|_| {
+                let x = (rng.next() % span as u64) as usize * 2;
+                let y = (rng.next() % span as u64) as usize * 2;
+                (x, y)
+            })
+            .collect();
+        Crops { side_px, origins }
+    }
+}
+
+/// The inputs of frames `ids` cut by `crops`.
+///
+/// # Shapes
+///
+/// - output: `[ids.len(), 3, crops.side_px, crops.side_px]`
+fn cropped_inputs(
+    frames: &LabelledFrames,
+    ids: &[usize],
+    crops: &Crops,
+    device: &Device,
+) -> Tensor<4> {
+    let (s, c) = (frames.input_px, crops.side_px);
+    let n = frames.input_len();
+    let mut bytes = Vec::with_capacity(ids.len() * 3 * c * c);
+    for (&i, &(x0, y0)) in ids.iter().zip(&crops.origins) {
+        let frame = &frames.rgb[i * n..(i + 1) * n];
+        for ch in 0..3 {
+            for y in y0..y0 + c {
+                let row = (ch * s + y) * s;
+                bytes.extend_from_slice(&frame[row + x0..row + x0 + c]);
+            }
+        }
+    }
+    Tensor::from_data(
+        TensorData::new(normalise(&bytes), [ids.len(), 3, c, c]),
+        device,
+    )
+}
+
+/// The class grids of frames `ids`, cut by `crops` when given (halved: the grid is half the
+/// input's resolution), row-major per frame.
+fn grid_labels(frames: &LabelledFrames, ids: &[usize], crops: Option<&Crops>) -> Vec<i64> {
+    let side = frames.input_px / 2;
+    let cells = side * side;
+    let mut labels = Vec::new();
+    for (k, &i) in ids.iter().enumerate() {
+        let grid = &frames.labels[i * cells..(i + 1) * cells];
+        match crops {
+            None => labels.extend(grid.iter().map(|&v| v as i64)),
+            Some(c) => {
+                let (x0, y0) = (c.origins[k].0 / 2, c.origins[k].1 / 2);
+                let half = c.side_px / 2;
+                for y in y0..y0 + half {
+                    labels.extend(
+                        grid[y * side + x0..y * side + x0 + half]
+                            .iter()
+                            .map(|&v| v as i64),
+                    );
+                }
+            }
+        }
+    }
+    labels
+}
+
 /// A loss and, for held-out batches, (right, counted) for the accuracy.
 pub struct BatchLoss {
     pub loss: Tensor<1>,
@@ -66,10 +151,10 @@ pub fn mask_loss(
     score: bool,
     device: &Device,
 ) -> BatchLoss {
-    weighted_mask_loss(model, frames, ids, score, device, None)
+    weighted_mask_loss(model, frames, ids, score, device, None, None)
 }
 
-/// [`mask_loss`] with class weights ([`class_weights`]).
+/// [`mask_loss`] with class weights ([`class_weights`]), on crops of the frames when given.
 pub fn weighted_mask_loss(
     model: &MaskModel,
     frames: &LabelledFrames,
@@ -77,18 +162,15 @@ pub fn weighted_mask_loss(
     score: bool,
     device: &Device,
     weights: Option<&[f32]>,
+    crops: Option<&Crops>,
 ) -> BatchLoss {
-    let logits = model.forward(input_batch(frames, ids, device));
+    let input = match crops {
+        Some(c) => cropped_inputs(frames, ids, c, device),
+        None => input_batch(frames, ids, device),
+    };
+    let logits = model.forward(input);
     let [b, _, s, _] = logits.dims();
-    let cells = s * s;
-    let labels: Vec<i64> = ids
-        .iter()
-        .flat_map(|&i| {
-            frames.labels[i * cells..(i + 1) * cells]
-                .iter()
-                .map(|&v| v as i64)
-        })
-        .collect();
+    let labels = grid_labels(frames, ids, crops);
     let targets =
         Tensor::<4, Int>::from_data(TensorData::new(labels.clone(), [b, 1, s, s]), device);
     let log_p = log_softmax(logits, 1);
@@ -186,6 +268,47 @@ pub fn encoder_loss(
 mod tests {
     use super::*;
     use crate::perception::frames::Targets;
+    use crate::perception::image::CellLabels;
+
+    #[test]
+    fn crops_cut_inputs_and_labels_alike_and_are_drawn_from_the_batch() {
+        // One 8-pixel frame whose every input byte is its column and whose 4 × 4 label grid
+        // numbers its cells.
+        let frames = LabelledFrames {
+            input_px: 8,
+            rgb: (0..3 * 64).map(|i| (i % 8) as u8).collect(),
+            labels: (0..16).collect(),
+            targets: Some(Targets::ClassGrid {
+                side: 4,
+                rule: CellLabels::Centre,
+            }),
+            len: 1,
+            ..LabelledFrames::default()
+        };
+        let crops = Crops {
+            side_px: 4,
+            origins: vec![(4, 2)],
+        };
+        let input = cropped_inputs(&frames, &[0], &crops, &Device::flex());
+        assert_eq!(input.dims(), [1, 3, 4, 4]);
+        let columns: Vec<f32> = input.into_data().convert::<f32>().to_vec().unwrap();
+        let first_row: Vec<f32> = columns[..4].to_vec();
+        let expected: Vec<f32> = normalise(&[4, 5, 6, 7]);
+        assert_eq!(first_row, expected, "columns 4..8");
+        assert_eq!(grid_labels(&frames, &[0], Some(&crops)), vec![6, 7, 10, 11]);
+        let a = Crops::draw(3, &[5, 9, 2], 288, 144);
+        assert_eq!(
+            a,
+            Crops::draw(3, &[5, 9, 2], 288, 144),
+            "seeded by the batch"
+        );
+        assert_ne!(a, Crops::draw(3, &[9, 5, 2], 288, 144));
+        assert!(
+            a.origins
+                .iter()
+                .all(|&(x, y)| x % 2 == 0 && y % 2 == 0 && x <= 144 && y <= 144)
+        );
+    }
 
     #[test]
     fn rare_classes_weigh_more_within_the_clamp_and_power_zero_weighs_alike() {
@@ -195,7 +318,10 @@ mod tests {
         labels.push(7);
         let frames = LabelledFrames {
             labels,
-            targets: Some(Targets::ClassGrid { side: 10 }),
+            targets: Some(Targets::ClassGrid {
+                side: 10,
+                rule: CellLabels::Centre,
+            }),
             len: 1,
             ..LabelledFrames::default()
         };

@@ -6,6 +6,6 @@ mod train;
 
 pub use config::{PerceptionEpoch, PerceptionKind, PerceptionReport, PerceptionTrainConfig};
 pub use losses::{
-    BatchLoss, class_weights, encoder_loss, input_batch, mask_loss, weighted_mask_loss,
+    BatchLoss, Crops, class_weights, encoder_loss, input_batch, mask_loss, weighted_mask_loss,
 };
 pub use train::{PerceptionFiles, train_perception};

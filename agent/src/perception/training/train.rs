@@ -9,7 +9,7 @@ use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::Device;
 
 use super::config::{PerceptionEpoch, PerceptionKind, PerceptionReport, PerceptionTrainConfig};
-use super::losses::{BatchLoss, class_weights, encoder_loss, weighted_mask_loss};
+use super::losses::{BatchLoss, Crops, class_weights, encoder_loss, weighted_mask_loss};
 use crate::backend::Backend;
 use crate::error::AgentError;
 use crate::optimizer::FusedAdamConfig;
@@ -34,6 +34,15 @@ pub fn train_perception(
     if train.len == 0 {
         return Err(AgentError::Invalid("no training frames".into()));
     }
+    if let Some(c) = config.crop_px {
+        let side = config.masks.input_px;
+        if config.kind != PerceptionKind::Masks || c % 8 != 0 || c == 0 || c > side {
+            return Err(AgentError::Invalid(format!(
+                "crops of {c} px: the mask model trains on crops that are a multiple of 8 \
+                 pixels and at most its {side}-pixel input"
+            )));
+        }
+    }
     crate::training::train::keep_freed_memory();
     std::fs::create_dir_all(out).map_err(|e| AgentError::io(out, e))?;
     let device = Backend::from_env()?.device()?.autodiff();
@@ -45,11 +54,19 @@ pub fn train_perception(
     };
     match config.kind {
         PerceptionKind::Masks => {
-            let model = config.masks.init(&device);
+            let mut model = config.masks.init(&device);
+            if let Some(dir) = &config.init {
+                model = initial_weights(model, &config.masks, dir)?;
+            }
             let weights = class_weights(train, config.class_weight_power);
+            let (seed, crop_px) = (config.seed, config.crop_px);
             let loss =
-                move |m: &MaskModel, f: &LabelledFrames, ids: &[usize], score, d: &Device| {
-                    weighted_mask_loss(m, f, ids, score, d, Some(&weights))
+                move |m: &MaskModel, f: &LabelledFrames, ids: &[usize], score: bool, d: &Device| {
+                    // Held-out frames are scored whole, as the model sees frames at inference.
+                    let crops = crop_px
+                        .filter(|_| !score)
+                        .map(|c| Crops::draw(seed, ids, f.input_px, c));
+                    weighted_mask_loss(m, f, ids, score, d, Some(&weights), crops.as_ref())
                 };
             fit(
                 model, report, train, valid, config, out, &device, progress, &loss,
@@ -70,6 +87,39 @@ pub fn train_perception(
             )
         }
     }
+}
+
+/// `model` with the weights of the mask model in `dir`, refused when its shape differs.
+fn initial_weights(
+    model: MaskModel,
+    shape: &crate::perception::MaskModelConfig,
+    dir: &Path,
+) -> Result<MaskModel, AgentError> {
+    let saved = std::fs::read_to_string(PerceptionFiles::of(dir).config)
+        .map_err(|e| AgentError::io(dir, e))?;
+    let saved: PerceptionTrainConfig =
+        serde_json::from_str(&saved).map_err(|e| AgentError::Model {
+            path: dir.display().to_string(),
+            message: format!("config.json line {}: {e}", e.line()),
+        })?;
+    if saved.kind != PerceptionKind::Masks {
+        return Err(AgentError::Model {
+            path: dir.display().to_string(),
+            message: format!("holds a {} model, not a masks one", saved.kind.name()),
+        });
+    }
+    let json = |c: &crate::perception::MaskModelConfig| serde_json::to_value(c).ok();
+    if json(&saved.masks) != json(shape) {
+        return Err(AgentError::Model {
+            path: dir.display().to_string(),
+            message: format!(
+                "holds a mask model of another shape ({:?}) than this run's ({:?})",
+                json(&saved.masks),
+                json(shape)
+            ),
+        });
+    }
+    checkpoint::load_weights(model, dir)
 }
 
 type LossFn<M> = dyn Fn(&M, &LabelledFrames, &[usize], bool, &Device) -> BatchLoss;
