@@ -89,7 +89,6 @@ fn inference(c: &mut Criterion) {
             },
         );
     }
-    let masks = MaskPredictor::new(MaskModelConfig::new().init(&device), (300, 300));
     let frame: Vec<u8> = (0..300 * 300 * 3).map(|i| (i * 7 % 251) as u8).collect();
     let view = hearth_api::RgbView {
         width: 300,
@@ -97,9 +96,14 @@ fn inference(c: &mut Criterion) {
         data: &frame,
     };
     g.throughput(Throughput::Elements(1));
-    g.bench_function("masks_144px_frame_to_instances", |b| {
-        b.iter(|| masks.instances(&view).unwrap())
-    });
+    // The shipped size, and the high-resolution one `--input-px 288 --crop-px 144` trains.
+    for px in [144, 288] {
+        let config = MaskModelConfig::new().with_input_px(px);
+        let masks = MaskPredictor::new(config.init(&device), (300, 300));
+        g.bench_function(format!("masks_{px}px_frame_to_instances"), |b| {
+            b.iter(|| masks.instances(&view).unwrap())
+        });
+    }
     g.finish();
 }
 

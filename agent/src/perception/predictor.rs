@@ -4,7 +4,6 @@
 use std::path::Path;
 
 use burn::module::Module;
-use burn::tensor::activation::softmax;
 use burn::tensor::{Device, Tensor};
 use hearth_api::RgbView;
 
@@ -94,6 +93,31 @@ fn views_batch(views: &[RgbView<'_>], side: usize, device: &Device) -> Tensor<4>
     )
 }
 
+/// Softmax across `classes` planes of `cells` values each (`[classes, cells]`, in place): each
+/// cell's values become probabilities. A plane at a time, so every pass runs along memory
+/// (burn's softmax over the channel dimension copies the map through strided views twice, the
+/// largest cost of a high-resolution frame).
+fn softmax_planes(values: &mut [f32], classes: usize, cells: usize) {
+    let mut max = vec![f32::NEG_INFINITY; cells];
+    for plane in values.chunks_exact(cells).take(classes) {
+        for (m, &v) in max.iter_mut().zip(plane) {
+            *m = m.max(v);
+        }
+    }
+    let mut sum = vec![0.0f32; cells];
+    for plane in values.chunks_exact_mut(cells).take(classes) {
+        for ((v, &m), s) in plane.iter_mut().zip(&max).zip(sum.iter_mut()) {
+            *v = (*v - m).exp();
+            *s += *v;
+        }
+    }
+    for plane in values.chunks_exact_mut(cells).take(classes) {
+        for (v, &s) in plane.iter_mut().zip(&sum) {
+            *v /= s;
+        }
+    }
+}
+
 /// The mask model, ready to find instances.
 #[derive(Debug)]
 pub struct MaskPredictor {
@@ -148,13 +172,14 @@ impl MaskPredictor {
             self.model.input_px(),
             &self.device,
         );
-        let p = softmax(self.model.forward(x), 1);
-        let side = p.dims()[2];
-        let values = p
+        let logits = self.model.forward(x);
+        let [_, classes, side, _] = logits.dims();
+        let mut values = logits
             .into_data()
             .convert::<f32>()
             .try_into_vec::<f32>()
-            .expect("f32 probabilities");
+            .expect("f32 logits");
+        softmax_planes(&mut values, classes, side * side);
         Ok((values, side))
     }
 
@@ -258,5 +283,30 @@ pub fn compact_perception(dir: &Path, out: &Path) -> Result<(u64, u64), AgentErr
             out,
             &names,
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use burn::tensor::activation::softmax;
+
+    #[test]
+    fn plane_softmax_matches_burns_softmax_over_channels() {
+        let (classes, side) = (7, 5);
+        let logits: Vec<f32> = (0..classes * side * side)
+            .map(|i| ((i * 37 % 23) as f32 - 11.0) * 0.7)
+            .collect();
+        let device = Device::flex();
+        let t = Tensor::<4>::from_data(
+            burn::tensor::TensorData::new(logits.clone(), [1, classes, side, side]),
+            &device,
+        );
+        let expected: Vec<f32> = softmax(t, 1).into_data().to_vec().unwrap();
+        let mut mine = logits;
+        softmax_planes(&mut mine, classes, side * side);
+        for (a, b) in mine.iter().zip(&expected) {
+            assert!((a - b).abs() < 1e-6, "{a} against {b}");
+        }
     }
 }
