@@ -92,6 +92,27 @@ fn tiny_masks() -> MaskModelConfig {
         .with_decoder(vec![12, 8])
 }
 
+/// Object cells of `valid` that a tiny mask model with seeded random weights labels right,
+/// percent.
+fn random_mask_accuracy(valid: &LabelledFrames) -> f64 {
+    let device = Device::flex();
+    device.seed(0);
+    let ids: Vec<usize> = (0..valid.len).collect();
+    let random = mask_loss(&tiny_masks().init(&device), valid, &ids, true, &device);
+    100.0 * random.right as f64 / random.counted as f64
+}
+
+/// Trains `config` into `dir`; the held-out accuracy after its last epoch.
+fn trained_accuracy(
+    train: &LabelledFrames,
+    valid: &LabelledFrames,
+    config: &PerceptionTrainConfig,
+    dir: &std::path::Path,
+) -> f64 {
+    let report = train_perception(train, valid, config, dir, &mut |_, _| {}).unwrap();
+    report.epochs.last().unwrap().valid_accuracy.unwrap()
+}
+
 fn tiny_encoder() -> VisualEncoderConfig {
     // 32 px through two stride-2 stages: 8 × 8 cells.
     VisualEncoderConfig::new()
@@ -113,19 +134,9 @@ fn a_tiny_mask_model_learns_the_toy_scene_and_beats_its_random_self() {
         masks: tiny_masks(),
         ..PerceptionTrainConfig::new(PerceptionKind::Masks)
     };
-    let device = Device::flex();
-    device.seed(0);
-    let random = mask_loss(
-        &tiny_masks().init(&device),
-        &valid,
-        &(0..valid.len).collect::<Vec<_>>(),
-        true,
-        &device,
-    );
-    let random_accuracy = 100.0 * random.right as f64 / random.counted as f64;
+    let random_accuracy = random_mask_accuracy(&valid);
     let dir = temp_dir("toy-masks");
-    let report = train_perception(&train, &valid, &config, &dir, &mut |_, _| {}).unwrap();
-    let trained = report.epochs.last().unwrap().valid_accuracy.unwrap();
+    let trained = trained_accuracy(&train, &valid, &config, &dir);
     assert!(
         trained > 80.0 && trained > random_accuracy + 40.0,
         "object cells labelled right: trained {trained:.1}%, random {random_accuracy:.1}%"
@@ -164,8 +175,7 @@ fn a_tiny_mask_model_learns_the_toy_scene_and_beats_its_random_self() {
         init: Some(dir.clone()),
         ..config.clone()
     };
-    let report = train_perception(&train, &valid, &tuned, &tuned_dir, &mut |_, _| {}).unwrap();
-    let kept = report.epochs[0].valid_accuracy.unwrap();
+    let kept = trained_accuracy(&train, &valid, &tuned, &tuned_dir);
     assert!(
         (kept - trained).abs() < 1.0,
         "fine-tuned from the trained weights: {kept:.1}%, trained {trained:.1}%"
@@ -190,14 +200,9 @@ fn a_tiny_mask_model_trained_on_crops_labels_whole_frames() {
         crop_px: Some(16),
         ..PerceptionTrainConfig::new(PerceptionKind::Masks)
     };
-    let device = Device::flex();
-    device.seed(0);
-    let ids: Vec<usize> = (0..valid.len).collect();
-    let random = mask_loss(&tiny_masks().init(&device), &valid, &ids, true, &device);
-    let random_accuracy = 100.0 * random.right as f64 / random.counted as f64;
+    let random_accuracy = random_mask_accuracy(&valid);
     let dir = temp_dir("toy-masks-crops");
-    let report = train_perception(&train, &valid, &config, &dir, &mut |_, _| {}).unwrap();
-    let trained = report.epochs.last().unwrap().valid_accuracy.unwrap();
+    let trained = trained_accuracy(&train, &valid, &config, &dir);
     assert!(
         trained > 70.0 && trained > random_accuracy + 30.0,
         "object cells labelled right: trained on crops {trained:.1}%, random {random_accuracy:.1}%"
