@@ -5,12 +5,14 @@
 
 pub mod alfred_data;
 pub mod backend;
+pub mod cell;
 pub mod classifier;
 pub mod conv;
 pub mod encoder;
 pub mod error;
 pub mod examples;
 mod flex_buffers;
+pub mod linear;
 pub mod lstm;
 mod matmul;
 pub mod mcr;

@@ -8,6 +8,7 @@ use burn::tensor::activation::softmax;
 use burn::tensor::{Device, Tensor};
 
 use super::language::LanguageMemory;
+use crate::linear::linear;
 
 /// Sizes of the attention.
 #[derive(Config, Debug)]
@@ -41,18 +42,29 @@ impl TokenAttentionConfig {
 }
 
 impl TokenAttention {
+    /// The keys of token states, computed once per instruction ([`LanguageMemory::keys`]).
+    ///
+    /// # Shapes
+    ///
+    /// - states: `[batch, tokens, value_dim]`
+    /// - output: `[batch, tokens, key_dim]`
+    pub fn keys(&self, states: Tensor<3>) -> Tensor<3> {
+        self.key.forward(states)
+    }
+
     /// The tokens' states weighted by their relevance to `query`.
     ///
     /// # Shapes
     ///
-    /// - memory: states `[batch, tokens, value_dim]`, padding `[batch, tokens]`
+    /// - memory: states `[batch, tokens, value_dim]`, keys `[batch, tokens, key_dim]`, padding
+    ///   `[batch, tokens]`
     /// - query: `[batch, query_dim]`
     /// - output: `[batch, value_dim]`
     pub fn forward(&self, memory: &LanguageMemory, query: Tensor<2>) -> Tensor<2> {
         let [batch, tokens, dim] = memory.states.dims();
-        let keys = self.key.forward(memory.states.clone()); // [b, t, k]
-        let q = self.query.forward(query).reshape([batch, self.key_dim, 1]);
-        let scores = keys.matmul(q).reshape([batch, tokens]) / (self.key_dim as f32).sqrt()
+        let q = linear(&self.query, query).reshape([batch, self.key_dim, 1]);
+        let scores = memory.keys.clone().matmul(q).reshape([batch, tokens])
+            / (self.key_dim as f32).sqrt()
             + memory.padding.clone();
         let weights = softmax(scores, 1).reshape([batch, tokens, 1]);
         (memory.states.clone() * weights)

@@ -13,6 +13,7 @@ use super::dynamic_filters::{DynamicFilters, DynamicFiltersConfig};
 use super::language::{LanguageMemory, encode_instructions};
 use super::lstm_cell::{CellState, LstmCell, LstmCellConfig};
 use crate::encoder::{LanguageEncoder, LanguageEncoderConfig};
+use crate::linear::linear;
 
 /// Sizes of a policy's decoder. The paper's are larger (512-d ResNet maps, 1024 hidden); these
 /// fit Hearth's 64-channel features and two CPU cores.
@@ -111,7 +112,7 @@ pub struct CoreStep {
 impl PolicyCore {
     /// Encodes a batch of instructions (token ids of any lengths).
     pub fn read(&self, tokens: &[Vec<usize>], device: &Device) -> LanguageMemory {
-        encode_instructions(&self.language, tokens, device)
+        encode_instructions(&self.language, &self.attention, tokens, device)
     }
 
     /// A zero state for `batch` sequences.
@@ -150,10 +151,8 @@ impl PolicyCore {
         let state = self.cell.forward(input.clone(), state);
         let h = self.hstate_dropout.forward(state.h.clone());
         let context = Tensor::cat(vec![h, input], 1);
-        let logits = self
-            .actor
-            .forward(context.clone())
-            .matmul(self.action_embed.weight.val().transpose());
+        let logits =
+            linear(&self.actor, context.clone()).matmul(self.action_embed.weight.val().transpose());
         CoreStep {
             logits,
             context,

@@ -8,6 +8,8 @@ use burn::nn::{Linear, LinearConfig};
 use burn::tensor::activation::tanh;
 use burn::tensor::{Device, Tensor};
 
+use crate::linear::linear;
+
 /// Sizes of the filters.
 #[derive(Config, Debug)]
 pub struct DynamicFiltersConfig {
@@ -52,7 +54,7 @@ impl DynamicFilters {
         let filters: Vec<Tensor<2>> = self
             .heads
             .iter()
-            .map(|h| tanh(h.forward(lang.clone())))
+            .map(|h| tanh(linear(h, lang.clone())))
             .collect();
         let k = filters.len();
         let f = Tensor::stack::<3>(filters, 1); // [b, k, c]

@@ -4,9 +4,11 @@
 
 use std::path::Path;
 
+use half::slice::HalfFloatSliceExt;
 use hearth_api::npy::{NpyDtype, read_npy};
 
 use crate::error::AgentError;
+use crate::matmul::transpose;
 
 /// The view of the five that the interaction policies see: the front.
 pub const FRONT_VIEW: usize = 2;
@@ -54,7 +56,10 @@ impl FeatureStore {
     pub fn load(&mut self, path: &Path) -> Result<usize, AgentError> {
         let origin = path.display().to_string();
         let bytes = std::fs::read(path).map_err(|e| {
-            AgentError::io(path, format!("{e} (run `hearth perception features` on the dataset)"))
+            AgentError::io(
+                path,
+                format!("{e} (run `hearth perception features` on the dataset)"),
+            )
         })?;
         let array = read_npy(&bytes, &origin).map_err(|e| AgentError::Data {
             path: origin.clone(),
@@ -90,9 +95,16 @@ impl FeatureStore {
 
     /// Adds an episode's features from memory: `steps` rows of 5 views x `channels` x
     /// `cells`, C-ordered (stored as f16, as a file would hold them); returns its index.
-    pub fn insert(&mut self, steps: usize, channels: usize, cells: usize, values: &[f32]) -> Result<usize, AgentError> {
+    pub fn insert(
+        &mut self,
+        steps: usize,
+        channels: usize,
+        cells: usize,
+        values: &[f32],
+    ) -> Result<usize, AgentError> {
         let npy = hearth_api::npy::write_npy_f16(&[steps, 5, channels, cells, 1], values);
-        let array = read_npy(&npy, "features in memory").map_err(|e| AgentError::Invalid(e.to_string()))?;
+        let array =
+            read_npy(&npy, "features in memory").map_err(|e| AgentError::Invalid(e.to_string()))?;
         if !self.episodes.is_empty() && (channels, cells) != (self.channels, self.cells) {
             return Err(AgentError::Invalid(format!(
                 "features of {channels} channels x {cells} cells, but earlier episodes have {} x {}",
@@ -109,18 +121,21 @@ impl FeatureStore {
     }
 
     /// Appends row `row` of episode `e`, views `views`, channels last: `views.len() * cells`
-    /// rows of `channels` values.
+    /// rows of `channels` values. Each view's `[channels, cells]` block is decoded in one pass
+    /// and transposed in tiles.
     pub fn append_cells(&self, e: usize, row: usize, views: &[usize], out: &mut Vec<f32>) {
-        let (c, n) = (self.channels, self.cells);
+        let block = self.channels * self.cells;
         let ep = &self.episodes[e];
-        let at = |v: usize, ch: usize, p: usize| {
-            let i = 2 * (((row * 5 + v) * c + ch) * n + p);
-            half_to_f32(u16::from_le_bytes([ep.bytes[i], ep.bytes[i + 1]]))
-        };
+        let mut bits = vec![half::f16::ZERO; block];
+        let mut values = vec![0.0f32; block];
         for &v in views {
-            for p in 0..n {
-                out.extend((0..c).map(|ch| at(v, ch, p)));
+            let start = 2 * (row * 5 + v) * block;
+            let bytes = &ep.bytes[start..start + 2 * block];
+            for (b, pair) in bits.iter_mut().zip(bytes.chunks_exact(2)) {
+                *b = half::f16::from_bits(u16::from_le_bytes([pair[0], pair[1]]));
             }
+            bits.convert_to_f32_slice(&mut values);
+            out.extend_from_slice(&transpose(&values, self.channels, self.cells));
         }
     }
 }
@@ -137,39 +152,37 @@ pub fn channels_last(features: &[f32], views: usize, channels: usize, cells: usi
     out
 }
 
-/// IEEE half → f32 (the features' storage type).
-fn half_to_f32(bits: u16) -> f32 {
-    let sign = if bits & 0x8000 != 0 { -1.0f32 } else { 1.0 };
-    let exp = ((bits >> 10) & 0x1f) as i32;
-    let frac = (bits & 0x3ff) as f32;
-    match exp {
-        0 => sign * frac * 2f32.powi(-24),
-        31 => {
-            if frac == 0.0 {
-                sign * f32::INFINITY
-            } else {
-                f32::NAN
-            }
-        }
-        _ => sign * (1.0 + frac / 1024.0) * 2f32.powi(exp - 15),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn halves_decode_and_views_go_channels_last() {
-        assert_eq!(half_to_f32(0x3c00), 1.0);
-        assert_eq!(half_to_f32(0xc000), -2.0);
-        assert_eq!(half_to_f32(0x3555), 0.33325195);
-        assert_eq!(half_to_f32(0x0001), 2f32.powi(-24));
         // 2 views x 2 channels x 3 cells.
         let f: Vec<f32> = (0..12).map(|x| x as f32).collect();
         assert_eq!(
             channels_last(&f, 2, 2, 3),
             [0., 3., 1., 4., 2., 5., 6., 9., 7., 10., 8., 11.]
         );
+        // 2 steps of 5 views x 2 channels x 3 cells, values exact in f16 except the thirds.
+        let values: Vec<f32> = (0..60)
+            .map(|x| {
+                if x % 7 == 0 {
+                    x as f32 / 3.0
+                } else {
+                    x as f32 - 30.0
+                }
+            })
+            .collect();
+        let mut store = FeatureStore::new();
+        let e = store.insert(2, 2, 3, &values).unwrap();
+        let mut out = Vec::new();
+        store.append_cells(e, 1, &[0, 4], &mut out);
+        let halve = |x: f32| half::f16::from_f32(x).to_f32();
+        let mut expected = channels_last(&values[30..36], 1, 2, 3);
+        expected.extend(channels_last(&values[54..60], 1, 2, 3));
+        let expected: Vec<f32> = expected.into_iter().map(halve).collect();
+        assert_eq!(out, expected);
+        assert_eq!(halve(1.0 / 3.0), 0.33325195);
     }
 }

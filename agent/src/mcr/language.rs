@@ -3,6 +3,7 @@
 
 use burn::tensor::{Device, Int, Tensor, TensorData};
 
+use super::attention::TokenAttention;
 use crate::encoder::LanguageEncoder;
 
 /// A batch of encoded instructions.
@@ -12,12 +13,17 @@ pub struct LanguageMemory {
     pub states: Tensor<3>,
     /// 0 at tokens, a large negative number at padding: `[batch, max_tokens]`.
     pub padding: Tensor<2>,
+    /// The attention's keys of the token states, made once per instruction rather than at
+    /// every decoder step: `[batch, max_tokens, key_dim]`.
+    pub keys: Tensor<3>,
 }
 
 /// Encodes token sequences of any lengths (an empty one reads as a single unknown token):
-/// sequences of one length go through the encoder together, so no padding enters its LSTM.
+/// sequences of one length go through the encoder together, so no padding enters its LSTM;
+/// `attention` makes the keys.
 pub fn encode_instructions(
     encoder: &LanguageEncoder,
+    attention: &TokenAttention,
     tokens: &[Vec<usize>],
     device: &Device,
 ) -> LanguageMemory {
@@ -37,7 +43,8 @@ pub fn encode_instructions(
             .iter()
             .flat_map(|&i| seqs[i].iter().map(|&t| t as i64))
             .collect();
-        let input = Tensor::<2, Int>::from_data(TensorData::new(flat, [members.len(), len]), device);
+        let input =
+            Tensor::<2, Int>::from_data(TensorData::new(flat, [members.len(), len]), device);
         let (states, _) = encoder.encode(input);
         for (j, &i) in members.iter().enumerate() {
             let row = states.clone().slice([j..j + 1, 0..len, 0..dim]);
@@ -52,8 +59,10 @@ pub fn encode_instructions(
         .iter()
         .flat_map(|s| (0..longest).map(move |k| if k < s.len() { 0.0 } else { -1e9 }))
         .collect();
+    let states = Tensor::cat(rows.into_iter().map(|r| r.expect("every row")).collect(), 0);
     LanguageMemory {
-        states: Tensor::cat(rows.into_iter().map(|r| r.expect("every row")).collect(), 0),
+        keys: attention.keys(states.clone()),
+        states,
         padding: Tensor::from_data(TensorData::new(padding, [seqs.len(), longest]), device),
     }
 }

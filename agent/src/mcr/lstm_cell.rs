@@ -7,6 +7,10 @@ use burn::nn::{Linear, LinearConfig};
 use burn::tensor::activation::{sigmoid, tanh};
 use burn::tensor::{Device, Tensor};
 
+use crate::cell::fused_cell;
+use crate::linear::linear;
+use crate::lstm::supports_fused;
+
 /// Sizes of the cell.
 #[derive(Config, Debug)]
 pub struct LstmCellConfig {
@@ -60,13 +64,60 @@ impl LstmCell {
     /// - x: `[batch, input]`
     /// - state, output: `[batch, hidden]` each
     pub fn forward(&self, x: Tensor<2>, state: CellState) -> CellState {
-        let gates = self.input.forward(x) + self.recurrent.forward(state.h);
-        let [i, f, g, o]: [Tensor<2>; 4] = gates
-            .chunk(4, 1)
-            .try_into()
-            .expect("four gates");
-        let c = sigmoid(f) * state.c + sigmoid(i) * tanh(g);
+        let gates = linear(&self.input, x) + linear(&self.recurrent, state.h);
+        if supports_fused(&gates.device()) {
+            let (h, c) = fused_cell(gates, state.c);
+            return CellState { h, c };
+        }
+        cell_of_burn_ops(gates, state.c)
+    }
+}
+
+/// [`LstmCell::forward`]'s step after its products in burn's operations (devices other than
+/// flex, and the fused step's reference).
+fn cell_of_burn_ops(gates: Tensor<2>, c_prev: Tensor<2>) -> CellState {
+    {
+        let [i, f, g, o]: [Tensor<2>; 4] = gates.chunk(4, 1).try_into().expect("four gates");
+        let c = sigmoid(f) * c_prev + sigmoid(i) * tanh(g);
         let h = sigmoid(o) * tanh(c.clone());
         CellState { h, c }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use burn::tensor::Distribution;
+
+    use super::*;
+
+    fn bits(t: Tensor<2>) -> Vec<u32> {
+        t.into_data()
+            .try_to_vec::<f32>()
+            .unwrap()
+            .iter()
+            .map(|v| v.to_bits())
+            .collect()
+    }
+
+    #[test]
+    fn the_fused_step_gives_burns_bits_forward_and_its_gradients_backward() {
+        let device = Device::flex().autodiff();
+        device.seed(11);
+        let random = |shape: [usize; 2]| {
+            Tensor::<2>::random(shape, Distribution::Normal(0.0, 2.0), &device).require_grad()
+        };
+        let (gates, c_prev) = (random([3, 4 * 5]), random([3, 5]));
+        let (w_h, w_c) = (random([3, 5]).detach(), random([3, 5]).detach());
+        let burn = cell_of_burn_ops(gates.clone(), c_prev.clone());
+        let (h, c) = fused_cell(gates.clone(), c_prev.clone());
+        assert_eq!(bits(burn.h.clone()), bits(h.clone()));
+        assert_eq!(bits(burn.c.clone()), bits(c.clone()));
+        let loss = |h: Tensor<2>, c: Tensor<2>| (h * w_h.clone() + c * w_c.clone()).sum();
+        let reference = loss(burn.h, burn.c).backward();
+        let fused = loss(h, c).backward();
+        for t in [gates, c_prev] {
+            let (a, b) = (t.grad(&reference).unwrap(), t.grad(&fused).unwrap());
+            assert!((a - b).abs().max().into_scalar::<f32>() < 1e-5);
+        }
     }
 }

@@ -302,7 +302,7 @@ mod tests {
             burn::tensor::TensorData::new(logits.clone(), [1, classes, side, side]),
             &device,
         );
-        let expected: Vec<f32> = softmax(t, 1).into_data().to_vec().unwrap();
+        let expected: Vec<f32> = softmax(t, 1).into_data().try_to_vec().unwrap();
         let mut mine = logits;
         softmax_planes(&mut mine, classes, side * side);
         for (a, b) in mine.iter().zip(&expected) {

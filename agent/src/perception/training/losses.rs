@@ -291,7 +291,7 @@ mod tests {
         };
         let input = cropped_inputs(&frames, &[0], &crops, &Device::flex());
         assert_eq!(input.dims(), [1, 3, 4, 4]);
-        let columns: Vec<f32> = input.into_data().convert::<f32>().to_vec().unwrap();
+        let columns: Vec<f32> = input.into_data().convert::<f32>().try_to_vec().unwrap();
         let first_row: Vec<f32> = columns[..4].to_vec();
         let expected: Vec<f32> = normalise(&[4, 5, 6, 7]);
         assert_eq!(first_row, expected, "columns 4..8");
