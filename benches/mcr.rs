@@ -32,6 +32,7 @@ fn index(i: usize, device: &Device) -> Tensor<1, Int> {
 }
 
 fn inference(c: &mut Criterion) {
+    agent::keep_freed_memory(); // as the `hearth` binary does
     let device = Device::flex();
     device.seed(0);
     let sizes = PolicySizes::default();
@@ -106,6 +107,7 @@ fn batch_data() -> (PolicyData, Vec<Vec<usize>>) {
 }
 
 fn training(c: &mut Criterion) {
+    agent::keep_freed_memory(); // as training does
     let device = Device::flex().autodiff();
     device.seed(0);
     let config = MasterPolicyConfig::new(PolicySizes::default().core(PolicyModule::Nav, VOCAB, CHANNELS, CELLS));

@@ -43,6 +43,7 @@ fn input(batch: usize, side: usize, device: &Device) -> Tensor<4> {
 }
 
 fn inference(c: &mut Criterion) {
+    agent::keep_freed_memory(); // as the `hearth` binary does
     let device = Device::flex();
     device.seed(0);
     let mut g = c.benchmark_group("perception_inference");
@@ -108,6 +109,7 @@ fn inference(c: &mut Criterion) {
 }
 
 fn training(c: &mut Criterion) {
+    agent::keep_freed_memory(); // as training does
     let device = Device::flex().autodiff();
     device.seed(0);
     let mut g = c.benchmark_group("perception_train_step");

@@ -66,6 +66,9 @@ fn main() -> ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
+    // Evaluation and inference allocate feature maps of megabytes per frame: keep freed memory
+    // for reuse rather than faulting it in again (as training always has).
+    agent::keep_freed_memory();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => commands::run::run(args),

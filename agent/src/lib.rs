@@ -29,4 +29,5 @@ pub use error::AgentError;
 pub use examples::{Example, Module as LangModule, oem_examples, pcc_examples, subgoal_classes};
 pub use optimizer::{FusedAdam, FusedAdamConfig};
 pub use tokenizer::Tokenizer;
+pub use training::train::keep_freed_memory;
 pub use training::{EvalReport, LanguageModel, TrainConfig, TrainReport, compact, evaluate, train};

@@ -24,8 +24,8 @@ use crate::tokenizer::Tokenizer;
 /// Keeps freed memory in the process for reuse instead of handing blocks of a few megabytes back
 /// to the kernel and faulting them in again on the next batch (glibc's default adapts its
 /// threshold, but it still trims). Measured on the `lang_train` bench: 10–20% faster training.
-/// No-op off glibc.
-pub(crate) fn keep_freed_memory() {
+/// The `hearth` binary sets it at start for every command. No-op off glibc.
+pub fn keep_freed_memory() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     // SAFETY: mallopt only sets allocator parameters; it is safe to call at any time.
     unsafe {
