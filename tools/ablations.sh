@@ -10,6 +10,9 @@
 # script with the same arguments to continue. HEARTH names the binary (default: hearth).
 set -eu
 H=${HEARTH:-hearth}
+# MASKS names the evaluations' mask model (default: the shipped one); the README's tables used
+# MASKS=assets/models/masks-144.
+M=${MASKS:+--masks $MASKS}
 DATA=$1
 RUNS=$2
 SEED=$3
@@ -28,15 +31,15 @@ $H train moca $R --out "$(row moca)"
 for split in valid_seen valid_unseen; do
   E="--data $DATA --split $split --no-subgoals"
   for r in full wo-oem wo-nih wo-mip oem-only nih-only; do
-    $H eval --agent mcr --mcr "$(row $r)" $E --out "$(row $r)/$split.json"
+    $H eval --agent mcr $M --mcr "$(row $r)" $E --out "$(row $r)/$split.json"
   done
   for b in seq2seq moca; do
-    $H eval --agent $b --mcr "$(row $b)" $E --out "$(row $b)/$split.json"
+    $H eval --agent $b $M --mcr "$(row $b)" $E --out "$(row $b)/$split.json"
   done
   # The rows that only change how the full agent runs.
   mkdir -p "$(row wo-lem)" "$(row oracle)"
-  $H eval --agent mcr --mcr "$(row full)" $E --no-loop-escape --out "$(row wo-lem)/$split.json"
-  $H eval --agent mcr --mcr "$(row full)" $E --perception oracle --out "$(row oracle)/$split.json"
+  $H eval --agent mcr $M --mcr "$(row full)" $E --no-loop-escape --out "$(row wo-lem)/$split.json"
+  $H eval --agent mcr $M --mcr "$(row full)" $E --perception oracle --out "$(row oracle)/$split.json"
 done
 
 $H report ablations --runs "$RUNS" --out "$RUNS/tables"

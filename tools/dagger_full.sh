@@ -12,6 +12,9 @@
 # the binary (default: hearth).
 set -eu
 H=${HEARTH:-hearth}
+# MASKS names the evaluations' mask model (default: the shipped one); the README's tables used
+# MASKS=assets/models/masks-144.
+M=${MASKS:+--masks $MASKS}
 DATA=$1
 RUNS=$2
 SEED=$3
@@ -31,7 +34,7 @@ $H train mcr --data "$DATA" --epochs "$epochs" --decay-epochs 6 --seed "$SEED" -
   --module nav --out "$RUNS/imit"
 for split in valid_seen valid_unseen; do
   E="--data $DATA --split $split --no-subgoals"
-  $H eval --agent mcr --mcr "$RUNS/mcr" $E --out "$RUNS/imitation_${split}.json"
-  $H eval --agent mcr --mcr "$RUNS/mcr/dagger/round_1" $E --out "$RUNS/dagger_${split}.json"
-  $H eval --agent mcr --mcr "$RUNS/imit" $E --out "$RUNS/imitation_equal_steps_${split}.json"
+  $H eval --agent mcr $M --mcr "$RUNS/mcr" $E --out "$RUNS/imitation_${split}.json"
+  $H eval --agent mcr $M --mcr "$RUNS/mcr/dagger/round_1" $E --out "$RUNS/dagger_${split}.json"
+  $H eval --agent mcr $M --mcr "$RUNS/imit" $E --out "$RUNS/imitation_equal_steps_${split}.json"
 done
