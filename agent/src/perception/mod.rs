@@ -21,7 +21,8 @@ pub use mask_model::{MaskModel, MaskModelConfig};
 pub use oracle::{ORACLE_MIN_PIXELS, oracle_instances, oracle_instances_of};
 pub use perceived_expert::{InteractionTally, MaskSource, PerceivedExpert, PerceivedExpertFactory};
 pub use predictor::{
-    FeatureEncoder, MIN_INSTANCE_CELLS, MaskPredictor, WEAK_THRESHOLD, compact_perception,
+    FeatureEncoder, MIN_INSTANCE_CELLS, MIN_INSTANCE_CELLS_FINE, MaskPredictor, WEAK_THRESHOLD,
+    compact_perception,
 };
 pub use probe::{ProbeScore, linear_probe, random_encoder};
 pub use segments::{instances_from_probabilities, weak_instances};

@@ -17,8 +17,24 @@ use crate::backend::Backend;
 use crate::error::AgentError;
 use crate::training::checkpoint::load_weights;
 
-/// Regions smaller than this many output cells are not instances.
+/// Regions smaller than this many output cells are not instances, on grids of up to 72 × 72
+/// cells (the 144-pixel model's).
 pub const MIN_INSTANCE_CELLS: usize = 2;
+
+/// The same on finer grids (the 288-pixel model's 144 × 144), chosen on valid_seen: of the
+/// expert's interactions 1, 2, 4 and 8 cells gave 82.29, 81.72, 83.85 and 83.85%, SR 63.33, 70.00,
+/// 73.33 and 73.33 (30 episodes); on valid_unseen 4 cells gave 84.19% against 82.61% for 2, SR
+/// 62.50 for both (40 episodes).
+pub const MIN_INSTANCE_CELLS_FINE: usize = 4;
+
+/// The smallest instance, in cells of a `side` × `side` output grid.
+pub fn min_instance_cells(side: usize) -> usize {
+    if side > 72 {
+        MIN_INSTANCE_CELLS_FINE
+    } else {
+        MIN_INSTANCE_CELLS
+    }
+}
 
 /// The probability at which a class with no region of its own is still reported where it
 /// reaches it, as a weak instance ([`super::weak_instances`]). Chosen on valid_seen frames
@@ -188,10 +204,10 @@ impl MaskPredictor {
     pub fn instances(&self, view: &RgbView<'_>) -> Result<Vec<Instance>, AgentError> {
         let (p, side) = self.probabilities(view)?;
         let frame = (view.width as usize, view.height as usize);
-        let mut found =
-            instances_from_probabilities(&p, side, frame.0, frame.1, MIN_INSTANCE_CELLS);
+        let min_cells = min_instance_cells(side);
+        let mut found = instances_from_probabilities(&p, side, frame.0, frame.1, min_cells);
         if let Some(t) = self.weak_threshold {
-            let weak = weak_instances(&p, side, frame, &found, t, MIN_INSTANCE_CELLS);
+            let weak = weak_instances(&p, side, frame, &found, t, min_cells);
             found.extend(weak);
         }
         Ok(found)
