@@ -13,7 +13,7 @@ use burn::backend::tensor::FloatTensor;
 use burn::backend::{Backend, Dispatch, Flex, backend_extension};
 use burn::tensor::{Shape, Tensor};
 
-use crate::flex_buffers::{floats, tensor};
+use crate::flex_buffers::{floats, register_grads, tensor};
 
 /// The cell's step from its gates' pre-activations.
 #[backend_extension(Flex, Autodiff)]
@@ -179,11 +179,12 @@ impl<C: CheckpointStrategy> FusedCellBackend for Autodiff<Flex, C> {
                     (d_gates, Shape::new([b, 4 * h])),
                     (d_c_prev, Shape::new([b, h])),
                 ];
-                for (node, (values, shape)) in ops.parents.into_iter().zip(results) {
-                    if let Some(node) = node {
-                        grads.register::<Flex>(node.id, tensor(values, shape, &device));
-                    }
-                }
+                register_grads(
+                    grads,
+                    ops.parents.map(|p| p.map(|n| n.id)),
+                    results,
+                    &device,
+                );
             }
         }
 

@@ -15,7 +15,7 @@ use burn::backend::{Backend, Dispatch, Flex, backend_extension};
 use burn::nn::Linear;
 use burn::tensor::{Shape, Tensor};
 
-use crate::flex_buffers::tensor;
+use crate::flex_buffers::{register_grads, tensor};
 use crate::lstm::supports_fused;
 use crate::matmul::{matmul, transpose};
 
@@ -125,8 +125,9 @@ fn forward(
 /// The gradients of x, w and bias for the output's gradient `dy`. Each product is laid out the
 /// way `gemm` packs fastest (timed at the master policy's cell, 16 × 1119 · 1119 × 1024):
 /// `dxᵀ = w · dyᵀ` then one small transpose (3.6× faster than `dy · wᵀ` through `w`'s strides),
-/// and `dw = xᵀ · dy` reading `x` column-major as it lies.
-fn backward(x: &[f32], w: &[f32], dy: &[f32], d: Dims) -> [Vec<f32>; 3] {
+/// and `dw = xᵀ · dy` reading `x` column-major as it lies. `dx` is left empty unless `need_x`
+/// (an untracked input, such as a zero initial state, needs no gradient).
+fn backward(x: &[f32], w: &[f32], dy: &[f32], d: Dims, need_x: bool) -> [Vec<f32>; 3] {
     let grad_x = || {
         let mut dx_t = vec![0.0f32; d.input * d.rows];
         matmul(
@@ -157,7 +158,8 @@ fn backward(x: &[f32], w: &[f32], dy: &[f32], d: Dims) -> [Vec<f32>; 3] {
         );
         dw
     };
-    let (dx, dw) = (grad_x(), grad_w());
+    let dx = if need_x { grad_x() } else { Vec::new() };
+    let dw = grad_w();
     let mut db = vec![0.0f32; d.output];
     for row in dy.chunks_exact(d.output) {
         for (s, v) in db.iter_mut().zip(row) {
@@ -200,13 +202,16 @@ impl<C: CheckpointStrategy> FusedLinearBackend for Autodiff<Flex, C> {
                 let (x, w) = ops.state;
                 let (xs, ws) = (x.shape(), w.shape());
                 let d = Dims::of(&xs, &ws, &Shape::new([ws.dims::<2>()[1]]));
-                let g = backward(&values(&x), &values(&w), &values(&grad), d);
-                let shapes = [xs, ws, Shape::new([d.output])];
-                for ((node, values), shape) in ops.parents.into_iter().zip(g).zip(shapes) {
-                    if let Some(node) = node {
-                        grads.register::<Flex>(node.id, tensor(values, shape, &device));
-                    }
-                }
+                let parents = ops.parents.map(|p| p.map(|n| n.id));
+                let [dx, dw, db] = backward(
+                    &values(&x),
+                    &values(&w),
+                    &values(&grad),
+                    d,
+                    parents[0].is_some(),
+                );
+                let results = [(dx, xs), (dw, ws), (db, Shape::new([d.output]))];
+                register_grads(grads, parents, results, &device);
             }
         }
 

@@ -16,7 +16,7 @@ use burn::backend::tensor::FloatTensor;
 use burn::backend::{Backend, Dispatch, Flex, backend_extension};
 use burn::tensor::{Device, Shape, Tensor};
 
-use crate::flex_buffers::{floats, tensor};
+use crate::flex_buffers::{floats, register_grads, tensor};
 use crate::matmul::{matmul, matmul_rows, transpose};
 
 /// A bidirectional (or one-way) LSTM layer: the input projection of every step and the whole
@@ -598,11 +598,12 @@ impl<C: CheckpointStrategy> FusedLstmBackend for Autodiff<Flex, C> {
                     (g.bias, Shape::new([directions, 4 * hidden])),
                     (g.w_rec, Shape::new([directions, hidden, 4 * hidden])),
                 ];
-                for (node, (values, shape)) in ops.parents.into_iter().zip(results) {
-                    if let Some(node) = node {
-                        grads.register::<Flex>(node.id, tensor(values, shape, &device));
-                    }
-                }
+                register_grads(
+                    grads,
+                    ops.parents.map(|p| p.map(|n| n.id)),
+                    results,
+                    &device,
+                );
             }
         }
 

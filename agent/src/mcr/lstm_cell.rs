@@ -76,12 +76,10 @@ impl LstmCell {
 /// [`LstmCell::forward`]'s step after its products in burn's operations (devices other than
 /// flex, and the fused step's reference).
 fn cell_of_burn_ops(gates: Tensor<2>, c_prev: Tensor<2>) -> CellState {
-    {
-        let [i, f, g, o]: [Tensor<2>; 4] = gates.chunk(4, 1).try_into().expect("four gates");
-        let c = sigmoid(f) * c_prev + sigmoid(i) * tanh(g);
-        let h = sigmoid(o) * tanh(c.clone());
-        CellState { h, c }
-    }
+    let [i, f, g, o]: [Tensor<2>; 4] = gates.chunk(4, 1).try_into().expect("four gates");
+    let c = sigmoid(f) * c_prev + sigmoid(i) * tanh(g);
+    let h = sigmoid(o) * tanh(c.clone());
+    CellState { h, c }
 }
 
 #[cfg(test)]
