@@ -1,7 +1,8 @@
 //! Speed of MCR-Agent's policies on burn's flex backend, at the shipped sizes: one step of the
 //! master policy (five views' features in, action out), the same with the visual encoder on the
 //! five 300 × 300 views (what a navigation step costs the agent), one interaction-policy step,
-//! and a training step of the master policy (batch 16, 10 steps: forward, backward, Adam).
+//! and a training step of the master policy (batch 16, 10 steps: forward, backward, Adam), in
+//! one pass or as two shards on the machine's cores (`train mcr --grad-shards 2`).
 //! `cargo bench -p agent --bench mcr`.
 
 use std::path::Path;
@@ -14,8 +15,9 @@ use hearth_api::RgbView;
 
 use agent::FusedAdamConfig;
 use agent::mcr::{
-    InteractionPolicyConfig, MasterPolicyConfig, PolicyAction, PolicyData, PolicyModule,
-    PolicySizes, Sequence, channels_last, master_loss,
+    InteractionPolicyConfig, MasterPolicy, MasterPolicyConfig, PolicyAction, PolicyData,
+    PolicyModule, PolicySizes, Sequence, Shard, Sharding, batch_gradients, channels_last,
+    master_loss,
 };
 use agent::perception::{FeatureEncoder, MaskClass};
 
@@ -120,8 +122,20 @@ fn training(c: &mut Criterion) {
     g.throughput(Throughput::Elements(16));
     g.bench_function("master_policy_batch16_10_steps", |b| {
         b.iter(|| {
-            let loss = master_loss(&model, &data, &ids, &tokens, (0.2, 0.2), true, false, &device).loss;
+            let loss = master_loss(&model, &data, Shard::whole(&ids), &tokens, (0.2, 0.2), true, false, &device).loss;
             let grads = GradientsParams::from_grads(loss.backward(), &model);
+            model = optim.step(1e-3, model.clone(), grads);
+        })
+    });
+    // `train mcr --grad-shards 2`: the batch's two halves on the machine's two cores.
+    let loss = |m: &MasterPolicy, d: &PolicyData, s: Shard<'_>, t: &[Vec<usize>], score, dev: &Device| {
+        master_loss(m, d, s, t, (0.2, 0.2), true, score, dev)
+    };
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    g.bench_function("master_policy_batch16_10_steps_2_shards", |b| {
+        b.iter(|| {
+            let sharding = Sharding { shards: 2, threads, stream: 0 };
+            let (_, grads) = batch_gradients(&model, (&data, &ids, &tokens), sharding, &device, &loss);
             model = optim.step(1e-3, model.clone(), grads);
         })
     });

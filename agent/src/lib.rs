@@ -8,6 +8,7 @@ pub mod backend;
 pub mod cell;
 pub mod classifier;
 pub mod conv;
+pub mod dropout;
 pub mod encoder;
 pub mod error;
 pub mod examples;

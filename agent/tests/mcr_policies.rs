@@ -1,16 +1,19 @@
 //! MCR-Agent's policies learn: a tiny master policy, interaction policy and flat policy (one
 //! stream or MOCA's two), trained for seconds on toy sequences whose right action depends on
 //! the instruction and the views, beat their untrained selves on held-out sequences; a run
-//! resumes from its checkpoint.
+//! resumes from its checkpoint; a batch's gradients computed in shards on several threads are
+//! the whole batch's, the same bits on any number of threads.
 
 use agent::mcr::{
-    InteractionPolicyConfig, MasterPolicyConfig, McrReport, McrTrainConfig, PolicyAction,
-    PolicyData, PolicyModule, PolicySizes, Sequence, flat_loss, interaction_loss, master_loss,
-    tokenize, train_policy,
+    InteractionPolicyConfig, MasterPolicy, MasterPolicyConfig, McrReport, McrTrainConfig,
+    PolicyAction, PolicyData, PolicyModule, PolicySizes, Sequence, Shard, Sharding,
+    batch_gradients, flat_loss, interaction_loss, master_loss, tokenize, train_policy,
 };
 use agent::perception::MaskClass;
 use agent::tokenizer::Tokenizer;
-use burn::tensor::Device;
+use burn::module::{Module, ModuleVisitor, Param};
+use burn::optim::GradientsParams;
+use burn::tensor::{Device, Tensor};
 use hearth_api::Verb;
 
 const CHANNELS: usize = 4;
@@ -136,7 +139,7 @@ fn a_tiny_master_policy_learns_which_way_to_turn_and_when_to_hand_over() {
     let before = master_loss(
         &untrained,
         &valid,
-        &ids,
+        Shard::whole(&ids),
         &tokens,
         (0.2, 0.2),
         true,
@@ -184,7 +187,14 @@ fn a_tiny_interaction_policy_learns_the_class_it_sees_and_to_stop() {
     .init(&device);
     let ids: Vec<usize> = (0..valid.sequences.len()).collect();
     let tokens = tokenize(&tokenizer, &valid, 80);
-    let before = interaction_loss(&untrained, &valid, &ids, &tokens, true, &device);
+    let before = interaction_loss(
+        &untrained,
+        &valid,
+        Shard::whole(&ids),
+        &tokens,
+        true,
+        &device,
+    );
     let pct = |(r, c): (usize, usize)| 100.0 * r as f64 / c as f64;
     let (actions_before, classes_before) = (pct(before.actions), pct(before.classes));
     let report = train_policy(&train, &valid, &config, &tempdir("pickup"), &mut |_, _| {}).unwrap();
@@ -275,7 +285,7 @@ fn a_tiny_flat_policy_learns_to_navigate_interact_and_stop_with_one_stream_or_tw
         let before = flat_loss(
             &untrained,
             &valid,
-            &ids,
+            Shard::whole(&ids),
             &tokens,
             (0.2, 0.2),
             true,
@@ -307,4 +317,122 @@ fn tempdir(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("hearth-mcr-test-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     dir
+}
+
+/// The largest difference between two gradients of `model`'s parameters, relative to the
+/// largest value of the first.
+struct GradientGap<'a> {
+    a: &'a GradientsParams,
+    b: &'a GradientsParams,
+    largest: f32,
+    gap: f32,
+    params: usize,
+}
+
+impl ModuleVisitor for GradientGap<'_> {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        let values = |g: &GradientsParams| -> Option<Vec<f32>> {
+            let grad = g.get::<D>(param.id)?;
+            Some(grad.into_data().try_to_vec::<f32>().expect("f32"))
+        };
+        // A parameter the loss does not reach has a gradient in neither.
+        let (a, b) = match (values(self.a), values(self.b)) {
+            (Some(a), Some(b)) => (a, b),
+            (None, None) => return,
+            _ => panic!("a gradient in one of the two only"),
+        };
+        for (x, y) in a.iter().zip(&b) {
+            self.largest = self.largest.max(x.abs());
+            self.gap = self.gap.max((x - y).abs());
+        }
+        self.params += 1;
+    }
+}
+
+fn gradient_gap(model: &MasterPolicy, a: &GradientsParams, b: &GradientsParams) -> f32 {
+    let mut v = GradientGap {
+        a,
+        b,
+        largest: 0.0,
+        gap: 0.0,
+        params: 0,
+    };
+    model.visit(&mut v);
+    assert!(v.params > 10 && v.largest > 0.0);
+    v.gap / v.largest
+}
+
+#[test]
+fn sharded_gradients_add_up_to_the_batch_and_do_not_depend_on_the_threads() {
+    let train = nav_toy(0, 12);
+    let tokenizer = vocab(&train);
+    let tokens = tokenize(&tokenizer, &train, 80);
+    let ids: Vec<usize> = (0..train.sequences.len()).collect();
+    let device = Device::flex().autodiff();
+    let loss =
+        |m: &MasterPolicy, d: &PolicyData, s: Shard<'_>, t: &[Vec<usize>], score, dev: &Device| {
+            master_loss(m, d, s, t, (0.2, 0.2), true, score, dev)
+        };
+    let init = |sizes: &PolicySizes| {
+        device.seed(3);
+        MasterPolicyConfig::new(sizes.core(PolicyModule::Nav, tokenizer.len(), CHANNELS, CELLS))
+            .init(&device)
+    };
+    let gradients = |model: &MasterPolicy, shards, threads, stream| {
+        let sharding = Sharding {
+            shards,
+            threads,
+            stream,
+        };
+        batch_gradients(model, (&train, &ids, &tokens), sharding, &device, &loss)
+    };
+    // Without dropout, three shards' gradients are the whole batch's, to float rounding.
+    let model = init(&tiny_sizes());
+    let (whole_loss, whole) = gradients(&model, 1, 1, 0);
+    let (split_loss, split) = gradients(&model, 3, 2, 0);
+    assert!(
+        (whole_loss - split_loss).abs() < 1e-5 * whole_loss.abs(),
+        "{whole_loss} {split_loss}"
+    );
+    let gap = gradient_gap(&model, &whole, &split);
+    assert!(gap < 1e-5, "relative gap {gap}");
+    // With dropout, the shards' streams give the same bits on one thread or two, and another
+    // stream other masks.
+    let model = init(&PolicySizes {
+        vis_dropout: 0.3,
+        hstate_dropout: 0.3,
+        ..tiny_sizes()
+    });
+    let (one_loss, one) = gradients(&model, 3, 1, 7);
+    let (two_loss, two) = gradients(&model, 3, 2, 7);
+    assert_eq!(one_loss.to_bits(), two_loss.to_bits());
+    assert_eq!(gradient_gap(&model, &one, &two), 0.0);
+    let (_, other) = gradients(&model, 3, 2, 8);
+    assert!(gradient_gap(&model, &one, &other) > 1e-3);
+}
+
+#[test]
+fn a_sharded_run_learns_and_repeats_bit_for_bit() {
+    let (train, valid) = (nav_toy(0, 48), nav_toy(1000, 16));
+    let config = McrTrainConfig {
+        grad_shards: 2,
+        sizes: PolicySizes {
+            vis_dropout: 0.1,
+            hstate_dropout: 0.1,
+            ..tiny_sizes()
+        },
+        ..config(PolicyModule::Nav)
+    };
+    let run =
+        |name: &str| train_policy(&train, &valid, &config, &tempdir(name), &mut |_, _| {}).unwrap();
+    let report = run("sharded-a");
+    let after = report.epochs.last().unwrap().valid_action_accuracy.unwrap();
+    assert!(after >= 95.0, "trained {after:.1}%");
+    // Every epoch's training and held-out loss, to the bit.
+    let losses = |r: &McrReport| {
+        let bits =
+            |e: &agent::mcr::McrEpoch| (e.train_loss.to_bits(), e.valid_loss.map(f64::to_bits));
+        r.epochs.iter().map(bits).collect::<Vec<_>>()
+    };
+    assert_eq!(losses(&report), losses(&run("sharded-b")));
 }

@@ -83,6 +83,12 @@ pub struct McrArgs {
     /// Seed of the weights, dropout and batch order.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Split each batch into this many shards whose gradients are computed side by side, one
+    /// thread each up to the machine's cores, and added (dropout masks from a stream per
+    /// shard). Results depend on this number, not on the cores; 1 (one pass with burn's
+    /// dropout) trains the shipped policies' bits.
+    #[arg(long, default_value_t = 1)]
+    pub grad_shards: usize,
     /// With `--module all`: score the whole agent closed-loop every this many epochs (and
     /// after the last) on `--eval-episodes` of `--eval-split`, into OUT/closed_loop.png and
     /// OUT/closed_loop/epoch_N.json; 0: never.
@@ -169,7 +175,11 @@ fn run_mcr(a: McrArgs) -> anyhow::Result<ExitCode> {
         PolicyData::load_all(&a.data, &a.valid_split, &modules, a.limit)?
     };
     for (m, d) in modules.iter().zip(&train) {
-        eprintln!("{m}: {} training sequences of {}", d.sequences.len(), a.split);
+        eprintln!(
+            "{m}: {} training sequences of {}",
+            d.sequences.len(),
+            a.split
+        );
     }
     // With --module all, a policy whose subgoals the data never has is left out (the agent
     // fails those subgoals); asked for by name, it is an error.
@@ -198,7 +208,10 @@ fn run_mcr(a: McrArgs) -> anyhow::Result<ExitCode> {
     for ((&module, t), _) in modules.iter().zip(&train).zip(&keep).filter(|(_, k)| **k) {
         for from in &a.reuse {
             if reuse_module(&a, module, t, from)? {
-                eprintln!("{module}: copied from {} (configured alike)", from.display());
+                eprintln!(
+                    "{module}: copied from {} (configured alike)",
+                    from.display()
+                );
                 break;
             }
         }
@@ -262,7 +275,8 @@ pub fn train_module(
         bar.set_position(done as u64);
     })?;
     bar.finish_and_clear();
-    write_png(&out.join("learning_curve.png"), &learning_curve(&report)).context("learning curve")?;
+    write_png(&out.join("learning_curve.png"), &learning_curve(&report))
+        .context("learning curve")?;
     Ok(report)
 }
 
@@ -274,6 +288,7 @@ fn module_config(a: &McrArgs, module: PolicyModule, epochs: usize) -> McrTrainCo
         learning_rate: a.lr,
         decay_epochs: a.decay_epochs,
         seed: a.seed,
+        grad_shards: a.grad_shards,
         ..McrTrainConfig::for_module(module)
     })
 }
@@ -413,12 +428,20 @@ fn learning_curve(report: &McrReport) -> RgbImage {
         Series {
             name: "action".into(),
             colour: [40, 80, 220],
-            values: report.epochs.iter().map(|e| e.valid_action_accuracy).collect(),
+            values: report
+                .epochs
+                .iter()
+                .map(|e| e.valid_action_accuracy)
+                .collect(),
         },
         Series {
             name: "class".into(),
             colour: [200, 120, 0],
-            values: report.epochs.iter().map(|e| e.valid_class_accuracy).collect(),
+            values: report
+                .epochs
+                .iter()
+                .map(|e| e.valid_class_accuracy)
+                .collect(),
         },
     ];
     let title = format!("hearth train mcr --module {}", report.module);

@@ -67,7 +67,11 @@ impl PolicySizes {
             .with_views(views)
             .with_channels(channels)
             .with_cells(cells)
-            .with_extra_dim(if module.navigates() { self.object_dim } else { 0 })
+            .with_extra_dim(if module.navigates() {
+                self.object_dim
+            } else {
+                0
+            })
             .with_embed_dim(self.embed_dim)
             .with_lang_hidden(self.lang_hidden)
             .with_hidden(self.hidden)
@@ -103,6 +107,12 @@ pub struct McrTrainConfig {
     pub subgoal_aux: f64,
     /// Weight of the progress monitor's loss (master policy). Default: 0.2.
     pub progress_aux: f64,
+    /// Each batch is split into this many shards of consecutive sequences, whose gradients are
+    /// computed side by side (on as many threads as the machine has cores, up to this number)
+    /// and added, with dropout masks from a stream per shard. The result depends on this
+    /// number, not on the threads. 1: one pass over the batch with burn's dropout, as the
+    /// shipped policies were trained. Default: 1.
+    pub grad_shards: usize,
     /// The policy's sizes.
     pub sizes: PolicySizes,
 }
@@ -120,6 +130,7 @@ impl Default for McrTrainConfig {
             max_tokens: 80,
             subgoal_aux: 0.2,
             progress_aux: 0.2,
+            grad_shards: 1,
             sizes: PolicySizes::default(),
         }
     }
@@ -130,7 +141,11 @@ impl McrTrainConfig {
     pub fn for_module(module: PolicyModule) -> McrTrainConfig {
         McrTrainConfig {
             module,
-            max_tokens: if module == PolicyModule::Flat { 200 } else { 80 },
+            max_tokens: if module == PolicyModule::Flat {
+                200
+            } else {
+                80
+            },
             ..McrTrainConfig::default()
         }
     }

@@ -12,6 +12,7 @@ use super::attention::{TokenAttention, TokenAttentionConfig};
 use super::dynamic_filters::{DynamicFilters, DynamicFiltersConfig};
 use super::language::{LanguageMemory, encode_instructions};
 use super::lstm_cell::{CellState, LstmCell, LstmCellConfig};
+use crate::dropout;
 use crate::encoder::{LanguageEncoder, LanguageEncoderConfig};
 use crate::linear::linear;
 
@@ -138,9 +139,7 @@ impl PolicyCore {
     ) -> CoreStep {
         let [batch] = previous.dims();
         let lang = self.attention.forward(memory, state.h.clone());
-        let views = self
-            .vis_dropout
-            .forward(self.filters.forward(lang.clone(), cells));
+        let views = dropout::apply(&self.vis_dropout, self.filters.forward(lang.clone(), cells));
         let action = self
             .action_embed
             .forward(previous.reshape([batch, 1]))
@@ -149,7 +148,7 @@ impl PolicyCore {
         parts.extend(extra);
         let input = Tensor::cat(parts, 1);
         let state = self.cell.forward(input.clone(), state);
-        let h = self.hstate_dropout.forward(state.h.clone());
+        let h = dropout::apply(&self.hstate_dropout, state.h.clone());
         let context = Tensor::cat(vec![h, input], 1);
         let logits =
             linear(&self.actor, context.clone()).matmul(self.action_embed.weight.val().transpose());

@@ -32,7 +32,25 @@ pub fn allowed(master: bool, a: PolicyAction) -> bool {
     }
 }
 
-/// A batch of sequences, with what its losses are normalised by.
+/// The sequences a loss is computed on: a whole batch, or one shard of it. The losses are
+/// normalised over the whole batch (its steps, its interactions), so the shards' losses and
+/// gradients add up to the batch's.
+#[derive(Clone, Copy, Debug)]
+pub struct Shard<'a> {
+    /// The sequences of this shard.
+    pub ids: &'a [usize],
+    /// The sequences of the batch it is part of.
+    pub batch: &'a [usize],
+}
+
+impl<'a> Shard<'a> {
+    /// The whole batch `ids`.
+    pub fn whole(ids: &'a [usize]) -> Shard<'a> {
+        Shard { ids, batch: ids }
+    }
+}
+
+/// A batch (or a shard of one) of sequences, with what its losses are normalised by.
 struct Batch<'a> {
     data: &'a PolicyData,
     seqs: Vec<&'a Sequence>,
@@ -45,17 +63,17 @@ struct Batch<'a> {
 }
 
 impl<'a> Batch<'a> {
-    /// Sequences `ids` of `data`, with `tokens[i]` the instruction of sequence `i`.
-    fn new(data: &'a PolicyData, ids: &[usize], tokens: &[Vec<usize>]) -> Batch<'a> {
-        let seqs: Vec<&Sequence> = ids.iter().map(|&i| &data.sequences[i]).collect();
+    /// The sequences of `shard` of `data`, with `tokens[i]` the instruction of sequence `i`.
+    fn new(data: &'a PolicyData, shard: Shard<'_>, tokens: &[Vec<usize>]) -> Batch<'a> {
+        let seqs: Vec<&Sequence> = shard.ids.iter().map(|&i| &data.sequences[i]).collect();
+        let whole = || shard.batch.iter().map(|&i| &data.sequences[i]);
         Batch {
-            steps: seqs.iter().map(|s| s.len()).sum(),
-            interactions: seqs
-                .iter()
+            steps: whole().map(|s| s.len()).sum(),
+            interactions: whole()
                 .map(|s| s.classes.iter().flatten().count())
                 .sum::<usize>()
                 .max(1),
-            tokens: ids.iter().map(|&i| tokens[i].clone()).collect(),
+            tokens: shard.ids.iter().map(|&i| tokens[i].clone()).collect(),
             data,
             seqs,
         }
@@ -276,20 +294,20 @@ fn cross_entropy(logits: Tensor<2>, weights: Tensor<2>) -> Tensor<1> {
     (log_softmax(logits, 1) * weights).sum().neg()
 }
 
-/// The master policy's loss on sequences `ids` (with their instructions' token ids); `aux` weighs
+/// The master policy's loss on the sequences of `shard` (with their instructions' token ids); `aux` weighs
 /// the subgoal and progress monitors; `reads_object`: the policy has the OEM's class input.
 #[allow(clippy::too_many_arguments)]
 pub fn master_loss(
     model: &MasterPolicy,
     data: &PolicyData,
-    ids: &[usize],
+    shard: Shard<'_>,
     tokens: &[Vec<usize>],
     aux: (f64, f64),
     reads_object: bool,
     score: bool,
     device: &Device,
 ) -> SequenceLoss {
-    let batch = Batch::new(data, ids, tokens);
+    let batch = Batch::new(data, shard, tokens);
     let memory = model.core.read(&batch.tokens, device);
     let mut state = model.core.start(batch.len(), device);
     let object = reads_object.then(|| batch.objects(0, device));
@@ -309,13 +327,13 @@ pub fn master_loss(
     scores.with(loss)
 }
 
-/// The flat policy's loss on sequences `ids`: actions at every step, classes at interactions,
+/// The flat policy's loss on the sequences of `shard`: actions at every step, classes at interactions,
 /// the monitors weighted by `aux`; `egocentric`: it reads the front view only (else all five).
 #[allow(clippy::too_many_arguments)]
 pub fn flat_loss(
     model: &FlatPolicy,
     data: &PolicyData,
-    ids: &[usize],
+    shard: Shard<'_>,
     tokens: &[Vec<usize>],
     aux: (f64, f64),
     reads_object: bool,
@@ -323,7 +341,7 @@ pub fn flat_loss(
     score: bool,
     device: &Device,
 ) -> SequenceLoss {
-    let batch = Batch::new(data, ids, tokens);
+    let batch = Batch::new(data, shard, tokens);
     let memory = model.read(&batch.tokens, device);
     let mut state = model.start(batch.len(), device);
     let views: &[usize] = if egocentric {
@@ -352,16 +370,16 @@ pub fn flat_loss(
     scores.with(loss)
 }
 
-/// An interaction policy's loss on sequences `ids`.
+/// An interaction policy's loss on the sequences of `shard`.
 pub fn interaction_loss(
     model: &InteractionPolicy,
     data: &PolicyData,
-    ids: &[usize],
+    shard: Shard<'_>,
     tokens: &[Vec<usize>],
     score: bool,
     device: &Device,
 ) -> SequenceLoss {
-    let batch = Batch::new(data, ids, tokens);
+    let batch = Batch::new(data, shard, tokens);
     let memory = model.core.read(&batch.tokens, device);
     let mut state = model.core.start(batch.len(), device);
     let mut loss = Tensor::<1>::zeros([1], device);

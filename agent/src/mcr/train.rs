@@ -6,14 +6,14 @@ use std::path::Path;
 use std::time::Instant;
 
 use burn::module::Module;
-use burn::optim::{GradientsParams, ModuleOptimizer};
+use burn::optim::{GradientsAccumulator, GradientsParams, ModuleOptimizer};
 use burn::tensor::Device;
 
 use super::config::{McrEpoch, McrReport, McrTrainConfig};
 use super::data::PolicyData;
-use super::interaction::InteractionPolicyConfig;
 use super::flat::FlatPolicy;
-use super::losses::{SequenceLoss, flat_loss, interaction_loss, master_loss};
+use super::interaction::InteractionPolicyConfig;
+use super::losses::{SequenceLoss, Shard, flat_loss, interaction_loss, master_loss};
 use super::master::{MasterPolicy, MasterPolicyConfig};
 use super::module::PolicyModule;
 use crate::backend::Backend;
@@ -40,20 +40,32 @@ pub fn tokenize(tokenizer: &Tokenizer, data: &PolicyData, max_tokens: usize) -> 
 }
 
 /// The vocabulary of a run: the one `out` holds when resuming, else built from `train`.
-fn vocabulary(train: &PolicyData, config: &McrTrainConfig, out: &Path) -> Result<Tokenizer, AgentError> {
-    let built = Tokenizer::build(train.sequences.iter().map(|s| s.text.as_str()), config.min_count);
+fn vocabulary(
+    train: &PolicyData,
+    config: &McrTrainConfig,
+    out: &Path,
+) -> Result<Tokenizer, AgentError> {
+    let built = Tokenizer::build(
+        train.sequences.iter().map(|s| s.text.as_str()),
+        config.min_count,
+    );
     let path = out.join(VOCAB_FILE);
     if RunFiles::of(out).progress.exists() {
         let words: Vec<String> = read_json(&path, out)?;
         if words != built.decode(&(0..built.len()).collect::<Vec<_>>()) {
             return Err(AgentError::Model {
                 path: out.display().to_string(),
-                message: "holds a run on other instructions (its vocabulary differs); use a new folder".into(),
+                message:
+                    "holds a run on other instructions (its vocabulary differs); use a new folder"
+                        .into(),
             });
         }
     }
     let words: Vec<&str> = built.decode(&(0..built.len()).collect::<Vec<_>>());
-    write_atomic(&path, serde_json::to_string(&words).expect("words").as_bytes())?;
+    write_atomic(
+        &path,
+        serde_json::to_string(&words).expect("words").as_bytes(),
+    )?;
     Ok(built)
 }
 
@@ -90,14 +102,27 @@ pub fn train_policy(
         steps: train.sequences.iter().map(|s| s.len()).sum(),
         epochs: Vec::new(),
     };
-    let core = config.sizes.core(config.module, tokenizer.len(), channels, cells);
-    let run = Run { train, valid, tokens: &tokens, config, out };
+    let core = config
+        .sizes
+        .core(config.module, tokenizer.len(), channels, cells);
+    let run = Run {
+        train,
+        valid,
+        tokens: &tokens,
+        config,
+        out,
+    };
     if config.module == PolicyModule::Nav {
         let model = MasterPolicyConfig::new(core).init(&device);
         let aux = (config.subgoal_aux, config.progress_aux);
         let reads_object = config.sizes.object_dim > 0;
-        let loss = move |m: &MasterPolicy, d: &PolicyData, ids: &[usize], t: &[Vec<usize>], score, dev: &Device| {
-            master_loss(m, d, ids, t, aux, reads_object, score, dev)
+        let loss = move |m: &MasterPolicy,
+                         d: &PolicyData,
+                         s: Shard<'_>,
+                         t: &[Vec<usize>],
+                         score,
+                         dev: &Device| {
+            master_loss(m, d, s, t, aux, reads_object, score, dev)
         };
         run.fit(model, report, &device, progress, &loss)
     } else if config.module == PolicyModule::Flat {
@@ -105,8 +130,13 @@ pub fn train_policy(
         let aux = (config.subgoal_aux, config.progress_aux);
         let reads_object = config.sizes.object_dim > 0;
         let egocentric = config.sizes.flat_views == 1;
-        let loss = move |m: &FlatPolicy, d: &PolicyData, ids: &[usize], t: &[Vec<usize>], score, dev: &Device| {
-            flat_loss(m, d, ids, t, aux, reads_object, egocentric, score, dev)
+        let loss = move |m: &FlatPolicy,
+                         d: &PolicyData,
+                         s: Shard<'_>,
+                         t: &[Vec<usize>],
+                         score,
+                         dev: &Device| {
+            flat_loss(m, d, s, t, aux, reads_object, egocentric, score, dev)
         };
         run.fit(model, report, &device, progress, &loss)
     } else {
@@ -115,7 +145,86 @@ pub fn train_policy(
     }
 }
 
-type LossFn<M> = dyn Fn(&M, &PolicyData, &[usize], &[Vec<usize>], bool, &Device) -> SequenceLoss;
+/// A policy's teacher-forced loss: (model, data, the sequences, every sequence's token ids,
+/// score the heads, device).
+pub type LossFn<M> =
+    dyn Fn(&M, &PolicyData, Shard<'_>, &[Vec<usize>], bool, &Device) -> SequenceLoss + Sync;
+
+/// How a batch's gradients are computed.
+#[derive(Clone, Copy, Debug)]
+pub struct Sharding {
+    /// Shards of the batch (1: one pass, with burn's dropout).
+    pub shards: usize,
+    /// Threads the shards are spread over (the results do not depend on them).
+    pub threads: usize,
+    /// Seed of the shards' dropout streams.
+    pub stream: u64,
+}
+
+/// The loss of batch `ids` of `data` (with every sequence's `tokens`) and its gradients: in
+/// one pass, or with `sharding.shards` above 1 as the sum of its shards' (consecutive runs of
+/// `ids`, each with dropout masks from a stream of its own), computed side by side on up to
+/// `sharding.threads` threads. The shards are added in their order, so how the threads are
+/// timed, or how many there are, never changes a bit.
+pub fn batch_gradients<M: Module>(
+    model: &M,
+    (data, ids, tokens): (&PolicyData, &[usize], &[Vec<usize>]),
+    sharding: Sharding,
+    device: &Device,
+    loss_fn: &LossFn<M>,
+) -> (f64, GradientsParams) {
+    let shard_loss = |shard: Shard<'_>, m: &M| {
+        let b = loss_fn(m, data, shard, tokens, false, device);
+        let loss = b.loss.clone().into_scalar::<f32>() as f64;
+        (loss, GradientsParams::from_grads(b.loss.backward(), m))
+    };
+    if sharding.shards <= 1 {
+        return shard_loss(Shard::whole(ids), model);
+    }
+    let parts: Vec<&[usize]> = ids
+        .chunks(ids.len().div_ceil(sharding.shards).max(1))
+        .collect();
+    let jobs: Vec<(u64, &[usize])> = (0u64..).zip(parts).collect();
+    let per_thread = jobs.len().div_ceil(sharding.threads.clamp(1, jobs.len()));
+    let one = |(k, part): (u64, &[usize]), m: M| {
+        let stream = SplitMix(sharding.stream ^ k).next();
+        crate::dropout::with_stream(stream, || {
+            shard_loss(
+                Shard {
+                    ids: part,
+                    batch: ids,
+                },
+                &m,
+            )
+        })
+    };
+    let one = &one;
+    // Each shard differentiates a copy of its own of the parameters (the same ids, leaves of a
+    // graph of its own), so the threads' graphs share no node.
+    let results: Vec<(f64, GradientsParams)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = jobs
+            .chunks(per_thread)
+            .map(|mine| {
+                let copies: Vec<M> = mine.iter().map(|_| model.clone().fork(device)).collect();
+                scope.spawn(move || {
+                    let done = mine.iter().zip(copies).map(|(&job, m)| one(job, m));
+                    done.collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        let joined = handles
+            .into_iter()
+            .map(|h| h.join().expect("a training shard panicked"));
+        joined.flatten().collect()
+    });
+    let mut sum = GradientsAccumulator::<M>::new();
+    let mut loss = 0.0;
+    for (l, grads) in results {
+        loss += l;
+        sum.accumulate(model, grads);
+    }
+    (loss, sum.grads())
+}
 
 /// One run's data and destination.
 struct Run<'a> {
@@ -140,8 +249,12 @@ impl Run<'_> {
         let mut optim: ModuleOptimizer = FusedAdamConfig::new().init();
         // A run may be continued for more epochs: everything else must match.
         let same_run = |saved: &str| {
-            serde_json::from_str::<McrTrainConfig>(saved)
-                .is_ok_and(|s| McrTrainConfig { epochs: config.epochs, ..s } == *config)
+            serde_json::from_str::<McrTrainConfig>(saved).is_ok_and(|s| {
+                McrTrainConfig {
+                    epochs: config.epochs,
+                    ..s
+                } == *config
+            })
         };
         if let Some(saved) = resume::<M, McrReport>(&mut model, &mut optim, &same_run, self.out)? {
             if saved.sequences != report.sequences || saved.steps != report.steps {
@@ -158,6 +271,7 @@ impl Run<'_> {
         write_atomic(&RunFiles::of(self.out).config, config.to_json().as_bytes())?;
         let n = self.train.sequences.len();
         let batches = n.div_ceil(config.batch_size);
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
         for epoch in report.epochs.len()..config.epochs {
             let mut order: Vec<usize> = (0..n).collect();
             SplitMix(config.seed ^ (epoch as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15))
@@ -166,9 +280,16 @@ impl Run<'_> {
             let mut loss_sum = 0.0f64;
             let lr = config.learning_rate_at(epoch);
             for (k, ids) in order.chunks(config.batch_size).enumerate() {
-                let batch = loss_fn(&model, self.train, ids, &self.tokens.0, false, device);
-                loss_sum += batch.loss.clone().into_scalar::<f32>() as f64 * ids.len() as f64;
-                let grads = GradientsParams::from_grads(batch.loss.backward(), &model);
+                let place = (epoch * batches + k) as u64;
+                let sharding = Sharding {
+                    shards: config.grad_shards,
+                    threads,
+                    stream: SplitMix(config.seed ^ place.wrapping_mul(0xD1B5_4A32_D192_ED03))
+                        .next(),
+                };
+                let batch = (self.train, ids, &self.tokens.0[..]);
+                let (loss, grads) = batch_gradients(&model, batch, sharding, device, loss_fn);
+                loss_sum += loss * ids.len() as f64;
                 model = optim.step(lr, model, grads);
                 progress(epoch * batches + k + 1, config.epochs * batches);
             }
@@ -200,7 +321,14 @@ impl Run<'_> {
         let (mut loss, mut actions, mut classes) = (0.0f64, (0, 0), (0, 0));
         let ids: Vec<usize> = (0..n).collect();
         for chunk in ids.chunks(self.config.batch_size.max(32)) {
-            let b = loss_fn(&model, self.valid, chunk, &self.tokens.1, true, &device);
+            let b = loss_fn(
+                &model,
+                self.valid,
+                Shard::whole(chunk),
+                &self.tokens.1,
+                true,
+                &device,
+            );
             loss += b.loss.into_scalar::<f32>() as f64 * chunk.len() as f64;
             actions = (actions.0 + b.actions.0, actions.1 + b.actions.1);
             classes = (classes.0 + b.classes.0, classes.1 + b.classes.1);
