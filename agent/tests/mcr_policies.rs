@@ -4,6 +4,7 @@
 //! resumes from its checkpoint; a batch's gradients computed in shards on several threads are
 //! the whole batch's, the same bits on any number of threads.
 
+use agent::backend::seeded;
 use agent::mcr::{
     InteractionPolicyConfig, MasterPolicy, MasterPolicyConfig, McrReport, McrTrainConfig,
     PolicyAction, PolicyData, PolicyModule, PolicySizes, Sequence, Shard, Sharding,
@@ -127,13 +128,11 @@ fn a_tiny_master_policy_learns_which_way_to_turn_and_when_to_hand_over() {
     let config = config(PolicyModule::Nav);
     let device = Device::flex();
     let tokenizer = vocab(&train);
-    let untrained = MasterPolicyConfig::new(config.sizes.core(
-        PolicyModule::Nav,
-        tokenizer.len(),
-        CHANNELS,
-        CELLS,
-    ))
-    .init(&device);
+    let core = config
+        .sizes
+        .core(PolicyModule::Nav, tokenizer.len(), CHANNELS, CELLS);
+    // Every draw goes through `seeded`, so no test shifts another's weights.
+    let untrained = seeded(&device, 1, || MasterPolicyConfig::new(core).init(&device));
     let ids: Vec<usize> = (0..valid.sequences.len()).collect();
     let tokens = tokenize(&tokenizer, &valid, 80);
     let before = master_loss(
@@ -178,13 +177,12 @@ fn a_tiny_interaction_policy_learns_the_class_it_sees_and_to_stop() {
     let config = config(PolicyModule::Pickup);
     let device = Device::flex();
     let tokenizer = vocab(&train);
-    let untrained = InteractionPolicyConfig::new(config.sizes.core(
-        PolicyModule::Pickup,
-        tokenizer.len(),
-        CHANNELS,
-        CELLS,
-    ))
-    .init(&device);
+    let core = config
+        .sizes
+        .core(PolicyModule::Pickup, tokenizer.len(), CHANNELS, CELLS);
+    let untrained = seeded(&device, 1, || {
+        InteractionPolicyConfig::new(core).init(&device)
+    });
     let ids: Vec<usize> = (0..valid.sequences.len()).collect();
     let tokens = tokenize(&tokenizer, &valid, 80);
     let before = interaction_loss(
@@ -279,9 +277,11 @@ fn a_tiny_flat_policy_learns_to_navigate_interact_and_stop_with_one_stream_or_tw
         let core = config
             .sizes
             .core(PolicyModule::Flat, tokenizer.len(), CHANNELS, CELLS);
-        let untrained = agent::mcr::FlatPolicyConfig::new(core)
-            .with_factorized(factorized)
-            .init(&device);
+        let untrained = seeded(&device, 1, || {
+            agent::mcr::FlatPolicyConfig::new(core)
+                .with_factorized(factorized)
+                .init(&device)
+        });
         let before = flat_loss(
             &untrained,
             &valid,
@@ -374,9 +374,8 @@ fn sharded_gradients_add_up_to_the_batch_and_do_not_depend_on_the_threads() {
             master_loss(m, d, s, t, (0.2, 0.2), true, score, dev)
         };
     let init = |sizes: &PolicySizes| {
-        device.seed(3);
-        MasterPolicyConfig::new(sizes.core(PolicyModule::Nav, tokenizer.len(), CHANNELS, CELLS))
-            .init(&device)
+        let core = sizes.core(PolicyModule::Nav, tokenizer.len(), CHANNELS, CELLS);
+        seeded(&device, 3, || MasterPolicyConfig::new(core).init(&device))
     };
     let gradients = |model: &MasterPolicy, shards, threads, stream| {
         let sharding = Sharding {

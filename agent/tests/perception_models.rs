@@ -3,6 +3,7 @@
 //! are corrupt or of the wrong kind, and frames of the wrong size, are refused with the file or
 //! the size named.
 
+use agent::backend::seeded;
 use agent::perception::frames::{LabelledFrames, Targets, presence_and_depth};
 use agent::perception::image::CellLabels;
 use agent::perception::training::{
@@ -96,9 +97,9 @@ fn tiny_masks() -> MaskModelConfig {
 /// percent.
 fn random_mask_accuracy(valid: &LabelledFrames) -> f64 {
     let device = Device::flex();
-    device.seed(0);
+    let model = seeded(&device, 0, || tiny_masks().init(&device));
     let ids: Vec<usize> = (0..valid.len).collect();
-    let random = mask_loss(&tiny_masks().init(&device), valid, &ids, true, &device);
+    let random = mask_loss(&model, valid, &ids, true, &device);
     100.0 * random.right as f64 / random.counted as f64
 }
 
@@ -231,15 +232,11 @@ fn a_tiny_encoder_learns_the_toy_scene_and_beats_its_random_self() {
         ..PerceptionTrainConfig::new(PerceptionKind::Encoder)
     };
     let device = Device::flex();
-    device.seed(0);
+    let model = seeded(&device, 0, || {
+        EncoderTrainer::init(&tiny_encoder(), &device)
+    });
     let ids: Vec<usize> = (0..valid.len).collect();
-    let random = encoder_loss(
-        &EncoderTrainer::init(&tiny_encoder(), &device),
-        &valid,
-        &ids,
-        true,
-        &device,
-    );
+    let random = encoder_loss(&model, &valid, &ids, true, &device);
     let random_loss = random.loss.into_scalar::<f32>() as f64;
     let dir = temp_dir("toy-encoder");
     let report = train_perception(&train, &valid, &config, &dir, &mut |_, _| {}).unwrap();

@@ -85,9 +85,9 @@ pub struct McrArgs {
     pub seed: u64,
     /// Split each batch into this many shards whose gradients are computed side by side, one
     /// thread each up to the machine's cores, and added (dropout masks from a stream per
-    /// shard). Results depend on this number, not on the cores; 1 (one pass with burn's
-    /// dropout) trains the shipped policies' bits.
-    #[arg(long, default_value_t = 1)]
+    /// shard). Results depend on this number, not on the cores; 1: one pass with burn's
+    /// dropout.
+    #[arg(long, default_value_t = 2)]
     pub grad_shards: usize,
     /// With `--module all`: score the whole agent closed-loop every this many epochs (and
     /// after the last) on `--eval-episodes` of `--eval-split`, into OUT/closed_loop.png and

@@ -110,8 +110,8 @@ pub struct McrTrainConfig {
     /// Each batch is split into this many shards of consecutive sequences, whose gradients are
     /// computed side by side (on as many threads as the machine has cores, up to this number)
     /// and added, with dropout masks from a stream per shard. The result depends on this
-    /// number, not on the threads. 1: one pass over the batch with burn's dropout, as the
-    /// shipped policies were trained. Default: 1.
+    /// number, not on the threads. 1: one pass over the batch with burn's dropout (the same
+    /// bits only while no other thread of the process draws random numbers). Default: 2.
     pub grad_shards: usize,
     /// The policy's sizes.
     pub sizes: PolicySizes,
@@ -130,7 +130,7 @@ impl Default for McrTrainConfig {
             max_tokens: 80,
             subgoal_aux: 0.2,
             progress_aux: 0.2,
-            grad_shards: 1,
+            grad_shards: 2,
             sizes: PolicySizes::default(),
         }
     }

@@ -16,7 +16,7 @@ use super::interaction::InteractionPolicyConfig;
 use super::losses::{SequenceLoss, Shard, flat_loss, interaction_loss, master_loss};
 use super::master::{MasterPolicy, MasterPolicyConfig};
 use super::module::PolicyModule;
-use crate::backend::Backend;
+use crate::backend::{Backend, seeded};
 use crate::error::AgentError;
 use crate::optimizer::FusedAdamConfig;
 use crate::rng::SplitMix;
@@ -92,7 +92,6 @@ pub fn train_policy(
         tokenize(&tokenizer, valid, config.max_tokens),
     );
     let device = Backend::from_env()?.device()?.autodiff();
-    device.seed(config.seed);
     let (channels, cells) = train.features.shape();
     let report = McrReport {
         module: config.module,
@@ -113,7 +112,9 @@ pub fn train_policy(
         out,
     };
     if config.module == PolicyModule::Nav {
-        let model = MasterPolicyConfig::new(core).init(&device);
+        let model = seeded(&device, config.seed, || {
+            MasterPolicyConfig::new(core).init(&device)
+        });
         let aux = (config.subgoal_aux, config.progress_aux);
         let reads_object = config.sizes.object_dim > 0;
         let loss = move |m: &MasterPolicy,
@@ -126,7 +127,9 @@ pub fn train_policy(
         };
         run.fit(model, report, &device, progress, &loss)
     } else if config.module == PolicyModule::Flat {
-        let model = super::policies::flat_config(core, config).init(&device);
+        let model = seeded(&device, config.seed, || {
+            super::policies::flat_config(core, config).init(&device)
+        });
         let aux = (config.subgoal_aux, config.progress_aux);
         let reads_object = config.sizes.object_dim > 0;
         let egocentric = config.sizes.flat_views == 1;
@@ -140,7 +143,9 @@ pub fn train_policy(
         };
         run.fit(model, report, &device, progress, &loss)
     } else {
-        let model = InteractionPolicyConfig::new(core).init(&device);
+        let model = seeded(&device, config.seed, || {
+            InteractionPolicyConfig::new(core).init(&device)
+        });
         run.fit(model, report, &device, progress, &interaction_loss)
     }
 }

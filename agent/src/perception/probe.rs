@@ -12,6 +12,7 @@ use serde::Serialize;
 use super::VisualEncoder;
 use super::frames::{LabelledFrames, Targets};
 use super::training::input_batch;
+use crate::backend::seeded;
 use crate::error::AgentError;
 use crate::optimizer::FusedAdamConfig;
 use hearth_api::MASK_CLASS_NAMES;
@@ -31,8 +32,7 @@ pub struct ProbeScore {
 /// The encoder `config` describes with seeded random weights, on flex: the probe's baseline.
 pub fn random_encoder(config: &super::VisualEncoderConfig, seed: u64) -> VisualEncoder {
     let device = Device::flex();
-    device.seed(seed);
-    config.init(&device)
+    seeded(&device, seed, || config.init(&device))
 }
 
 /// Features of every frame, flattened: `[frames, channels · cells²]`, and the frame-level class
@@ -84,8 +84,7 @@ pub fn linear_probe(
     let (xt, yt, _) = features_and_presence(encoder, test, &plain)?;
     let k = MASK_CLASS_NAMES.len();
     let device = plain.clone().autodiff();
-    device.seed(seed);
-    let mut probe: Linear = LinearConfig::new(width, k).init(&device);
+    let mut probe: Linear = seeded(&device, seed, || LinearConfig::new(width, k).init(&device));
     let mut optim = FusedAdamConfig::new().init();
     let rows = |x: &[f32], y: &[f32], ids: &[usize], device: &Device| {
         let xs: Vec<f32> = ids

@@ -14,7 +14,7 @@ use super::batches::buckets;
 use super::config::{EpochStats, TrainConfig, TrainReport};
 use super::model::{batch_tensor, encode, predict_ids};
 use super::model_dir::{classifier_config, files, read_json, write_atomic};
-use crate::backend::Backend;
+use crate::backend::{Backend, seeded};
 use crate::classifier::Classifier;
 use crate::error::AgentError;
 use crate::examples::{Example, Module as LangModule};
@@ -56,9 +56,11 @@ pub fn train(
             .collect(),
     };
     let device = Backend::from_env()?.device()?.autodiff();
-    device.seed(config.seed);
+    let model = seeded(&device, config.seed, || {
+        classifier_config(config, tokenizer.len(), classes.len()).init(&device)
+    });
     let mut run = Run {
-        model: classifier_config(config, tokenizer.len(), classes.len()).init(&device),
+        model,
         optim: FusedAdamConfig::new().init(),
         report: TrainReport {
             examples: train.len(),

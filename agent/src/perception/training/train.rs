@@ -10,7 +10,7 @@ use burn::tensor::Device;
 
 use super::config::{PerceptionEpoch, PerceptionKind, PerceptionReport, PerceptionTrainConfig};
 use super::losses::{BatchLoss, Crops, class_weights, encoder_loss, weighted_mask_loss};
-use crate::backend::Backend;
+use crate::backend::{Backend, seeded};
 use crate::error::AgentError;
 use crate::optimizer::FusedAdamConfig;
 use crate::perception::frames::LabelledFrames;
@@ -46,7 +46,6 @@ pub fn train_perception(
     crate::training::train::keep_freed_memory();
     std::fs::create_dir_all(out).map_err(|e| AgentError::io(out, e))?;
     let device = Backend::from_env()?.device()?.autodiff();
-    device.seed(config.seed);
     let report = PerceptionReport {
         frames: train.len,
         frame_size: train.frame_size,
@@ -54,7 +53,7 @@ pub fn train_perception(
     };
     match config.kind {
         PerceptionKind::Masks => {
-            let mut model = config.masks.init(&device);
+            let mut model = seeded(&device, config.seed, || config.masks.init(&device));
             if let Some(dir) = &config.init {
                 model = initial_weights(model, &config.masks, dir)?;
             }
@@ -73,7 +72,9 @@ pub fn train_perception(
             )
         }
         PerceptionKind::Encoder => {
-            let model = EncoderTrainer::init(&config.encoder, &device);
+            let model = seeded(&device, config.seed, || {
+                EncoderTrainer::init(&config.encoder, &device)
+            });
             fit(
                 model,
                 report,
