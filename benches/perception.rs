@@ -97,6 +97,13 @@ fn inference(c: &mut Criterion) {
         data: &frame,
     };
     g.throughput(Throughput::Elements(1));
+    // Every step resizes the five views to the encoder's input, and a frame the mask model reads
+    // to its own.
+    for side in [112, 288] {
+        g.bench_function(format!("resize_300px_frame_to_{side}px"), |b| {
+            b.iter(|| agent::perception::image::resize_rgb(&frame, 300, 300, side))
+        });
+    }
     // The shipped size, and the high-resolution one `--input-px 288 --crop-px 144` trains.
     for px in [144, 288] {
         let config = MaskModelConfig::new().with_input_px(px);

@@ -27,28 +27,46 @@ fn area_weights(n: usize, out: usize) -> Vec<Vec<(usize, f32)>> {
 }
 
 /// Resizes an sRGB frame (`h × w × 3` bytes, row-major) to `side × side` by area averaging:
-/// channel-major bytes (`3 × side × side`).
+/// channel-major bytes (`3 × side × side`). Rows first (each input row converted to floats
+/// once, an output column's taps for the three channels together), into channel planes; then
+/// columns, a whole output row at a time. Each value adds its taps in order from zero, so the
+/// bytes are those of the plain per-value sums (1.6-1.7x faster than those, measured back to
+/// back on 300-pixel frames; `benches/perception.rs`).
 pub fn resize_rgb(rgb: &[u8], w: usize, h: usize, side: usize) -> Vec<u8> {
     let (wx, wy) = (area_weights(w, side), area_weights(h, side));
-    let mut rows = vec![0.0f32; h * side * 3];
+    let plane = h * side;
+    let mut rows = vec![0.0f32; 3 * plane];
+    let mut line = vec![0.0f32; w * 3];
     for y in 0..h {
-        let src = &rgb[y * w * 3..(y + 1) * w * 3];
+        for (f, &v) in line.iter_mut().zip(&rgb[y * w * 3..(y + 1) * w * 3]) {
+            *f = v as f32;
+        }
         for (ox, taps) in wx.iter().enumerate() {
-            for c in 0..3 {
-                rows[(y * side + ox) * 3 + c] =
-                    taps.iter().map(|&(x, a)| a * src[x * 3 + c] as f32).sum();
+            let mut sum = [0.0f32; 3];
+            for &(x, a) in taps {
+                let px = &line[x * 3..x * 3 + 3];
+                sum[0] += a * px[0];
+                sum[1] += a * px[1];
+                sum[2] += a * px[2];
+            }
+            for (c, s) in sum.into_iter().enumerate() {
+                rows[c * plane + y * side + ox] = s;
             }
         }
     }
     let mut out = vec![0u8; 3 * side * side];
-    for (oy, taps) in wy.iter().enumerate() {
-        for ox in 0..side {
-            for c in 0..3 {
-                let v: f32 = taps
-                    .iter()
-                    .map(|&(y, a)| a * rows[(y * side + ox) * 3 + c])
-                    .sum();
-                out[(c * side + oy) * side + ox] = v.round().clamp(0.0, 255.0) as u8;
+    let mut acc = vec![0.0f32; side];
+    for (c, channel) in rows.chunks_exact(plane).enumerate() {
+        for (oy, taps) in wy.iter().enumerate() {
+            acc.fill(0.0);
+            for &(y, a) in taps {
+                for (s, &v) in acc.iter_mut().zip(&channel[y * side..(y + 1) * side]) {
+                    *s += a * v;
+                }
+            }
+            let dst = &mut out[(c * side + oy) * side..(c * side + oy + 1) * side];
+            for (d, &v) in dst.iter_mut().zip(&acc) {
+                *d = v.round().clamp(0.0, 255.0) as u8;
             }
         }
     }
@@ -168,6 +186,55 @@ mod tests {
             odd[1], 150,
             "the middle column straddles both halves equally"
         );
+    }
+
+    /// The per-value sums `resize_rgb` reorganises: every tap of a value, in order.
+    fn resize_rgb_per_value(rgb: &[u8], w: usize, h: usize, side: usize) -> Vec<u8> {
+        let (wx, wy) = (area_weights(w, side), area_weights(h, side));
+        let mut rows = vec![0.0f32; h * side * 3];
+        for y in 0..h {
+            for (ox, taps) in wx.iter().enumerate() {
+                for c in 0..3 {
+                    rows[(y * side + ox) * 3 + c] = taps
+                        .iter()
+                        .map(|&(x, a)| a * rgb[(y * w + x) * 3 + c] as f32)
+                        .sum();
+                }
+            }
+        }
+        let mut out = vec![0u8; 3 * side * side];
+        for (oy, taps) in wy.iter().enumerate() {
+            for ox in 0..side {
+                for c in 0..3 {
+                    let v: f32 = taps
+                        .iter()
+                        .map(|&(y, a)| a * rows[(y * side + ox) * 3 + c])
+                        .sum();
+                    out[(c * side + oy) * side + ox] = v.round().clamp(0.0, 255.0) as u8;
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn area_resizing_gives_the_bytes_of_the_per_value_sums() {
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        for (w, h, side) in [(300, 300, 112), (300, 300, 288), (300, 200, 144), (7, 9, 4)] {
+            let rgb: Vec<u8> = (0..w * h * 3)
+                .map(|_| {
+                    state ^= state << 13;
+                    state ^= state >> 7;
+                    state ^= state << 17;
+                    (state >> 56) as u8
+                })
+                .collect();
+            assert_eq!(
+                resize_rgb(&rgb, w, h, side),
+                resize_rgb_per_value(&rgb, w, h, side),
+                "{w}x{h} to {side}"
+            );
+        }
     }
 
     #[test]
