@@ -9,8 +9,8 @@
 # Every command resumes where a killed run stopped (a finished stage is skipped or only redraws
 # its pictures); rerun with the same arguments to continue. A resumed stage's line is the time
 # of the run that finished it. `train mcr`'s closed-loop parts (its scores every few epochs and
-# the DAgger rollouts) use the language modules of the assets folder, which these commands
-# reproduce. HEARTH names the binary (default: hearth).
+# the DAgger rollouts) read the instructions with the PCC and OEM these commands train.
+# HEARTH names the binary (default: hearth).
 set -eu
 H=${HEARTH:-hearth}
 OUT=$1
@@ -39,7 +39,7 @@ for split in train valid_seen valid_unseen; do
   stage "features_$split" $H perception features --data "$D" --split "$split"
 done
 stage train_mcr $H train mcr --data "$D" --out "$OUT/runs/mcr" --epochs 8 --decay-epochs 6 --seed "$SEED" \
-  --dagger 1 --dagger-runs 750 --dagger-epochs 8
+  --dagger 1 --dagger-runs 750 --dagger-epochs 8 --pcc "$OUT/models/pcc-hearth" --oem "$OUT/models/oem-hearth"
 $H train compact --model "$OUT/runs/mcr/dagger/round_1" --out "$OUT/models/mcr"
 L="--pcc $OUT/models/pcc-hearth --oem $OUT/models/oem-hearth --mcr $OUT/models/mcr"
 for split in valid_seen valid_unseen; do

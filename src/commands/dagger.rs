@@ -195,6 +195,8 @@ fn roll_out(
     }
     let args = super::eval::EvalArgs {
         mcr: Some(policies.to_path_buf()),
+        pcc: a.pcc.clone(),
+        oem: a.oem.clone(),
         ..super::eval::EvalArgs::defaults(
             super::eval::AgentKind::Mcr,
             a.data.clone(),

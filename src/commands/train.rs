@@ -100,6 +100,14 @@ pub struct McrArgs {
     /// The split of the closed-loop scores.
     #[arg(long, default_value = "valid_seen")]
     pub eval_split: String,
+    /// The PCC the closed-loop scores and the DAgger rollouts read the instructions with.
+    /// Default: the shipped `models/pcc-hearth`.
+    #[arg(long)]
+    pub pcc: Option<PathBuf>,
+    /// The OEM the closed-loop scores and the DAgger rollouts read the instructions with.
+    /// Default: the shipped `models/oem-hearth`.
+    #[arg(long)]
+    pub oem: Option<PathBuf>,
     #[command(flatten)]
     pub dagger: super::dagger::DaggerArgs,
     #[command(flatten)]
@@ -344,6 +352,8 @@ fn closed_loop(a: &McrArgs, epoch: usize) -> anyhow::Result<()> {
             limit: Some(a.eval_episodes),
             no_subgoals: true,
             mcr: Some(a.out.clone()),
+            pcc: a.pcc.clone(),
+            oem: a.oem.clone(),
             ..super::eval::EvalArgs::defaults(
                 super::eval::AgentKind::Mcr,
                 a.data.clone(),

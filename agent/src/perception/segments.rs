@@ -157,7 +157,9 @@ fn flood(label: &[u8], region: &mut [usize], start: usize, side: usize, id: usiz
 }
 
 /// The masks of the kept regions over the frame, in one pass: pixel runs go to the region of
-/// their grid cell (`slot[region]`, `usize::MAX` for regions left out).
+/// their grid cell (`slot[region]`, `usize::MAX` for regions left out). Rows of the grid that
+/// hold no kept region are skipped, and each row walks the grid columns' pixel spans, found
+/// once: a weak class's few cells cost a few rows, not the frame.
 fn draw_all(
     region: &[usize],
     slot: &[usize],
@@ -175,13 +177,20 @@ fn draw_all(
             slot[id]
         }
     };
+    let used: Vec<bool> = (0..side)
+        .map(|row| (0..side).any(|col| owner(row * side + col) != usize::MAX))
+        .collect();
+    let spans = if kept > 0 {
+        column_spans(side, w)
+    } else {
+        Vec::new()
+    };
     for y in 0..h {
         let row = (y * side / h).min(side - 1);
-        let mut x = 0;
-        while x < w {
-            let col = (x * side / w).min(side - 1);
-            // The pixels of this grid cell along the row: x .. the next cell's first pixel.
-            let end = ((col + 1) * w).div_ceil(side).min(w).max(x + 1);
+        if !used[row] {
+            continue;
+        }
+        for &(x, end, col) in &spans {
             let j = owner(row * side + col);
             if j != usize::MAX {
                 let start = (y * w + x) as u32;
@@ -191,7 +200,6 @@ fn draw_all(
                     _ => runs[j].push([start, len]),
                 }
             }
-            x = end;
         }
     }
     runs.into_iter()
@@ -203,9 +211,113 @@ fn draw_all(
         .collect()
 }
 
+/// The pixels of each grid column along a frame row of `w` pixels: (first, one past the last,
+/// column), left to right.
+fn column_spans(side: usize, w: usize) -> Vec<(usize, usize, usize)> {
+    let mut spans = Vec::with_capacity(side);
+    let mut x = 0;
+    while x < w {
+        let col = (x * side / w).min(side - 1);
+        let end = ((col + 1) * w).div_ceil(side).min(w).max(x + 1);
+        spans.push((x, end, col));
+        x = end;
+    }
+    spans
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The walk `draw_all` shortens: every cell of every pixel row.
+    fn draw_all_walking_every_cell(
+        region: &[usize],
+        slot: &[usize],
+        kept: usize,
+        side: usize,
+        w: usize,
+        h: usize,
+    ) -> Vec<Mask> {
+        let mut runs: Vec<Vec<[u32; 2]>> = vec![Vec::new(); kept];
+        let owner = |r: usize| {
+            let id = region[r];
+            if id == usize::MAX {
+                usize::MAX
+            } else {
+                slot[id]
+            }
+        };
+        for y in 0..h {
+            let row = (y * side / h).min(side - 1);
+            let mut x = 0;
+            while x < w {
+                let col = (x * side / w).min(side - 1);
+                // The pixels of this grid cell along the row: x .. the next cell's first pixel.
+                let end = ((col + 1) * w).div_ceil(side).min(w).max(x + 1);
+                let j = owner(row * side + col);
+                if j != usize::MAX {
+                    let start = (y * w + x) as u32;
+                    let len = (end - x) as u32;
+                    match runs[j].last_mut() {
+                        Some(last) if last[0] + last[1] == start => last[1] += len,
+                        _ => runs[j].push([start, len]),
+                    }
+                }
+                x = end;
+            }
+        }
+        runs.into_iter()
+            .map(|runs| Mask {
+                width: w as u32,
+                height: h as u32,
+                runs,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn masks_skipping_empty_rows_are_those_of_the_walk_over_every_cell() {
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = |n: u64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % n) as usize
+        };
+        for (side, w, h) in [(72, 300, 300), (36, 300, 300), (5, 7, 9), (8, 300, 200)] {
+            for regions in [0usize, 1, 3, 40] {
+                // Mostly unowned cells, a few in random regions, some of those left out.
+                let region: Vec<usize> = (0..side * side)
+                    .map(|_| {
+                        if next(10) < 8 || regions == 0 {
+                            usize::MAX
+                        } else {
+                            next(regions as u64)
+                        }
+                    })
+                    .collect();
+                let mut kept = 0;
+                let slot: Vec<usize> = (0..regions)
+                    .map(|_| {
+                        if next(3) == 0 {
+                            usize::MAX
+                        } else {
+                            kept += 1;
+                            kept - 1
+                        }
+                    })
+                    .collect();
+                let fast = draw_all(&region, &slot, kept, side, w, h);
+                let walk = draw_all_walking_every_cell(&region, &slot, kept, side, w, h);
+                let runs = |m: &[Mask]| m.iter().map(|m| m.runs.clone()).collect::<Vec<_>>();
+                assert_eq!(
+                    runs(&fast),
+                    runs(&walk),
+                    "{side} cells over {w}x{h}, {regions} regions"
+                );
+            }
+        }
+    }
 
     /// Two regions of one class apart, one of another class, and a lone cell too small.
     #[test]
