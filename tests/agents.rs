@@ -149,6 +149,44 @@ fn regression_unprivileged_agents_received_surround_depth_and_instances() {
     }
 }
 
+/// Tries to pick up an object that does not exist, every step.
+struct Fumbler;
+
+impl Agent for Fumbler {
+    fn name(&self) -> &str {
+        "fumbler"
+    }
+    fn reset(&mut self, _episode: &EpisodeInfo<'_>) {}
+    fn act(&mut self, _obs: &Observation<'_>) -> Action {
+        Action::PickupObject {
+            target: sim::action::Target::ObjectId("NoSuchObject|0|0|0".into()),
+        }
+    }
+}
+
+#[test]
+fn an_episode_stopped_at_the_failure_limit_names_the_actions_that_failed() {
+    let (trajs, scenes) = episodes("agents-fumbler", 1);
+    let scene = scenes[&trajs[0].scene.hearth_scene].clone();
+    let mut env = Env::new(sim::expert::solvability_config(), scene.clone(), 0).unwrap();
+    let demo = trajs[0].demonstration().unwrap();
+    let limits = EvalLimits::default();
+    let outcome = run_episode(
+        &mut env,
+        scene,
+        &trajs[0],
+        &demo,
+        &mut Fumbler,
+        &limits,
+        None,
+    )
+    .unwrap();
+    assert_eq!(outcome.stop, sim::metrics::StopReason::MaxFailures);
+    assert_eq!(outcome.failures, limits.max_failures);
+    let want = [("PickupObject".to_string(), limits.max_failures)];
+    assert_eq!(outcome.failed_actions, want.into_iter().collect());
+}
+
 /// Counts the agents it makes and the episodes they are told.
 struct Counting {
     made: AtomicUsize,

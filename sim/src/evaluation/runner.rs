@@ -1,5 +1,6 @@
 //! Running an agent through one episode, or through one subgoal after the expert led up to it.
 
+use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
@@ -61,6 +62,8 @@ fn reset_agent(agent: &mut dyn Agent, traj: &TrajData, demo: &Demonstration, sta
 struct Control {
     steps: usize,
     failures: usize,
+    /// The failed actions by name.
+    failed: BTreeMap<String, usize>,
     stop: StopReason,
     done_early: bool,
 }
@@ -74,11 +77,13 @@ fn control(
     until: &dyn Fn(&mut Env) -> bool,
 ) -> Control {
     let (mut steps, mut failures, mut last_success) = (0, 0, true);
+    let mut failed = BTreeMap::new();
     loop {
         if steps >= limits.max_steps {
             return Control {
                 steps,
                 failures,
+                failed,
                 stop: StopReason::MaxSteps,
                 done_early: false,
             };
@@ -128,6 +133,7 @@ fn control(
             return Control {
                 steps,
                 failures,
+                failed,
                 stop: StopReason::Stop,
                 done_early: false,
             };
@@ -137,12 +143,14 @@ fn control(
         last_success = r.success;
         if !r.success {
             failures += 1;
+            *failed.entry(action.name().to_string()).or_insert(0) += 1;
             if failures >= limits.max_failures {
                 // ALFRED's evaluation loop stops before counting the action that caused the
                 // last failure in the path length (its `t`); so does Hearth, for equal PLW.
                 return Control {
                     steps: steps - 1,
                     failures,
+                    failed,
                     stop: StopReason::MaxFailures,
                     done_early: false,
                 };
@@ -152,6 +160,7 @@ fn control(
             return Control {
                 steps,
                 failures,
+                failed,
                 stop: StopReason::Stop,
                 done_early: true,
             };
@@ -192,6 +201,7 @@ pub fn run_episode(
         expert_actions: demo.actions.len(),
         steps: c.steps,
         failures: c.failures,
+        failed_actions: c.failed,
         stop: c.stop,
         all_closed: report.all_closed,
     })

@@ -107,6 +107,7 @@ mod tests {
             expert_actions: 10,
             steps,
             failures: 0,
+            failed_actions: BTreeMap::new(),
             stop: StopReason::Stop,
             all_closed: true,
         }

@@ -1,5 +1,7 @@
 //! How one episode ended.
 
+use std::collections::BTreeMap;
+
 use serde::{Deserialize, Serialize};
 
 use crate::task::TaskType;
@@ -37,6 +39,10 @@ pub struct EpisodeOutcome {
     pub steps: usize,
     /// Actions that failed.
     pub failures: usize,
+    /// The failed actions by AI2-THOR's action name (`MoveAhead`, `PickupObject`, ...): what
+    /// an agent stopped at the failure limit kept trying. Empty in results written before it.
+    #[serde(default)]
+    pub failed_actions: BTreeMap<String, usize>,
     pub stop: StopReason,
     /// Every openable receptacle closed at the end (reported apart from GC).
     pub all_closed: bool,

@@ -91,6 +91,9 @@ pub struct SplitMetrics {
     pub by_subgoal: BTreeMap<String, SubgoalRate>,
     /// Episodes ending with every openable receptacle closed, percent (ALFRED's unchecked rule).
     pub all_closed: f64,
+    /// The failed actions of every episode by AI2-THOR's action name.
+    #[serde(default)]
+    pub failed_actions: BTreeMap<String, usize>,
     /// Every episode's outcome.
     pub outcomes: Vec<EpisodeOutcome>,
 }
@@ -137,6 +140,10 @@ impl SplitMetrics {
             r.plwsr = hearth_api::percent(num, den);
         }
         let closed = outcomes.iter().filter(|o| o.all_closed).count();
+        let mut failed_actions = BTreeMap::new();
+        for (name, n) in outcomes.iter().flat_map(|o| &o.failed_actions) {
+            *failed_actions.entry(name.clone()).or_insert(0) += n;
+        }
         SplitMetrics {
             split: split.into(),
             agent: agent.into(),
@@ -153,6 +160,7 @@ impl SplitMetrics {
             } else {
                 100.0 * closed as f64 / outcomes.len() as f64
             },
+            failed_actions,
             outcomes,
         }
     }
@@ -209,7 +217,18 @@ impl SplitMetrics {
             "\nepisodes ending with every receptacle closed: {:.2}%\n",
             self.all_closed
         );
+        if !self.failed_actions.is_empty() {
+            s += &format!("failed actions: {}\n", self.failed_actions_line());
+        }
         s
+    }
+
+    /// The failed actions, most first: `MoveAhead 120, PickupObject 31`.
+    pub fn failed_actions_line(&self) -> String {
+        let mut by_count: Vec<(&String, &usize)> = self.failed_actions.iter().collect();
+        by_count.sort_by(|a, b| b.1.cmp(a.1).then(a.0.cmp(b.0)));
+        let parts: Vec<String> = by_count.iter().map(|(k, n)| format!("{k} {n}")).collect();
+        parts.join(", ")
     }
 }
 
@@ -230,6 +249,7 @@ mod tests {
             expert_actions: expert,
             steps,
             failures: 0,
+            failed_actions: BTreeMap::new(),
             stop: StopReason::Stop,
             all_closed: true,
         }
@@ -243,6 +263,21 @@ mod tests {
         assert_eq!(m.by_scene["b"].sr, 0.0);
         assert_eq!(m.by_scene["b"].episodes, 1);
         assert!(m.table().contains("scene "), "{}", m.table());
+    }
+
+    #[test]
+    fn failed_actions_are_summed_over_the_split_most_first() {
+        let mut a = outcome(false, 0, 1, 10, 40);
+        a.failed_actions = BTreeMap::from([("MoveAhead".into(), 7), ("PickupObject".into(), 3)]);
+        let mut b = outcome(false, 0, 1, 10, 40);
+        b.failed_actions = BTreeMap::from([("PickupObject".into(), 6)]);
+        let m = SplitMetrics::new("valid_unseen", "mcr", vec![a, b], &[]);
+        assert_eq!(m.failed_actions["PickupObject"], 9);
+        assert_eq!(m.failed_actions_line(), "PickupObject 9, MoveAhead 7");
+        assert!(
+            m.table()
+                .contains("failed actions: PickupObject 9, MoveAhead 7")
+        );
     }
 
     #[test]
