@@ -149,6 +149,11 @@ pub struct EvalArgs {
     /// MCR-Agent without obstruction evasion.
     #[arg(long)]
     pub no_obstruction_evasion: bool,
+    /// MCR-Agent's obstruction evasion also remembers the front views a MoveAhead failed from
+    /// and never steps ahead from one again (Hearth's addition; off: the paper's evasion,
+    /// which retries a blocked step after turning away and back).
+    #[arg(long)]
+    pub remember_blocked: bool,
     /// MCR-Agent hands over to the interaction policies whenever the master policy predicts
     /// `Manipulate`, without first checking that perception sees the OEM's target.
     #[arg(long)]
@@ -187,6 +192,7 @@ impl EvalArgs {
             oem: None,
             perception: Perception::Learned,
             no_loop_escape: false,
+            remember_blocked: false,
             no_obstruction_evasion: false,
             no_handover_check: false,
         }
@@ -225,7 +231,11 @@ pub fn factory(args: &EvalArgs) -> anyhow::Result<Box<dyn AgentFactory>> {
             }
         }
         AgentKind::Seq2seq | AgentKind::Moca => {
-            let name = if args.agent == AgentKind::Seq2seq { "seq2seq" } else { "moca" };
+            let name = if args.agent == AgentKind::Seq2seq {
+                "seq2seq"
+            } else {
+                "moca"
+            };
             let dir = args.mcr.clone().with_context(|| {
                 format!("--agent {name} needs --mcr DIR (a `hearth train {name}` folder)")
             })?;
@@ -280,6 +290,7 @@ fn mcr_config(args: &EvalArgs) -> agent::mcr::McrAgentConfig {
         loop_window: if args.no_loop_escape { 0 } else { 10 },
         obstruction_evasion: !args.no_obstruction_evasion,
         handover_check: !args.no_handover_check,
+        remember_blocked: args.remember_blocked,
         seed: args.seed,
         ..agent::mcr::McrAgentConfig::default()
     }
@@ -383,11 +394,23 @@ pub fn evaluate(args: &EvalArgs, factory: &dyn AgentFactory) -> anyhow::Result<S
                 shard.count,
                 results.len(),
                 trajs.len(),
-                hooks.parts.as_ref().map(|d| d.display().to_string()).unwrap_or_default(),
-                args.out.as_ref().map(|o| o.display().to_string()).unwrap_or_default(),
+                hooks
+                    .parts
+                    .as_ref()
+                    .map(|d| d.display().to_string())
+                    .unwrap_or_default(),
+                args.out
+                    .as_ref()
+                    .map(|o| o.display().to_string())
+                    .unwrap_or_default(),
             );
             let outcomes = results.into_iter().map(|r| r.outcome).collect();
-            return Ok(SplitMetrics::new(&args.split, factory.name(), outcomes, &[]));
+            return Ok(SplitMetrics::new(
+                &args.split,
+                factory.name(),
+                outcomes,
+                &[],
+            ));
         }
         // Every run has its result: read them all back, in the split's order.
         hooks.bar.set_length(trajs.len() as u64);
@@ -468,7 +491,10 @@ fn load_episodes(args: &EvalArgs, pool: &rayon::ThreadPool) -> anyhow::Result<Ve
             .map(|p| TrajData::load(p))
             .collect::<Result<_, _>>()
     })?;
-    let reads_language = matches!(args.agent, AgentKind::Mcr | AgentKind::Seq2seq | AgentKind::Moca);
+    let reads_language = matches!(
+        args.agent,
+        AgentKind::Mcr | AgentKind::Seq2seq | AgentKind::Moca
+    );
     let all = args.annotations.unwrap_or(if reads_language {
         Annotations::All
     } else {

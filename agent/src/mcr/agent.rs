@@ -42,6 +42,10 @@ pub struct McrAgentConfig {
     /// Hand over only when perception sees the OEM's target in the frame (MCR-Agent's rule);
     /// off, `Manipulate` always hands over.
     pub handover_check: bool,
+    /// With obstruction evasion, also remember the front views a MoveAhead failed from and
+    /// never step ahead from one of them again (Hearth's addition: the paper's evasion forgets
+    /// a blocked step once the agent has turned, so turning away and back retries it).
+    pub remember_blocked: bool,
     /// Seed of the loop escape's choices.
     pub seed: u64,
 }
@@ -55,6 +59,7 @@ impl Default for McrAgentConfig {
             max_interaction_steps: 20,
             manipulate_cooldown: 3,
             handover_check: true,
+            remember_blocked: false,
             seed: 0,
         }
     }

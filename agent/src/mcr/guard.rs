@@ -13,6 +13,9 @@ use super::obstruction::Obstructions;
 /// Features closer than this (L2) count as an unchanged view.
 const UNCHANGED_TOLERANCE: f32 = 1e-3;
 
+/// Front views a MoveAhead failed from that the guard remembers (the oldest go first).
+const BLOCKED_VIEWS: usize = 64;
+
 /// One episode's obstruction evasion and loop escape (see the module).
 #[derive(Clone, Debug)]
 pub struct NavigationGuard {
@@ -21,6 +24,10 @@ pub struct NavigationGuard {
     obstructions: Obstructions,
     /// The last action sent and the front view's features it was sent from.
     last: Option<(Vec<f32>, PolicyAction)>,
+    /// Whether failed MoveAheads' front views are remembered.
+    remember: bool,
+    /// The front views a MoveAhead failed from, oldest first.
+    blocked_views: Vec<Vec<f32>>,
 }
 
 impl NavigationGuard {
@@ -32,13 +39,22 @@ impl NavigationGuard {
             escape: LoopEscape::new(config.loop_window, config.seed),
             obstructions: Obstructions::default(),
             last: None,
+            remember: config.obstruction_evasion && config.remember_blocked,
+            blocked_views: Vec::new(),
         }
     }
 
     /// Records how the last action sent came out (call once per observation, before deciding).
     pub fn record(&mut self, last_success: bool) {
-        if let Some((_, a)) = &self.last {
-            self.obstructions.record(*a, last_success);
+        let Some((front, a)) = &self.last else {
+            return;
+        };
+        self.obstructions.record(*a, last_success);
+        if self.remember && *a == PolicyAction::MoveAhead && !last_success {
+            if self.blocked_views.len() == BLOCKED_VIEWS {
+                self.blocked_views.remove(0);
+            }
+            self.blocked_views.push(front.clone());
         }
     }
 
@@ -56,7 +72,15 @@ impl NavigationGuard {
                 && (!last_success || unchanged(before, front, UNCHANGED_TOLERANCE)));
         let repeated = self.last.as_ref().map(|l| l.1);
         let known = self.obstructions.clone();
-        move |a| (obstructed && Some(a) == repeated) || (evade && known.blocks(a))
+        let seen_blocked = self
+            .blocked_views
+            .iter()
+            .any(|v| unchanged(v, front, UNCHANGED_TOLERANCE));
+        move |a| {
+            (obstructed && Some(a) == repeated)
+                || (evade && known.blocks(a))
+                || (seen_blocked && a == PolicyAction::MoveAhead)
+        }
     }
 
     /// The loop escape: records this step's views; when they close a loop, a navigation action
@@ -123,6 +147,32 @@ mod tests {
         send(&mut off, PolicyAction::MoveAhead, &[1.0, 2.0]);
         off.record(false);
         assert!(!off.blocked(&[1.0, 2.0], false)(PolicyAction::MoveAhead));
+    }
+
+    #[test]
+    fn a_view_a_step_failed_from_blocks_the_step_again_after_turning_away_and_back() {
+        let remember = McrAgentConfig {
+            remember_blocked: true,
+            ..McrAgentConfig::default()
+        };
+        for (config, blocked_on_return) in [(remember, true), (McrAgentConfig::default(), false)] {
+            let mut g = NavigationGuard::new(&config);
+            let wall = [1.0, 2.0];
+            send(&mut g, PolicyAction::MoveAhead, &wall);
+            g.record(false);
+            assert!(g.blocked(&wall, false)(PolicyAction::MoveAhead));
+            send(&mut g, PolicyAction::RotateLeft, &wall);
+            g.record(true);
+            assert!(
+                !g.blocked(&[5.0, 5.0], true)(PolicyAction::MoveAhead),
+                "another view"
+            );
+            send(&mut g, PolicyAction::RotateRight, &[5.0, 5.0]);
+            g.record(true);
+            let back = g.blocked(&wall, true);
+            assert_eq!(back(PolicyAction::MoveAhead), blocked_on_return);
+            assert!(!back(PolicyAction::RotateLeft));
+        }
     }
 
     #[test]
