@@ -277,7 +277,8 @@ fn mcr_models<P>(args: &EvalArgs, policies: P) -> anyhow::Result<agent::mcr::Mcr
     };
     Ok(agent::mcr::McrModels {
         policies,
-        encoder: FeatureEncoder::load(&model_dir(&args.encoder, "encoder"))?,
+        encoder: FeatureEncoder::load(&model_dir(&args.encoder, "encoder"))?
+            .with_threads(super::inner_threads(args.jobs)),
         masks,
         pcc: agent::LanguageModel::load(&model_dir(&args.pcc, "pcc-hearth"))?,
         oem: agent::LanguageModel::load(&model_dir(&args.oem, "oem-hearth"))?,

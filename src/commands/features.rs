@@ -22,10 +22,11 @@ use super::perception::FeaturesArgs;
 pub const FEATURES_NPY: &str = "features.npy";
 
 pub fn run(a: FeaturesArgs) -> anyhow::Result<ExitCode> {
-    let encoder = Arc::new(FeatureEncoder::load(&super::eval::model_dir(
-        &a.model, "encoder",
-    ))?);
     let (jobs, pool) = super::worker_pool(a.jobs)?;
+    let encoder = Arc::new(
+        FeatureEncoder::load(&super::eval::model_dir(&a.model, "encoder"))?
+            .with_threads(super::inner_threads(Some(jobs))),
+    );
     let mut paths = DatasetDir::new(&a.data).episodes(&a.split)?;
     anyhow::ensure!(
         !paths.is_empty(),

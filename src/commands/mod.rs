@@ -86,6 +86,14 @@ pub fn worker_pool(jobs: Option<usize>) -> anyhow::Result<(usize, rayon::ThreadP
     Ok((jobs, pool))
 }
 
+/// The threads one worker's own operations (the visual encoder's convolutions) may spread over
+/// when `jobs` workers (default: one per core) share the cores: the cores left to each, at least
+/// one, so workers do not contend for each other's cores.
+pub fn inner_threads(jobs: Option<usize>) -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    (cores / jobs.unwrap_or(cores).max(1)).max(1)
+}
+
 /// How `gen` and `eval` set up the environment of each episode.
 #[derive(clap::Args, Clone, Debug)]
 pub struct EpisodeArgs {

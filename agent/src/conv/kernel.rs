@@ -1,8 +1,36 @@
 //! The convolution's arithmetic on plain slices: `im2col`, one matrix product per image, and
 //! the transposed products and `col2im` of the backward pass. Images are split between the
-//! machine's cores; each core's matrix products go through `gemm`.
+//! machine's cores (or fewer, inside [`with_threads`]); each core's matrix products go through
+//! `gemm`.
+
+use std::cell::Cell;
 
 use crate::matmul::{matmul, matmul_rows};
+
+thread_local! {
+    /// The most threads this thread's convolutions spread their images over (0: one per core).
+    static MAX_THREADS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Restores the thread's previous cap when [`with_threads`] returns or unwinds.
+struct RestoreCap(usize);
+
+impl Drop for RestoreCap {
+    fn drop(&mut self) {
+        MAX_THREADS.with(|c| c.set(self.0));
+    }
+}
+
+/// Runs `f` with this thread's convolutions spreading their images over at most `threads`
+/// threads (0: one per core). A caller that already keeps every core busy (evaluation workers,
+/// one per core) passes 1, so its convolutions run on its own thread instead of contending for
+/// the cores. Each image's forward arithmetic is the same on any thread, so outputs keep their
+/// bits; the backward pass sums the weight gradients of each thread's images first, so their
+/// rounding follows the number of threads.
+pub fn with_threads<T>(threads: usize, f: impl FnOnce() -> T) -> T {
+    let _restore = RestoreCap(MAX_THREADS.with(|c| c.replace(threads)));
+    f()
+}
 
 /// Sizes of one convolution: NCHW input, OIHW square kernel, equal stride and zero padding on
 /// both axes.
@@ -131,16 +159,24 @@ fn col2im(cols: &[f32], d: &ConvDims, x: &mut [f32]) {
     }
 }
 
-/// How many threads share `batch` images: one per core, at most one per image.
+/// How many threads share `batch` images: one per core (or the [`with_threads`] cap), at most
+/// one per image.
 fn threads_for(batch: usize) -> usize {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    cores.min(batch).max(1)
+    let cap = match MAX_THREADS.with(Cell::get) {
+        0 => cores,
+        n => n.min(cores),
+    };
+    cap.min(batch).max(1)
 }
 
 /// Runs `work(first_image, images)` on consecutive runs of images, one run per thread; the
 /// results in image order.
 fn per_chunk<T: Send>(batch: usize, work: impl Fn(usize, usize) -> T + Sync) -> Vec<T> {
     let threads = threads_for(batch);
+    if threads == 1 {
+        return vec![work(0, batch)];
+    }
     let per = batch.div_ceil(threads);
     let work = &work;
     std::thread::scope(|s| {
@@ -346,6 +382,22 @@ mod tests {
             d(2, 7, 9, 2, 5, 2, 2),
             d(3, 5, 5, 2, 3, 3, 0),
         ]
+    }
+
+    #[test]
+    fn the_forward_pass_gives_the_same_bits_on_one_thread_as_on_every_core() {
+        for d in shapes() {
+            let (x, w, b) = (
+                values(d.batch * d.in_len(), 8),
+                values(d.c_out * d.patch(), 9),
+                values(d.c_out, 10),
+            );
+            let cores = forward(&x, &w, &b, &d, true);
+            let one = with_threads(1, || forward(&x, &w, &b, &d, true));
+            assert_eq!(MAX_THREADS.with(Cell::get), 0, "the cap is lifted after");
+            let bits = |v: &[f32]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&one), bits(&cores), "{d:?}");
+        }
     }
 
     #[test]

@@ -6,4 +6,5 @@ mod kernel;
 mod layer;
 
 pub use extension::{FusedConvBackend, fused_conv2d};
+pub use kernel::with_threads;
 pub use layer::{ConvLayer, ConvLayerConfig};

@@ -222,6 +222,8 @@ pub struct FeatureEncoder {
     frame_size: (usize, usize),
     channels: usize,
     cells: usize,
+    /// The most threads one call spreads its views over (0: one per core).
+    threads: usize,
 }
 
 impl FeatureEncoder {
@@ -236,7 +238,16 @@ impl FeatureEncoder {
             frame_size: report.frame_size,
             channels: config.encoder.feature_channels(),
             cells: config.encoder.cells(),
+            threads: 0,
         })
+    }
+
+    /// The encoder spreading each call's views over at most `threads` threads (0, the
+    /// default: one per core); an evaluation with a worker per core passes 1. The features
+    /// keep their bits.
+    pub fn with_threads(mut self, threads: usize) -> FeatureEncoder {
+        self.threads = threads;
+        self
     }
 
     /// The network itself.
@@ -260,9 +271,8 @@ impl FeatureEncoder {
             check_view(v, self.frame_size)?;
         }
         let x = views_batch(views, self.encoder.input_px(), &self.device);
-        Ok(self
-            .encoder
-            .forward(x)
+        let features = crate::conv::with_threads(self.threads, || self.encoder.forward(x));
+        Ok(features
             .into_data()
             .convert::<f32>()
             .try_into_vec::<f32>()
