@@ -72,13 +72,7 @@ pub const WORKER_STACK_BYTES: usize = 16 << 20;
 /// The worker pool of `gen` and `eval`: `jobs` threads (default one per core), with stacks of
 /// [`WORKER_STACK_BYTES`]. Returns the thread count and the pool.
 pub fn worker_pool(jobs: Option<usize>) -> anyhow::Result<(usize, rayon::ThreadPool)> {
-    let jobs = jobs
-        .unwrap_or_else(|| {
-            std::thread::available_parallelism()
-                .map(|n| n.get())
-                .unwrap_or(1)
-        })
-        .max(1);
+    let jobs = jobs.unwrap_or_else(cores).max(1);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .stack_size(WORKER_STACK_BYTES)
@@ -90,8 +84,12 @@ pub fn worker_pool(jobs: Option<usize>) -> anyhow::Result<(usize, rayon::ThreadP
 /// when `jobs` workers (default: one per core) share the cores: the cores left to each, at least
 /// one, so workers do not contend for each other's cores.
 pub fn inner_threads(jobs: Option<usize>) -> usize {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    (cores / jobs.unwrap_or(cores).max(1)).max(1)
+    (cores() / jobs.unwrap_or_else(cores).max(1)).max(1)
+}
+
+/// The machine's cores (1 when unknown): the default number of workers.
+fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
 /// How `gen` and `eval` set up the environment of each episode.

@@ -168,6 +168,9 @@ fn draw_all(
     w: usize,
     h: usize,
 ) -> Vec<Mask> {
+    if kept == 0 {
+        return Vec::new();
+    }
     let mut runs: Vec<Vec<[u32; 2]>> = vec![Vec::new(); kept];
     let owner = |r: usize| {
         let id = region[r];
@@ -180,11 +183,7 @@ fn draw_all(
     let used: Vec<bool> = (0..side)
         .map(|row| (0..side).any(|col| owner(row * side + col) != usize::MAX))
         .collect();
-    let spans = if kept > 0 {
-        column_spans(side, w)
-    } else {
-        Vec::new()
-    };
+    let spans = column_spans(side, w);
     for y in 0..h {
         let row = (y * side / h).min(side - 1);
         if !used[row] {
