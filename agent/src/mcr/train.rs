@@ -5,9 +5,9 @@
 use std::path::Path;
 use std::time::Instant;
 
-use burn::module::Module;
+use burn::module::{Module, ModuleMapper, Param};
 use burn::optim::{GradientsAccumulator, GradientsParams, ModuleOptimizer};
-use burn::tensor::Device;
+use burn::tensor::{Device, Tensor};
 
 use super::config::{McrEpoch, McrReport, McrTrainConfig};
 use super::data::PolicyData;
@@ -210,7 +210,7 @@ pub fn batch_gradients<M: Module>(
         let handles: Vec<_> = jobs
             .chunks(per_thread)
             .map(|mine| {
-                let copies: Vec<M> = mine.iter().map(|_| model.clone().fork(device)).collect();
+                let copies: Vec<M> = mine.iter().map(|_| leaf_copy(model)).collect();
                 scope.spawn(move || {
                     let done = mine.iter().zip(copies).map(|(&job, m)| one(job, m));
                     done.collect::<Vec<_>>()
@@ -229,6 +229,33 @@ pub fn batch_gradients<M: Module>(
         sum.accumulate(model, grads);
     }
     (loss, sum.grads())
+}
+
+/// A copy of `model` whose float parameters are new leaves (the same ids and values, still
+/// requiring gradients where they did) with no node in any graph.
+///
+/// Not `Module::fork`: on the autodiff backend it moves each parameter with a recorded
+/// `to_device` before detaching it, and that node joins the graph of the parameter it copies.
+/// The optimizer replaces every parameter it updates, and the old one's graph goes with it, but
+/// a parameter that gets no gradient (the language encoder's pooling attention, which the
+/// policies carry and never use) keeps its graph, which then grew by a node per shard per
+/// batch. burn sweeps every graph's nodes after each backward pass, so a DAgger retraining
+/// slowed from 81 to 16 sequences a second over eight epochs.
+pub fn leaf_copy<M: Module>(model: &M) -> M {
+    model.clone().map(&mut NewLeaves)
+}
+
+/// Replaces each float parameter by a detached copy (see [`leaf_copy`]).
+struct NewLeaves;
+
+impl ModuleMapper for NewLeaves {
+    fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
+        param.map(|tensor| {
+            let tracked = tensor.is_require_grad();
+            let leaf = tensor.detach();
+            if tracked { leaf.require_grad() } else { leaf }
+        })
+    }
 }
 
 /// One run's data and destination.
@@ -344,5 +371,37 @@ impl Run<'_> {
             pct(actions),
             (classes.1 > 0).then(|| pct(classes)),
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use burn::nn::{Linear, LinearConfig};
+
+    fn values(t: Tensor<2>) -> Vec<f32> {
+        t.into_data().convert::<f32>().try_to_vec::<f32>().expect("floats")
+    }
+
+    #[test]
+    fn a_leaf_copy_keeps_ids_and_values_and_differentiates_on_its_own() {
+        let device = Device::flex().autodiff();
+        let model: Linear = seeded(&device, 3, || LinearConfig::new(5, 3).init(&device));
+        let copy = leaf_copy(&model);
+        assert_eq!(copy.weight.id, model.weight.id);
+        assert!(copy.weight.val().is_require_grad());
+        assert_eq!(values(copy.weight.val()), values(model.weight.val()));
+        let x = Tensor::<2>::ones([2, 5], &device);
+        let loss = copy.forward(x).sum();
+        let grads = GradientsParams::from_grads(loss.backward(), &copy);
+        let g = grads.get::<2>(copy.weight.id).expect("the copy's weight has a gradient");
+        assert_eq!(g.dims(), [5, 3]);
+        // The original was not part of that graph: it still differentiates a loss of its own.
+        let again = model.forward(Tensor::<2>::ones([2, 5], &device)).sum();
+        let original = GradientsParams::from_grads(again.backward(), &model);
+        assert_eq!(
+            values(original.get::<2>(model.weight.id).expect("a gradient")),
+            values(g)
+        );
     }
 }
