@@ -380,7 +380,10 @@ mod tests {
     use burn::nn::{Linear, LinearConfig};
 
     fn values(t: Tensor<2>) -> Vec<f32> {
-        t.into_data().convert::<f32>().try_to_vec::<f32>().expect("floats")
+        t.into_data()
+            .convert::<f32>()
+            .try_to_vec::<f32>()
+            .expect("floats")
     }
 
     #[test]
@@ -394,7 +397,9 @@ mod tests {
         let x = Tensor::<2>::ones([2, 5], &device);
         let loss = copy.forward(x).sum();
         let grads = GradientsParams::from_grads(loss.backward(), &copy);
-        let g = grads.get::<2>(copy.weight.id).expect("the copy's weight has a gradient");
+        let g = grads
+            .get::<2>(copy.weight.id)
+            .expect("the copy's weight has a gradient");
         assert_eq!(g.dims(), [5, 3]);
         // The original was not part of that graph: it still differentiates a loss of its own.
         let again = model.forward(Tensor::<2>::ones([2, 5], &device)).sum();
