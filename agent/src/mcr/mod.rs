@@ -57,4 +57,6 @@ pub use obstruction::Obstructions;
 pub use plan::{Segment, segments, subtask_text};
 pub use policies::{FlatPolicies, LoadedPolicy, McrPolicies};
 pub use sequences::{Sequence, class_of_object, episode_sequences, flat_sequences, segment_object};
-pub use train::{LossFn, Sharding, VOCAB_FILE, batch_gradients, tokenize, train_policy};
+pub use train::{
+    LossFn, Sharding, VOCAB_FILE, batch_gradients, leaf_copy, tokenize, train_policy,
+};
