@@ -48,6 +48,35 @@ pub(crate) fn matmul_rows(
 pub(crate) fn matmul(
     dst: &mut [f32],
     lhs: &[f32],
+    lhs_strides: (isize, isize),
+    rhs: &[f32],
+    rhs_strides: (isize, isize),
+    m: usize,
+    n: usize,
+    k: usize,
+    accumulate: bool,
+) {
+    matmul_strided(
+        dst,
+        n,
+        lhs,
+        lhs_strides,
+        rhs,
+        rhs_strides,
+        m,
+        n,
+        k,
+        accumulate,
+    );
+}
+
+/// [`matmul`] into `dst` rows `dst_stride` apart (`dst_stride ≥ n`): a block of columns of a
+/// wider matrix.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn matmul_strided(
+    dst: &mut [f32],
+    dst_stride: usize,
+    lhs: &[f32],
     (lhs_rs, lhs_cs): (isize, isize),
     rhs: &[f32],
     (rhs_rs, rhs_cs): (isize, isize),
@@ -59,7 +88,11 @@ pub(crate) fn matmul(
     let reach = |rs: isize, cs: isize, rows: usize, cols: usize| {
         (rows.max(1) - 1) * rs as usize + (cols.max(1) - 1) * cs as usize + 1
     };
-    assert!(dst.len() >= m * n, "matmul: dst too short");
+    assert!(dst_stride >= n, "matmul: dst rows overlap");
+    assert!(
+        m == 0 || n == 0 || dst.len() >= reach(dst_stride as isize, 1, m, n),
+        "matmul: dst too short"
+    );
     assert!(
         lhs.len() >= reach(lhs_rs, lhs_cs, m, k),
         "matmul: lhs too short"
@@ -77,7 +110,7 @@ pub(crate) fn matmul(
             k,
             dst.as_mut_ptr(),
             1,
-            n as isize,
+            dst_stride as isize,
             accumulate,
             lhs.as_ptr(),
             lhs_cs,

@@ -5,7 +5,7 @@
 
 use std::cell::Cell;
 
-use crate::matmul::{matmul, matmul_rows};
+use crate::matmul::{matmul, matmul_rows, matmul_strided};
 
 thread_local! {
     /// The most threads this thread's convolutions spread their images over (0: one per core).
@@ -97,15 +97,21 @@ fn valid_range(kx: usize, stride: usize, padding: usize, w: usize, ow: usize) ->
 /// One image's column matrix `[c_in·k², oh·ow]`: row `(c, ky, kx)` holds the input pixel each
 /// output pixel's kernel tap reads (zero in the padding).
 fn im2col(x: &[f32], d: &ConvDims, cols: &mut [f32]) {
-    let (oh, ow, k, s, p) = (d.oh(), d.ow(), d.kernel, d.stride, d.padding);
+    im2col_rows(x, d, 0..d.oh(), cols);
+}
+
+/// The columns of output rows `rows` only: `[c_in·k², rows.len()·ow]`, every entry written.
+fn im2col_rows(x: &[f32], d: &ConvDims, rows: std::ops::Range<usize>, cols: &mut [f32]) {
+    let (ow, k, s, p) = (d.ow(), d.kernel, d.stride, d.padding);
+    let n = rows.len() * ow;
     for c in 0..d.c_in {
         let plane = &x[c * d.h * d.w..(c + 1) * d.h * d.w];
         for ky in 0..k {
             for kx in 0..k {
-                let row = &mut cols[((c * k + ky) * k + kx) * oh * ow..][..oh * ow];
+                let row = &mut cols[((c * k + ky) * k + kx) * n..][..n];
                 let (lo, hi) = valid_range(kx, s, p, d.w, ow);
-                for oy in 0..oh {
-                    let out = &mut row[oy * ow..(oy + 1) * ow];
+                for (j, oy) in rows.clone().enumerate() {
+                    let out = &mut row[j * ow..(j + 1) * ow];
                     let iy = (oy * s + ky) as isize - p as isize;
                     if iy < 0 || iy >= d.h as isize {
                         out.fill(0.0);
@@ -191,32 +197,91 @@ fn per_chunk<T: Send>(batch: usize, work: impl Fn(usize, usize) -> T + Sync) -> 
     })
 }
 
+/// Floats of column matrix one block of output rows fills, at most: about 256 KiB, so that a
+/// block's columns are still in the core's cache when the product reads them (a 144 × 144
+/// output of 64 input channels would otherwise write and read back a 48 MB matrix).
+const BLOCK_FLOATS: usize = 64 * 1024;
+
+/// Output rows per block of [`forward`]: as many as fit [`BLOCK_FLOATS`], at least one.
+fn block_rows(d: &ConvDims) -> usize {
+    (BLOCK_FLOATS / (d.patch() * d.ow()).max(1)).clamp(1, d.oh().max(1))
+}
+
 /// `y = relu?(conv(x, w) + bias)` for every image: `x` `[batch, c_in, h, w]`, `w`
 /// `[c_out, c_in, k, k]`, `bias` `[c_out]`; returns `[batch, c_out, oh, ow]`.
+///
+/// Each image goes a block of output rows at a time: the block's columns, one product into
+/// the output's rows (their stride the whole image's), then the ReLU while they are in cache.
 pub(crate) fn forward(x: &[f32], w: &[f32], bias: &[f32], d: &ConvDims, relu: bool) -> Vec<f32> {
-    let (ohw, patch) = (d.oh() * d.ow(), d.patch());
-    let chunks = per_chunk(d.batch, |first, n| {
-        let mut out = vec![0.0f32; n * d.out_len()];
-        let mut cols = vec![0.0f32; if d.is_pointwise() { 0 } else { patch * ohw }];
-        for (i, y) in out.chunks_exact_mut(d.out_len()).enumerate() {
+    let mut chunks = per_chunk(d.batch, |first, n| {
+        let mut out = Vec::with_capacity(n * d.out_len());
+        for i in 0..n {
+            for &b in bias {
+                out.extend(std::iter::repeat_n(b, d.oh() * d.ow()));
+            }
+            let y = &mut out[i * d.out_len()..];
             let image = &x[(first + i) * d.in_len()..][..d.in_len()];
-            let cols: &[f32] = if d.is_pointwise() {
-                image
-            } else {
-                im2col(image, d, &mut cols);
-                &cols
-            };
-            for (row, &b) in y.chunks_exact_mut(ohw).zip(bias) {
-                row.fill(b);
-            }
-            matmul_rows(y, w, cols, d.c_out, ohw, patch, true);
-            if relu {
-                y.iter_mut().for_each(|v| *v = v.max(0.0));
-            }
+            forward_image(image, w, d, relu, block_rows(d), y);
         }
         out
     });
+    if chunks.len() == 1 {
+        return chunks.pop().unwrap_or_default();
+    }
     chunks.concat()
+}
+
+/// One image's output added onto `y` (`[c_out, oh·ow]`, holding the bias), then the ReLU, `per`
+/// output rows at a time.
+fn forward_image(image: &[f32], w: &[f32], d: &ConvDims, relu: bool, per: usize, y: &mut [f32]) {
+    let (ohw, patch) = (d.oh() * d.ow(), d.patch());
+    if d.is_pointwise() {
+        matmul_rows(&mut y[..d.c_out * ohw], w, image, d.c_out, ohw, patch, true);
+        if relu {
+            y[..d.c_out * ohw].iter_mut().for_each(|v| *v = v.max(0.0));
+        }
+        return;
+    }
+    let ow = d.ow();
+    let mut cols = vec![0.0f32; patch * per * ow];
+    for r0 in (0..d.oh()).step_by(per) {
+        let rows = r0..(r0 + per).min(d.oh());
+        let n = rows.len() * ow;
+        im2col_rows(image, d, rows.clone(), &mut cols[..patch * n]);
+        let dst = &mut y[r0 * ow..];
+        matmul_into(dst, ohw, w, &cols[..patch * n], d.c_out, n, patch);
+        if relu {
+            for o in 0..d.c_out {
+                let row = &mut y[o * ohw + r0 * ow..][..n];
+                row.iter_mut().for_each(|v| *v = v.max(0.0));
+            }
+        }
+    }
+}
+
+/// `dst[o·dst_stride + j] += w[o, ·] · cols[·, j]` for `o < m`, `j < n`: `w` `[m, k]` and
+/// `cols` `[k, n]` row-major.
+fn matmul_into(
+    dst: &mut [f32],
+    dst_stride: usize,
+    w: &[f32],
+    cols: &[f32],
+    m: usize,
+    n: usize,
+    k: usize,
+) {
+    matmul_strided(
+        dst,
+        dst_stride,
+        w,
+        (k as isize, 1),
+        cols,
+        (n as isize, 1),
+        m,
+        n,
+        k,
+        true,
+    );
 }
 
 /// Gradients of a convolution's input (when asked), weight and bias.
@@ -397,6 +462,43 @@ mod tests {
             assert_eq!(MAX_THREADS.with(Cell::get), 0, "the cap is lifted after");
             let bits = |v: &[f32]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&one), bits(&cores), "{d:?}");
+        }
+    }
+
+    /// Blocks of output rows give the bits of one product over the whole image, so the blocks'
+    /// size is free to follow the cache.
+    #[test]
+    fn blocks_of_output_rows_give_the_bits_of_the_whole_image() {
+        let mut shapes = shapes();
+        // The mask model's widest layer, narrowed: 64 channels in, 144-pixel rows.
+        shapes.push(ConvDims {
+            batch: 1,
+            c_in: 64,
+            h: 12,
+            w: 144,
+            c_out: 32,
+            kernel: 3,
+            stride: 1,
+            padding: 1,
+        });
+        for d in shapes {
+            let (x, w, b) = (
+                values(d.in_len(), 11),
+                values(d.c_out * d.patch(), 12),
+                values(d.c_out, 13),
+            );
+            let run = |per: usize| {
+                let mut y: Vec<f32> = b
+                    .iter()
+                    .flat_map(|&v| std::iter::repeat_n(v, d.oh() * d.ow()))
+                    .collect();
+                forward_image(&x, &w, &d, true, per, &mut y);
+                y.iter().map(|f| f.to_bits()).collect::<Vec<_>>()
+            };
+            let whole = run(d.oh());
+            for per in [1, 2, 3] {
+                assert_eq!(run(per), whole, "{d:?}, {per} rows a block");
+            }
         }
     }
 

@@ -21,7 +21,7 @@ use super::losses::allowed;
 use super::lstm_cell::CellState;
 use super::plan::{Segment, segments, subtask_text};
 use super::policies::McrPolicies;
-use crate::perception::{FeatureEncoder, Instance, InstanceSelector, MaskClass, MaskSource};
+use crate::perception::{FeatureEncoder, FramePerception, InstanceSelector, MaskClass, MaskSource};
 use crate::training::LanguageModel;
 
 /// The switches of MCR-Agent's evaluation (the ablations turn them off).
@@ -191,9 +191,9 @@ pub struct McrAgent {
     guard: NavigationGuard,
     /// Whether the last action was an interaction whose outcome this observation tells.
     awaiting: bool,
-    /// Perception's instances in this observation's frame, found once per step when first
+    /// Perception of this observation's frame, each part found once per step when first
     /// needed (the hand-over check and the interaction that follows read the same frame).
-    seen: Option<Vec<Instance>>,
+    perceived: FramePerception,
     /// The last observation's five views' features, channels last (what DAgger's rollouts
     /// record).
     views: Option<Vec<f32>>,
@@ -222,7 +222,7 @@ impl McrAgent {
             fails: 0,
             cooldown: 0,
             awaiting: false,
-            seen: None,
+            perceived: FramePerception::default(),
             views: None,
             decided: LearnerMode::Other,
         }
@@ -328,11 +328,6 @@ impl McrAgent {
         Some(channels_last(&raw, 5, channels, side * side))
     }
 
-    fn instances(&mut self, obs: &Observation<'_>) -> &[Instance] {
-        let masks = &self.models.masks;
-        self.seen.get_or_insert_with(|| masks.instances(obs))
-    }
-
     /// The OEM's class for the segment being navigated (the background when it named none);
     /// `None` when the master policy reads no object (the ablation without the OEM).
     fn target(&self) -> Option<MaskClass> {
@@ -387,7 +382,8 @@ impl McrAgent {
             // MCR-Agent hands over only when perception sees the OEM's target (without the OEM
             // there is no target to look for).
             let target = self.target();
-            let seen = target.is_some_and(|c| self.instances(obs).iter().any(|i| i.class == c));
+            let masks = &self.models.masks;
+            let seen = target.is_some_and(|c| self.perceived.sees(masks, obs, c));
             if !seen {
                 self.cooldown = self.config.manipulate_cooldown;
                 choice = best(&logits, &|a| blocked(a) || a == PolicyAction::Manipulate);
@@ -447,8 +443,7 @@ impl McrAgent {
                         continue;
                     }
                     PolicyAction::Interact(_) => {
-                        self.instances(obs);
-                        let instances = self.seen.as_deref().unwrap_or_default();
+                        let instances = self.perceived.instances(&self.models.masks, obs);
                         let Some(mask) = self
                             .selector
                             .select(instances, class)
@@ -545,7 +540,7 @@ impl Agent for McrAgent {
         if self.fails >= self.config.max_fails {
             return Action::Done;
         }
-        self.seen = None;
+        self.perceived = FramePerception::default();
         let Some(cells) = self.features(obs) else {
             return Action::Done;
         };

@@ -5,7 +5,7 @@
 
 use burn::config::Config;
 use burn::module::Module;
-use burn::tensor::{Device, Tensor};
+use burn::tensor::{Device, Tensor, TensorData};
 
 use crate::conv::{ConvLayer, ConvLayerConfig};
 use hearth_api::MASK_CLASS_NAMES;
@@ -83,6 +83,49 @@ fn upsample2(x: Tensor<4>) -> Tensor<4> {
         .reshape([b, c, 2 * h, 2 * w])
 }
 
+/// `cat([upsample2(coarse), fine], 1)`: a decoder stage's input.
+///
+/// Without autodiff on flex (inference) it is one pass over plain buffers, where burn reads the
+/// expanded view through a strided iterator and copies it again to concatenate (a quarter of
+/// the 288-pixel model's frame); the values are the same copies either way. Training keeps
+/// burn's operations, whose backward pass sums the upsampled gradient.
+///
+/// # Shapes
+///
+/// - coarse: `[batch, c1, h, w]`
+/// - fine: `[batch, c2, 2h, 2w]`
+/// - output: `[batch, c1 + c2, 2h, 2w]`
+fn upsample_join(coarse: Tensor<4>, fine: Tensor<4>) -> Tensor<4> {
+    let device = coarse.device();
+    if device != Device::flex() {
+        return Tensor::cat(vec![upsample2(coarse), fine], 1);
+    }
+    let ([b, c1, h, w], [_, c2, fh, fw]) = (coarse.dims(), fine.dims());
+    assert!(
+        fh == 2 * h && fw == 2 * w,
+        "upsample_join: {fh}x{fw} is not twice {h}x{w}"
+    );
+    let (coarse, fine) = (values(coarse), values(fine));
+    let plane = fh * fw;
+    let mut out = Vec::with_capacity(b * (c1 + c2) * plane);
+    for n in 0..b {
+        for row in coarse[n * c1 * h * w..(n + 1) * c1 * h * w].chunks_exact(w) {
+            let wide: Vec<f32> = row.iter().flat_map(|&v| [v, v]).collect();
+            out.extend_from_slice(&wide);
+            out.extend_from_slice(&wide);
+        }
+        out.extend_from_slice(&fine[n * c2 * plane..(n + 1) * c2 * plane]);
+    }
+    Tensor::from_data(TensorData::new(out, [b, c1 + c2, fh, fw]), &device)
+}
+
+fn values(t: Tensor<4>) -> Vec<f32> {
+    t.into_data()
+        .convert::<f32>()
+        .try_into_vec::<f32>()
+        .expect("f32 feature maps")
+}
+
 impl MaskModel {
     /// Class logits of every output cell.
     ///
@@ -95,13 +138,31 @@ impl MaskModel {
         let e1 = self.down[0].forward(x);
         let e2 = self.down[1].forward(e1.clone());
         let e3 = self.middle.forward(self.down[2].forward(e2.clone()));
-        let u2 = self.up[0].forward(Tensor::cat(vec![upsample2(e3), e2], 1));
-        let u1 = self.up[1].forward(Tensor::cat(vec![upsample2(u2), e1], 1));
+        let u2 = self.up[0].forward(upsample_join(e3, e2));
+        let u1 = self.up[1].forward(upsample_join(u2, e1));
         self.head.forward(u1)
     }
 
     /// Side of the input in pixels.
     pub fn input_px(&self) -> usize {
         self.input_px
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use burn::tensor::Distribution;
+
+    #[test]
+    fn the_inference_join_gives_the_values_of_burns_upsampling_and_concatenation() {
+        let device = Device::flex();
+        device.seed(5);
+        let coarse = Tensor::<4>::random([2, 3, 4, 5], Distribution::Normal(0.0, 1.0), &device);
+        let fine = Tensor::<4>::random([2, 2, 8, 10], Distribution::Normal(0.0, 1.0), &device);
+        let burn = Tensor::cat(vec![upsample2(coarse.clone()), fine.clone()], 1);
+        let joined = upsample_join(coarse, fine);
+        assert_eq!(joined.dims(), [2, 5, 8, 10]);
+        assert_eq!(values(joined), values(burn));
     }
 }

@@ -8,9 +8,10 @@ use burn::tensor::{Device, Tensor};
 use hearth_api::RgbView;
 
 use super::image::{normalise, resize_rgb};
+use super::segments::class_present;
 use super::training::{PerceptionFiles, PerceptionKind, PerceptionReport, PerceptionTrainConfig};
 use super::{
-    EncoderTrainer, Instance, MaskModel, VisualEncoder, instances_from_probabilities,
+    EncoderTrainer, Instance, MaskClass, MaskModel, VisualEncoder, instances_from_probabilities,
     weak_instances,
 };
 use crate::backend::Backend;
@@ -180,8 +181,8 @@ impl MaskPredictor {
         self
     }
 
-    /// Each output cell's class probabilities: `[119, side, side]` and `side`.
-    pub fn probabilities(&self, view: &RgbView<'_>) -> Result<(Vec<f32>, usize), AgentError> {
+    /// The network's class logits over its grid for one frame, before the softmax.
+    pub fn grid(&self, view: &RgbView<'_>) -> Result<ClassGrid, AgentError> {
         check_view(view, self.frame_size)?;
         let x = views_batch(
             std::slice::from_ref(view),
@@ -190,27 +191,81 @@ impl MaskPredictor {
         );
         let logits = self.model.forward(x);
         let [_, classes, side, _] = logits.dims();
-        let mut values = logits
+        let logits = logits
             .into_data()
             .convert::<f32>()
             .try_into_vec::<f32>()
             .expect("f32 logits");
-        softmax_planes(&mut values, classes, side * side);
-        Ok((values, side))
+        Ok(ClassGrid {
+            logits,
+            classes,
+            side,
+            frame: (view.width as usize, view.height as usize),
+        })
+    }
+
+    /// Each output cell's class probabilities: `[119, side, side]` and `side`.
+    pub fn probabilities(&self, view: &RgbView<'_>) -> Result<(Vec<f32>, usize), AgentError> {
+        let grid = self.grid(view)?;
+        Ok((grid.probabilities(), grid.side))
     }
 
     /// The instances in a frame: the likeliest class's regions, largest first, then the weak
     /// instances of the classes that have none.
     pub fn instances(&self, view: &RgbView<'_>) -> Result<Vec<Instance>, AgentError> {
-        let (p, side) = self.probabilities(view)?;
-        let frame = (view.width as usize, view.height as usize);
+        Ok(self.instances_in(&self.grid(view)?))
+    }
+
+    /// [`MaskPredictor::instances`] of a frame whose grid is computed.
+    pub fn instances_in(&self, grid: &ClassGrid) -> Vec<Instance> {
+        let (p, side) = (grid.probabilities(), grid.side);
+        let (w, h) = grid.frame;
         let min_cells = min_instance_cells(side);
-        let mut found = instances_from_probabilities(&p, side, frame.0, frame.1, min_cells);
+        let mut found = instances_from_probabilities(&p, side, w, h, min_cells);
         if let Some(t) = self.weak_threshold {
-            let weak = weak_instances(&p, side, frame, &found, t, min_cells);
+            let weak = weak_instances(&p, side, grid.frame, &found, t, min_cells);
             found.extend(weak);
         }
-        Ok(found)
+        found
+    }
+
+    /// Whether [`MaskPredictor::instances_in`] would find an instance of `class`: the same
+    /// answer at a fraction of the cost (MCR-Agent's hand-over check asks it of most frames
+    /// it navigates past, and needs the instances only when the answer is yes).
+    pub fn sees(&self, grid: &ClassGrid, class: MaskClass) -> bool {
+        let min_cells = min_instance_cells(grid.side);
+        class_present(
+            &grid.logits,
+            grid.side,
+            class,
+            min_cells,
+            self.weak_threshold,
+        )
+    }
+}
+
+/// The mask model's class logits over its grid for one frame (`[classes, side, side]`), before
+/// the softmax: what [`MaskPredictor::instances_in`] and [`MaskPredictor::sees`] read.
+#[derive(Clone, Debug)]
+pub struct ClassGrid {
+    logits: Vec<f32>,
+    classes: usize,
+    side: usize,
+    /// The frame's (width, height) in pixels.
+    frame: (usize, usize),
+}
+
+impl ClassGrid {
+    /// Side of the grid in cells.
+    pub fn side(&self) -> usize {
+        self.side
+    }
+
+    /// The softmax of every cell: `[classes, side, side]`.
+    pub fn probabilities(&self) -> Vec<f32> {
+        let mut values = self.logits.clone();
+        softmax_planes(&mut values, self.classes, self.side * self.side);
+        values
     }
 }
 
@@ -316,6 +371,71 @@ pub fn compact_perception(dir: &Path, out: &Path) -> Result<(u64, u64), AgentErr
 mod tests {
     use super::*;
     use burn::tensor::activation::softmax;
+
+    /// A grid of pseudo-random logits over `classes` with exact and near ties planted, and a
+    /// few confident blobs, so that strong, weak and tied cells all occur.
+    fn tricky_grid(classes: usize, side: usize, seed: u64) -> ClassGrid {
+        let cells = side * side;
+        let mut state = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            ((state >> 40) as f32 / (1u64 << 24) as f32) - 0.5
+        };
+        let mut logits: Vec<f32> = (0..classes * cells).map(|_| 3.0 * next()).collect();
+        for c in 0..cells {
+            let r = next();
+            let (a, b) = (c % classes, (c * 7 + 3) % classes);
+            if r < -0.3 {
+                logits[b * cells + c] = logits[a * cells + c]; // an exact tie
+            } else if r < -0.1 {
+                logits[b * cells + c] = f32::from_bits(logits[a * cells + c].to_bits() + 1); // a near one
+            } else if r > 0.3 {
+                logits[((c / side / 3) % classes) * cells + c] += 6.0; // a blob of one class
+            }
+        }
+        ClassGrid {
+            logits,
+            classes,
+            side,
+            frame: (3 * side, 2 * side),
+        }
+    }
+
+    /// `sees` is the hand-over check's shortcut: it must agree with the instances for every
+    /// class, threshold and grid, ties included.
+    #[test]
+    fn seeing_a_class_agrees_with_the_instances_found() {
+        let device = Device::flex();
+        let model = super::super::MaskModelConfig::new()
+            .with_input_px(16)
+            .init(&device);
+        let mut agreed = (0, 0);
+        for threshold in [Some(WEAK_THRESHOLD), Some(0.3), None] {
+            let predictor =
+                MaskPredictor::new(model.clone(), (48, 32)).with_weak_threshold(threshold);
+            for seed in 0..40 {
+                let grid = tricky_grid(9, 16, seed);
+                let instances = predictor.instances_in(&grid);
+                for k in 0..9 {
+                    let class = MaskClass::from_index(k).unwrap();
+                    let found = instances.iter().any(|i| i.class == class);
+                    assert_eq!(
+                        predictor.sees(&grid, class),
+                        found,
+                        "seed {seed}, class {k}, {threshold:?}"
+                    );
+                    agreed.0 += usize::from(found);
+                    agreed.1 += 1;
+                }
+            }
+        }
+        assert!(
+            agreed.0 > agreed.1 / 4 && agreed.0 < agreed.1,
+            "both answers occur: {agreed:?}"
+        );
+    }
 
     #[test]
     fn plane_softmax_matches_burns_softmax_over_channels() {

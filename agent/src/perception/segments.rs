@@ -114,6 +114,85 @@ pub fn weak_instances(
     weak
 }
 
+/// Whether `instances_from_probabilities` and then `weak_instances` (at `weak`, when given) of
+/// the softmax of `logits` (`[classes, side, side]`) would report an instance of `class`: the
+/// same answer bit for bit, without the softmax of every cell. A cell can take `class` as its
+/// likeliest only where its logit is within [`TIE_MARGIN`] of the cell's largest, and reach a
+/// probability `t` only where it is within `ln t` of it (the largest's exponential is 1, so
+/// the softmax's sum is at least 1): only those cells get their softmax, in the same order of
+/// operations as the whole grid's.
+pub fn class_present(
+    logits: &[f32],
+    side: usize,
+    class: MaskClass,
+    min_cells: usize,
+    weak: Option<f32>,
+) -> bool {
+    let cells = side * side;
+    let classes = logits.len() / cells.max(1);
+    let k = class.index();
+    if k == 0 || k >= classes {
+        return false;
+    }
+    let mut max = vec![f32::NEG_INFINITY; cells];
+    for plane in logits.chunks_exact(cells).take(classes) {
+        for (m, &v) in max.iter_mut().zip(plane) {
+            *m = m.max(v);
+        }
+    }
+    let margin = weak.map_or(TIE_MARGIN, |t| {
+        if t > 0.0 {
+            TIE_MARGIN.max(LN_MARGIN - t.ln())
+        } else {
+            f32::INFINITY
+        }
+    });
+    let plane = &logits[k * cells..(k + 1) * cells];
+    let mut likeliest = vec![0u8; cells];
+    let mut reaches = vec![0u8; cells];
+    for c in (0..cells).filter(|&c| plane[c] >= max[c] - margin) {
+        let probs = cell_softmax(logits, cells, classes, c, max[c]);
+        let mut best = (0, f32::MIN);
+        for (j, &p) in probs.iter().enumerate() {
+            if p > best.1 {
+                best = (j, p);
+            }
+        }
+        likeliest[c] = u8::from(best.0 == k);
+        reaches[c] = u8::from(weak.is_some_and(|t| probs[k] >= t));
+    }
+    let large_region = |label: &[u8]| {
+        let mut region = vec![usize::MAX; cells];
+        (0..cells).any(|start| {
+            label[start] == 1
+                && region[start] == usize::MAX
+                && flood(label, &mut region, start, side, start).len() >= min_cells
+        })
+    };
+    large_region(&likeliest) || (weak.is_some() && large_region(&reaches))
+}
+
+/// How far below a cell's largest logit another may lie and still tie it after the softmax:
+/// 10⁻³ is a thousand times more than rounding can close.
+const TIE_MARGIN: f32 = 1e-3;
+
+/// The same slack on `ln t` for the probability threshold.
+const LN_MARGIN: f32 = 0.01;
+
+/// One cell's softmax as the whole grid's computes it: exponentials of the logits less the
+/// cell's largest, summed in class order, each divided by the sum.
+fn cell_softmax(logits: &[f32], cells: usize, classes: usize, c: usize, max: f32) -> Vec<f32> {
+    let mut e: Vec<f32> = (0..classes)
+        .map(|j| (logits[j * cells + c] - max).exp())
+        .collect();
+    let mut sum = 0.0f32;
+    for &v in &e {
+        sum += v;
+    }
+    e.iter_mut().for_each(|v| *v /= sum);
+    e
+}
+
 /// Each cell's most likely class and its probability.
 fn argmax_cells(probs: &[f32], classes: usize, cells: usize) -> (Vec<u8>, Vec<f32>) {
     let mut label = vec![0u8; cells];
