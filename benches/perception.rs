@@ -111,6 +111,11 @@ fn inference(c: &mut Criterion) {
         g.bench_function(format!("masks_{px}px_frame_to_instances"), |b| {
             b.iter(|| masks.instances(&view).unwrap())
         });
+        // MCR-Agent's hand-over check: is the OEM's class in view (no instances drawn)?
+        let mug = agent::perception::MaskClass::from_name("Mug").unwrap();
+        g.bench_function(format!("masks_{px}px_frame_sees_class"), |b| {
+            b.iter(|| masks.sees(&masks.grid(&view).unwrap(), mug))
+        });
     }
     g.finish();
 }
