@@ -592,3 +592,67 @@ fn evaluation_shards_over_one_folder_merge_into_the_unsharded_results() {
     assert_eq!(a["sr"], b["sr"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `tools/ablations.sh` once passed `--eval-every` twice to two of its rows, which clap refuses:
+/// every training command of the scripts the README gives must parse. Each is run through the
+/// binary's own parser with `--help` last, which stops before training but after any error in
+/// the arguments before it.
+#[test]
+fn regression_the_ablation_script_passed_a_flag_twice() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    for script in ["tools/ablations.sh", "tools/dagger_full.sh"] {
+        let text = std::fs::read_to_string(root.join(script)).unwrap();
+        let mut vars: Vec<(String, String)> = vec![
+            ("$DATA".into(), "data".into()),
+            ("$RUNS".into(), "runs".into()),
+            ("$SEED".into(), "0".into()),
+            ("$M".into(), String::new()),
+            ("$epochs".into(), "8".into()),
+        ];
+        let expand = |line: &str, vars: &[(String, String)]| {
+            let mut s = line.to_string();
+            while let Some(at) = s.find("$(row ") {
+                let end = at + s[at..].find(')').unwrap();
+                let name = s[at + 6..end].to_string();
+                s.replace_range(at..=end, &format!("runs/{name}/seed0"));
+            }
+            // Longest names first, so that `$RUNS` is not read as `$R` followed by `UNS`.
+            let mut sorted = vars.to_vec();
+            sorted.sort_by_key(|(k, _)| std::cmp::Reverse(k.len()));
+            for (k, v) in &sorted {
+                s = s.replace(&format!("\"{k}\""), v).replace(k.as_str(), v);
+            }
+            s.replace('"', "")
+        };
+        let joined = text.replace("\\\n", " ");
+        let mut checked = 0;
+        for line in joined.lines().map(str::trim) {
+            if let Some((name, value)) = line.split_once("=\"").filter(|(n, _)| {
+                !n.is_empty() && n.chars().all(|c| c.is_ascii_uppercase() || c == '_')
+            }) {
+                let value = expand(value.trim_end_matches('"'), &vars);
+                vars.push((format!("${name}"), value));
+                continue;
+            }
+            let Some(rest) = line.strip_prefix("$H train ") else {
+                continue;
+            };
+            let rest = expand(rest, &vars);
+            let args: Vec<&str> = rest.split_whitespace().collect();
+            let out = hearth()
+                .arg("train")
+                .args(&args)
+                .arg("--help")
+                .output()
+                .unwrap();
+            assert!(
+                out.status.success(),
+                "{script}: `hearth train {}` is refused: {}",
+                args.join(" "),
+                String::from_utf8_lossy(&out.stderr)
+            );
+            checked += 1;
+        }
+        assert!(checked >= 2, "{script}: found {checked} training commands");
+    }
+}

@@ -16,17 +16,20 @@ M=${MASKS:+--masks $MASKS}
 DATA=$1
 RUNS=$2
 SEED=$3
-R="--data $DATA --epochs 8 --decay-epochs 6 --seed $SEED --eval-every 0"
+R="--data $DATA --epochs 8 --decay-epochs 6 --seed $SEED"
+# Closed-loop scores during training for the two rows of the learning-efficiency figure only.
+CURVE="--eval-every 2"
+NONE="--eval-every 0"
 row() { echo "$RUNS/$1/seed$SEED"; }
 
-$H train mcr $R --out "$(row full)" --eval-every 2
-$H train mcr $R --ablation wo-oem --out "$(row wo-oem)" --reuse "$(row full)"
-$H train mcr $R --ablation wo-mip --out "$(row wo-mip)" --reuse "$(row full)"
-$H train mcr $R --ablation wo-nih --out "$(row wo-nih)" --reuse "$(row full)" --eval-every 2
-$H train mcr $R --ablation oem-only --out "$(row oem-only)" --reuse "$(row wo-nih)"
-$H train mcr $R --ablation nih-only --out "$(row nih-only)" --reuse "$(row wo-oem)" --reuse "$(row wo-mip)"
-$H train seq2seq $R --out "$(row seq2seq)"
-$H train moca $R --out "$(row moca)"
+$H train mcr $R $CURVE --out "$(row full)"
+$H train mcr $R $NONE --ablation wo-oem --out "$(row wo-oem)" --reuse "$(row full)"
+$H train mcr $R $NONE --ablation wo-mip --out "$(row wo-mip)" --reuse "$(row full)"
+$H train mcr $R $CURVE --ablation wo-nih --out "$(row wo-nih)" --reuse "$(row full)"
+$H train mcr $R $NONE --ablation oem-only --out "$(row oem-only)" --reuse "$(row wo-nih)"
+$H train mcr $R $NONE --ablation nih-only --out "$(row nih-only)" --reuse "$(row wo-oem)" --reuse "$(row wo-mip)"
+$H train seq2seq $R $NONE --out "$(row seq2seq)"
+$H train moca $R $NONE --out "$(row moca)"
 
 for split in valid_seen valid_unseen; do
   E="--data $DATA --split $split --no-subgoals"
