@@ -29,12 +29,29 @@ pub(crate) fn matmul_rows(
     k: usize,
     accumulate: bool,
 ) {
-    matmul(
+    matmul_rows_strided(dst, n, lhs, rhs, m, n, k, accumulate);
+}
+
+/// [`matmul_rows`] into `dst` rows `dst_stride` apart: a block of columns of a wider matrix.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn matmul_rows_strided(
+    dst: &mut [f32],
+    dst_stride: usize,
+    lhs: &[f32],
+    rhs: &[f32],
+    m: usize,
+    n: usize,
+    k: usize,
+    accumulate: bool,
+) {
+    let (lhs_strides, rhs_strides) = ((k as isize, 1), (n as isize, 1));
+    matmul_strided(
         dst,
+        dst_stride,
         lhs,
-        (k as isize, 1),
+        lhs_strides,
         rhs,
-        (n as isize, 1),
+        rhs_strides,
         m,
         n,
         k,

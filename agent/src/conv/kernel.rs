@@ -5,7 +5,7 @@
 
 use std::cell::Cell;
 
-use crate::matmul::{matmul, matmul_rows, matmul_strided};
+use crate::matmul::{matmul, matmul_rows, matmul_rows_strided};
 
 thread_local! {
     /// The most threads this thread's convolutions spread their images over (0: one per core).
@@ -249,7 +249,7 @@ fn forward_image(image: &[f32], w: &[f32], d: &ConvDims, relu: bool, per: usize,
         let n = rows.len() * ow;
         im2col_rows(image, d, rows.clone(), &mut cols[..patch * n]);
         let dst = &mut y[r0 * ow..];
-        matmul_into(dst, ohw, w, &cols[..patch * n], d.c_out, n, patch);
+        matmul_rows_strided(dst, ohw, w, &cols[..patch * n], d.c_out, n, patch, true);
         if relu {
             for o in 0..d.c_out {
                 let row = &mut y[o * ohw + r0 * ow..][..n];
@@ -257,31 +257,6 @@ fn forward_image(image: &[f32], w: &[f32], d: &ConvDims, relu: bool, per: usize,
             }
         }
     }
-}
-
-/// `dst[o·dst_stride + j] += w[o, ·] · cols[·, j]` for `o < m`, `j < n`: `w` `[m, k]` and
-/// `cols` `[k, n]` row-major.
-fn matmul_into(
-    dst: &mut [f32],
-    dst_stride: usize,
-    w: &[f32],
-    cols: &[f32],
-    m: usize,
-    n: usize,
-    k: usize,
-) {
-    matmul_strided(
-        dst,
-        dst_stride,
-        w,
-        (k as isize, 1),
-        cols,
-        (n as isize, 1),
-        m,
-        n,
-        k,
-        true,
-    );
 }
 
 /// Gradients of a convolution's input (when asked), weight and bias.

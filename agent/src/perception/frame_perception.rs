@@ -19,10 +19,12 @@ impl FramePerception {
         if self.instances.is_none() {
             let found = match source {
                 MaskSource::Oracle => oracle_instances_of(observation).unwrap_or_default(),
-                MaskSource::Model(m) => self
-                    .grid(source, observation)
-                    .map(|g| m.instances_in(g))
-                    .unwrap_or_default(),
+                MaskSource::Model(m) => {
+                    // Once the instances are known they answer `sees`: the grid is spent.
+                    self.grid(source, observation);
+                    let grid = self.grid.replace(None).flatten();
+                    grid.map(|g| m.instances_in(g)).unwrap_or_default()
+                }
             };
             self.instances = Some(found);
         }

@@ -207,23 +207,26 @@ impl MaskPredictor {
     /// Each output cell's class probabilities: `[119, side, side]` and `side`.
     pub fn probabilities(&self, view: &RgbView<'_>) -> Result<(Vec<f32>, usize), AgentError> {
         let grid = self.grid(view)?;
-        Ok((grid.probabilities(), grid.side))
+        let side = grid.side;
+        Ok((grid.into_probabilities(), side))
     }
 
     /// The instances in a frame: the likeliest class's regions, largest first, then the weak
     /// instances of the classes that have none.
     pub fn instances(&self, view: &RgbView<'_>) -> Result<Vec<Instance>, AgentError> {
-        Ok(self.instances_in(&self.grid(view)?))
+        Ok(self.instances_in(self.grid(view)?))
     }
 
-    /// [`MaskPredictor::instances`] of a frame whose grid is computed.
-    pub fn instances_in(&self, grid: &ClassGrid) -> Vec<Instance> {
-        let (p, side) = (grid.probabilities(), grid.side);
-        let (w, h) = grid.frame;
+    /// [`MaskPredictor::instances`] of a frame whose grid is computed (its logits become the
+    /// probabilities in place).
+    pub fn instances_in(&self, grid: ClassGrid) -> Vec<Instance> {
+        let (side, frame) = (grid.side, grid.frame);
+        let p = grid.into_probabilities();
+        let (w, h) = frame;
         let min_cells = min_instance_cells(side);
         let mut found = instances_from_probabilities(&p, side, w, h, min_cells);
         if let Some(t) = self.weak_threshold {
-            let weak = weak_instances(&p, side, grid.frame, &found, t, min_cells);
+            let weak = weak_instances(&p, side, frame, &found, t, min_cells);
             found.extend(weak);
         }
         found
@@ -262,8 +265,8 @@ impl ClassGrid {
     }
 
     /// The softmax of every cell: `[classes, side, side]`.
-    pub fn probabilities(&self) -> Vec<f32> {
-        let mut values = self.logits.clone();
+    pub fn into_probabilities(self) -> Vec<f32> {
+        let mut values = self.logits;
         softmax_planes(&mut values, self.classes, self.side * self.side);
         values
     }
@@ -417,7 +420,7 @@ mod tests {
                 MaskPredictor::new(model.clone(), (48, 32)).with_weak_threshold(threshold);
             for seed in 0..40 {
                 let grid = tricky_grid(9, 16, seed);
-                let instances = predictor.instances_in(&grid);
+                let instances = predictor.instances_in(grid.clone());
                 for k in 0..9 {
                     let class = MaskClass::from_index(k).unwrap();
                     let found = instances.iter().any(|i| i.class == class);
