@@ -128,6 +128,15 @@ fn the_expert_acting_through_oracle_masks_chosen_by_class_still_solves_most_epis
     }
     assert_eq!(paths.len(), 14);
     assert!(solved >= 10, "{solved} of 14 solved");
+    // Every refused interaction is listed with what was in view, and only those.
+    let (sent, succeeded) = factory.tally.counts();
+    let failures = factory.tally.failures();
+    assert_eq!(failures.len() as u64, sent - succeeded);
+    for f in &failures {
+        assert!(!f.target.is_empty() && !f.goal.is_empty(), "{f:?}");
+        assert_eq!(f.chosen_score.is_some(), f.chosen_pixels > 0, "{f:?}");
+        assert!(f.candidates.iter().all(|c| c.overlap_pixels <= f.target_pixels), "{f:?}");
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -7,7 +7,9 @@
 # DATA is a `hearth gen` dataset (train, valid_seen, valid_unseen) with `hearth perception
 # features` cached. Every command resumes where a killed run stopped, and rows copy the
 # policies they share with earlier rows (--reuse) instead of training them again; rerun the
-# script with the same arguments to continue. HEARTH names the binary (default: hearth).
+# script with the same arguments to continue. Each row is evaluated as soon as it is trained
+# (a split whose results exist is not evaluated again), so a run cut short leaves whole rows
+# that `hearth report ablations` can already collect. HEARTH names the binary (default: hearth).
 set -eu
 H=${HEARTH:-hearth}
 # MASKS names the evaluations' mask model (default: the shipped one); the README's tables used
@@ -21,29 +23,37 @@ R="--data $DATA --epochs 8 --decay-epochs 6 --seed $SEED"
 CURVE="--eval-every 2"
 NONE="--eval-every 0"
 row() { echo "$RUNS/$1/seed$SEED"; }
+# evaluate AGENT ROW MODEL [EVAL FLAGS]: the row's results on both validation splits.
+evaluate() {
+  agent=$1 name=$2 model=$3
+  shift 3
+  mkdir -p "$(row "$name")"
+  for split in valid_seen valid_unseen; do
+    out="$(row "$name")/$split.json"
+    [ -f "$out" ] || $H eval --agent "$agent" $M --mcr "$model" --data "$DATA" --split "$split" \
+      --no-subgoals "$@" --out "$out"
+  done
+}
 
 $H train mcr $R $CURVE --out "$(row full)"
-$H train mcr $R $NONE --ablation wo-oem --out "$(row wo-oem)" --reuse "$(row full)"
+evaluate mcr full "$(row full)"
+# The rows that only change how the full agent runs.
+evaluate mcr wo-lem "$(row full)" --no-loop-escape
+evaluate mcr oracle "$(row full)" --perception oracle
 $H train mcr $R $NONE --ablation wo-mip --out "$(row wo-mip)" --reuse "$(row full)"
-$H train mcr $R $CURVE --ablation wo-nih --out "$(row wo-nih)" --reuse "$(row full)"
-$H train mcr $R $NONE --ablation oem-only --out "$(row oem-only)" --reuse "$(row wo-nih)"
+evaluate mcr wo-mip "$(row wo-mip)"
+$H train mcr $R $NONE --ablation wo-oem --out "$(row wo-oem)" --reuse "$(row full)"
+evaluate mcr wo-oem "$(row wo-oem)"
 $H train mcr $R $NONE --ablation nih-only --out "$(row nih-only)" --reuse "$(row wo-oem)" --reuse "$(row wo-mip)"
+evaluate mcr nih-only "$(row nih-only)"
+$H train mcr $R $CURVE --ablation wo-nih --out "$(row wo-nih)" --reuse "$(row full)"
+evaluate mcr wo-nih "$(row wo-nih)"
+$H train mcr $R $NONE --ablation oem-only --out "$(row oem-only)" --reuse "$(row wo-nih)"
+evaluate mcr oem-only "$(row oem-only)"
 $H train seq2seq $R $NONE --out "$(row seq2seq)"
+evaluate seq2seq seq2seq "$(row seq2seq)"
 $H train moca $R $NONE --out "$(row moca)"
-
-for split in valid_seen valid_unseen; do
-  E="--data $DATA --split $split --no-subgoals"
-  for r in full wo-oem wo-nih wo-mip oem-only nih-only; do
-    $H eval --agent mcr $M --mcr "$(row $r)" $E --out "$(row $r)/$split.json"
-  done
-  for b in seq2seq moca; do
-    $H eval --agent $b $M --mcr "$(row $b)" $E --out "$(row $b)/$split.json"
-  done
-  # The rows that only change how the full agent runs.
-  mkdir -p "$(row wo-lem)" "$(row oracle)"
-  $H eval --agent mcr $M --mcr "$(row full)" $E --no-loop-escape --out "$(row wo-lem)/$split.json"
-  $H eval --agent mcr $M --mcr "$(row full)" $E --perception oracle --out "$(row oracle)/$split.json"
-done
+evaluate moca moca "$(row moca)"
 
 $H report ablations --runs "$RUNS" --out "$RUNS/tables"
 $H report curves --run "MCR-Agent=$(row full)" --run "flat (w/o NIH)=$(row wo-nih)" \

@@ -164,6 +164,22 @@ impl MaskClass {
         MASK_CLASS_NAMES[self.index()]
     }
 
+    /// For a piece of a cut or cracked object (`AppleSliced`, `EggCracked`, ...), the class of
+    /// the whole object it came from; `None` for every other class. Slicing removes the whole
+    /// object, so where a frame shows its material the pieces are what is there.
+    pub fn whole(self) -> Option<MaskClass> {
+        let whole = match self.name() {
+            "AppleSliced" => "Apple",
+            "TomatoSliced" => "Tomato",
+            "LettuceSliced" => "Lettuce",
+            "BreadSliced" => "Bread",
+            "PotatoSliced" => "Potato",
+            "EggCracked" => "Egg",
+            _ => return None,
+        };
+        MaskClass::from_name(whole)
+    }
+
     /// Every class but the background, in id order.
     pub fn objects() -> impl Iterator<Item = MaskClass> {
         (1..Self::COUNT).map(|i| MaskClass(i as u8))
@@ -212,6 +228,16 @@ mod tests {
         names.sort_unstable();
         names.dedup();
         assert_eq!(names.len(), 119, "no name twice");
+    }
+
+    #[test]
+    fn pieces_name_the_class_of_the_object_they_were_cut_from() {
+        let whole = |n: &str| MaskClass::from_name(n).unwrap().whole().map(MaskClass::name);
+        assert_eq!(whole("AppleSliced"), Some("Apple"));
+        assert_eq!(whole("EggCracked"), Some("Egg"));
+        assert_eq!(whole("PotatoSliced"), Some("Potato"));
+        assert_eq!(whole("Apple"), None);
+        assert_eq!(whole("SinkBasin"), None);
     }
 
     #[test]

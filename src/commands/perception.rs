@@ -441,6 +441,8 @@ struct PerceptionResults {
     sr: f64,
     episodes: usize,
     by_class: std::collections::BTreeMap<String, ClassIou>,
+    /// Every interaction the simulator refused, with what perception had chosen.
+    failures: Vec<agent::perception::FailedInteraction>,
 }
 
 #[derive(Serialize)]
@@ -499,6 +501,7 @@ fn run_eval(a: EvalArgs) -> anyhow::Result<ExitCode> {
         sr: metrics.sr,
         episodes: metrics.episodes,
         by_class,
+        failures: factory.tally.failures(),
     };
     println!(
         "{} frames of {}: mask IoU {:.2}% (mean of {} classes); {} interactions, {:.2}% succeed; SR {:.2}% on {} episodes",

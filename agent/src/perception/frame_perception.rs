@@ -31,9 +31,24 @@ impl FramePerception {
         self.instances.as_deref().unwrap_or_default()
     }
 
-    /// Whether `source` finds an instance of `class` in `observation`: the instances' answer,
-    /// from the mask model's grid alone when the instances are not computed yet.
+    /// Whether `source` finds an instance [`InstanceSelector::select`](super::InstanceSelector)
+    /// would choose for `class` in `observation` (one of `class`, or for a slice of its whole
+    /// object's class): the instances' answer, from the mask model's grid alone when the
+    /// instances are not computed yet.
     pub fn sees(
+        &mut self,
+        source: &MaskSource,
+        observation: &Observation<'_>,
+        class: MaskClass,
+    ) -> bool {
+        self.sees_class(source, observation, class)
+            || class
+                .whole()
+                .is_some_and(|w| self.sees_class(source, observation, w))
+    }
+
+    /// Whether `source` finds an instance of exactly `class`.
+    fn sees_class(
         &mut self,
         source: &MaskSource,
         observation: &Observation<'_>,

@@ -6,7 +6,11 @@ use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 
-use hearth_api::{Action, Agent, AgentFactory, EpisodeInfo, LowAction, Observation, Target};
+use hearth_api::{
+    Action, Agent, AgentFactory, EpisodeInfo, InstanceId, LowAction, Mask, Observation, Privileged,
+    Target,
+};
+use serde::Serialize;
 
 use super::{Instance, InstanceSelector, MaskClass, MaskPredictor, oracle_instances_of};
 
@@ -39,20 +43,78 @@ impl MaskSource {
     }
 }
 
+/// One interaction the simulator refused, with what perception had in view when it was sent:
+/// where the interaction-success measure loses, interaction by interaction.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FailedInteraction {
+    /// The episode's goal statement (episodes run in parallel; this and `step` name the
+    /// interaction).
+    pub goal: String,
+    /// Steps taken before it.
+    pub step: usize,
+    pub action: String,
+    /// The expert's target and its type.
+    pub target: String,
+    pub target_type: String,
+    /// The target's class (`unknown`: its type has none).
+    pub class: String,
+    /// The target's true pixels in the frame.
+    pub target_pixels: u64,
+    /// Every instance of the class perception found in the frame.
+    pub candidates: Vec<Candidate>,
+    /// The chosen instance's score and pixels (`None`: nothing of the class was found).
+    pub chosen_score: Option<f32>,
+    pub chosen_pixels: u64,
+    /// The chosen mask's pixels on the target.
+    pub overlap_pixels: u64,
+    /// The type of the object the chosen mask overlaps best by IoU (ALFRED's rule, without
+    /// its filter of interactable types), or `None` for an empty mask.
+    pub best_iou_type: Option<String>,
+}
+
+/// An instance of the target's class in a failed interaction's frame.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Candidate {
+    pub score: f32,
+    pub pixels: u64,
+    /// Its pixels on the target.
+    pub overlap_pixels: u64,
+    /// Its centroid, in pixels from the frame's top-left.
+    pub centroid: (f32, f32),
+}
+
+/// An interaction sent, waiting for the next observation to say whether it succeeded.
+struct Sent {
+    action: &'static str,
+    failure: FailedInteraction,
+}
+
 /// Interactions sent and those the simulator carried out, over every agent of a factory, by
-/// action and in all; and how often perception found nothing of the target's class.
+/// action and in all; how often perception found nothing of the target's class; and every
+/// failed interaction.
 #[derive(Debug, Default)]
 pub struct InteractionTally {
     by_action: Mutex<BTreeMap<String, (u64, u64)>>,
     missing: AtomicU64,
+    failures: Mutex<Vec<FailedInteraction>>,
 }
 
 impl InteractionTally {
-    fn record(&self, action: &str, success: bool) {
+    fn record(&self, sent: Sent, success: bool) {
         let mut map = self.by_action.lock().expect("tally lock");
-        let e = map.entry(action.to_string()).or_default();
+        let e = map.entry(sent.action.to_string()).or_default();
         e.0 += 1;
         e.1 += u64::from(success);
+        if !success {
+            self.failures.lock().expect("tally lock").push(sent.failure);
+        }
+    }
+
+    /// Every failed interaction, ordered by goal and step (the same for any number of jobs).
+    pub fn failures(&self) -> Vec<FailedInteraction> {
+        let mut f = self.failures.lock().expect("tally lock").clone();
+        f.sort_by(|a, b| (&a.goal, a.step).cmp(&(&b.goal, b.step)));
+        f
     }
 
     /// (sent, succeeded) over all actions.
@@ -106,6 +168,7 @@ impl AgentFactory for PerceivedExpertFactory {
             subgoal: None,
             tally: self.tally.clone(),
             awaiting: None,
+            goal: String::new(),
         })
     }
 }
@@ -120,9 +183,10 @@ pub struct PerceivedExpert {
     /// The subgoal of the last interaction: selection starts over with each subgoal.
     subgoal: Option<usize>,
     tally: Arc<InteractionTally>,
-    /// The last action's name when it was an interaction, whose outcome this observation
-    /// tells.
-    awaiting: Option<&'static str>,
+    /// The last action when it was an interaction, whose outcome this observation tells.
+    awaiting: Option<Sent>,
+    /// The episode's goal statement.
+    goal: String,
 }
 
 impl PerceivedExpert {
@@ -158,11 +222,12 @@ impl Agent for PerceivedExpert {
         self.selector = InstanceSelector::new();
         self.subgoal = None;
         self.awaiting = None;
+        self.goal = episode.goal.to_string();
     }
 
     fn act(&mut self, obs: &Observation<'_>) -> Action {
-        if let Some(action) = self.awaiting.take() {
-            self.tally.record(action, obs.last_success);
+        if let Some(sent) = self.awaiting.take() {
+            self.tally.record(sent, obs.last_success);
         }
         let Some(a) = self.actions.get(self.next).cloned() else {
             return Action::Done;
@@ -182,15 +247,99 @@ impl Agent for PerceivedExpert {
             .find(|o| &o.id == id)
             .and_then(|o| MaskClass::from_name(&o.object_type));
         let instances = self.instances(obs);
-        self.awaiting = Some(a.action.name());
-        let mask = class
-            .and_then(|c| self.selector.select(&instances, c))
+        let chosen = class.and_then(|c| self.selector.select(&instances, c));
+        let candidates: Vec<&Instance> = instances
+            .iter()
+            .filter(|i| Some(i.class) == class || class.and_then(MaskClass::whole) == Some(i.class))
+            .collect();
+        let chosen_score = chosen.map(|i| i.score);
+        let mask = chosen
             .map(|i| i.mask.clone())
             // Nothing of the class in view: an empty mask, which the simulator refuses.
             .unwrap_or_else(|| {
                 self.tally.missing.fetch_add(1, Ordering::Relaxed);
-                hearth_api::Mask::from_bitmap(&[], p.frame.width, p.frame.height)
+                Mask::from_bitmap(&[], p.frame.width, p.frame.height)
             });
+        let failure = describe(
+            &p,
+            id,
+            &mask,
+            &candidates,
+            FailedInteraction {
+                goal: self.goal.clone(),
+                step: obs.step,
+                action: a.action.name().to_string(),
+                target: id.to_string(),
+                target_type: String::new(),
+                class: class.map_or_else(|| "unknown".into(), |c| c.name().to_string()),
+                target_pixels: 0,
+                candidates: Vec::new(),
+                chosen_score,
+                chosen_pixels: 0,
+                overlap_pixels: 0,
+                best_iou_type: None,
+            },
+        );
+        self.awaiting = Some(Sent {
+            action: a.action.name(),
+            failure,
+        });
         a.action.with_target(Target::Mask(mask)).unwrap_or(a.action)
     }
+}
+
+/// `failure` with what the privileged frame says of `mask`: the target's pixels, the mask's,
+/// their overlap, and the type of the object the mask overlaps best by IoU.
+fn describe(
+    p: &Privileged<'_>,
+    target: &hearth_api::ObjectId,
+    mask: &Mask,
+    candidates: &[&Instance],
+    mut failure: FailedInteraction,
+) -> FailedInteraction {
+    let objects = &p.metadata.objects;
+    let target = objects.iter().position(|o| &o.id == target);
+    let on_target = |m: &Mask| -> u64 {
+        let Some(t) = target else { return 0 };
+        m.to_bitmap()
+            .iter()
+            .zip(&p.frame.instance)
+            .filter(|&(&b, &id)| b != 0 && id.entity_index() == Some(t))
+            .count() as u64
+    };
+    failure.candidates = candidates
+        .iter()
+        .map(|i| Candidate {
+            score: i.score,
+            pixels: i.pixels(),
+            overlap_pixels: on_target(&i.mask),
+            centroid: i.centroid().unwrap_or_default(),
+        })
+        .collect();
+    let bits = mask.to_bitmap();
+    let (mut inter, mut area) = (vec![0u64; objects.len()], vec![0u64; objects.len()]);
+    for (&b, &id) in bits.iter().zip(&p.frame.instance) {
+        failure.chosen_pixels += u64::from(b != 0);
+        if let Some(i) = InstanceId::entity_index(id).filter(|&i| i < objects.len()) {
+            area[i] += 1;
+            inter[i] += u64::from(b != 0);
+        }
+    }
+    if let Some(t) = target {
+        failure.target_type = objects[t].object_type.clone();
+        failure.target_pixels = area[t];
+        failure.overlap_pixels = inter[t];
+    }
+    let held = p.metadata.held_object.as_ref();
+    failure.best_iou_type = (0..objects.len())
+        .filter(|&i| inter[i] > 0 && Some(&objects[i].id) != held)
+        .map(|i| {
+            (
+                inter[i] as f64 / (area[i] + failure.chosen_pixels - inter[i]) as f64,
+                i,
+            )
+        })
+        .max_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)))
+        .map(|(_, i)| objects[i].object_type.clone());
+    failure
 }

@@ -24,12 +24,24 @@ impl InstanceSelector {
     }
 
     /// The instance of `class` to act on among `instances`, or `None` when none shows it.
-    /// Equal scores go to the larger instance, then the earlier.
+    /// Equal scores go to the larger instance, then the earlier. A piece of a sliced object
+    /// (`TomatoSliced`) that no instance shows is looked for as the whole object's class
+    /// ([`MaskClass::whole`]): the mask model often names the pieces by what they were cut
+    /// from, and once cut the whole object is gone.
     pub fn select<'a>(
         &mut self,
         instances: &'a [Instance],
         class: MaskClass,
     ) -> Option<&'a Instance> {
+        let shown = |c: MaskClass| {
+            instances
+                .iter()
+                .any(|i| i.class == c && i.centroid().is_some())
+        };
+        let class = match class.whole() {
+            Some(whole) if !shown(class) && shown(whole) => whole,
+            _ => class,
+        };
         let of_class = instances
             .iter()
             .filter(|i| i.class == class && i.centroid().is_some());
@@ -99,6 +111,25 @@ mod tests {
         assert!(s.select(&frame2, cup).is_none());
         assert_eq!(s.select(&frame1, cup).unwrap().score, 1.0);
         assert_eq!(s.select(&frame2, mug).unwrap().score, 0.95);
+    }
+
+    #[test]
+    fn a_slice_no_instance_shows_is_looked_for_as_the_whole_object() {
+        let slice = MaskClass::from_name("TomatoSliced").unwrap();
+        let named_whole = [boxed("Tomato", 0.7, 4, 4), boxed("Bread", 0.9, 10, 10)];
+        let chosen = InstanceSelector::new().select(&named_whole, slice).unwrap();
+        assert_eq!(chosen.class.name(), "Tomato");
+        // Where the slice's own class is shown, it is what is chosen.
+        let both = [
+            boxed("Tomato", 0.9, 4, 4),
+            boxed("TomatoSliced", 0.3, 10, 10),
+        ];
+        let chosen = InstanceSelector::new().select(&both, slice).unwrap();
+        assert_eq!(chosen.class.name(), "TomatoSliced");
+        // And the whole object is never looked for as its slices.
+        let tomato = MaskClass::from_name("Tomato").unwrap();
+        let slices = [boxed("TomatoSliced", 0.9, 4, 4)];
+        assert!(InstanceSelector::new().select(&slices, tomato).is_none());
     }
 
     #[test]
