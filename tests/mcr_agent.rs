@@ -386,3 +386,29 @@ fn the_flat_policys_sequence_is_the_whole_episode_ending_with_stop_and_each_segm
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The ablation runs' results kept in the repository (`results/ablations/`, one folder per row
+/// and seed, as `tools/ablations.sh` writes them) stay readable by `hearth report`: a change to
+/// the results format that old runs cannot be read in fails here, not in a later session's
+/// table.
+#[test]
+fn the_kept_ablation_results_collect_into_the_tables_and_the_curves() {
+    let runs = common::repo().join("results/ablations");
+    let dir = common::temp_dir("kept-ablations");
+    let tables = dir.join("tables");
+    let (table, _) = common::hearth_ok(&[
+        "report", "ablations", "--runs", runs.to_str().unwrap(), "--out", tables.to_str().unwrap(),
+    ]);
+    assert!(table.contains("| a) | MCR-Agent |"), "{table}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tables.join("ablations.json")).unwrap()).unwrap();
+    let full = json.as_array().unwrap().iter().find(|r| r["row"] == "full").unwrap();
+    for split in ["valid_seen", "valid_unseen"] {
+        assert!(full["splits"][split]["sr"]["mean"].as_f64().is_some(), "{full}");
+    }
+    let figure = dir.join("curves.png");
+    let run = format!("MCR-Agent={}", runs.join("full/seed1").display());
+    common::hearth_ok(&["report", "curves", "--run", &run, "--out", figure.to_str().unwrap()]);
+    assert!(std::fs::metadata(&figure).unwrap().len() > 10_000);
+    let _ = std::fs::remove_dir_all(&dir);
+}
