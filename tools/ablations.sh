@@ -10,6 +10,8 @@
 # script with the same arguments to continue. Each row is evaluated as soon as it is trained
 # (a split whose results exist is not evaluated again), so a run cut short leaves whole rows
 # that `hearth report ablations` can already collect. HEARTH names the binary (default: hearth).
+# KEEP names a folder (the repository's results/ablations) that each finished row's results,
+# and the curve rows' closed-loop scores, are copied into as <row>/seed<SEED>/.
 set -eu
 H=${HEARTH:-hearth}
 # MASKS names the evaluations' mask model (default: the shipped one); the README's tables used
@@ -33,6 +35,17 @@ evaluate() {
     [ -f "$out" ] || $H eval --agent "$agent" $M --mcr "$model" --data "$DATA" --split "$split" \
       --no-subgoals "$@" --out "$out"
   done
+  keep "$name"
+}
+# keep ROW: the row's results (and closed-loop scores, if any) into KEEP.
+keep() {
+  [ -n "${KEEP:-}" ] || return 0
+  mkdir -p "$KEEP/$1/seed$SEED"
+  cp "$(row "$1")"/valid_seen.json "$(row "$1")"/valid_unseen.json "$KEEP/$1/seed$SEED/"
+  if [ -d "$(row "$1")/closed_loop" ]; then
+    mkdir -p "$KEEP/$1/seed$SEED/closed_loop"
+    cp "$(row "$1")"/closed_loop/*.json "$KEEP/$1/seed$SEED/closed_loop/"
+  fi
 }
 
 $H train mcr $R $CURVE --out "$(row full)"
