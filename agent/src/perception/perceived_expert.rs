@@ -60,7 +60,8 @@ pub struct FailedInteraction {
     pub class: String,
     /// The target's true pixels in the frame.
     pub target_pixels: u64,
-    /// Every instance of the class perception found in the frame.
+    /// Every instance of the class perception found in the frame (for a cut piece, also of
+    /// its whole object's class, which selection falls back to).
     pub candidates: Vec<Candidate>,
     /// The chosen instance's score and pixels (`None`: nothing of the class was found).
     pub chosen_score: Option<f32>,
