@@ -134,8 +134,9 @@ fn the_expert_acting_through_oracle_masks_chosen_by_class_still_solves_most_epis
     assert_eq!(failures.len() as u64, sent - succeeded);
     for f in &failures {
         assert!(!f.target.is_empty() && !f.goal.is_empty(), "{f:?}");
-        assert_eq!(f.chosen_score.is_some(), f.chosen_pixels > 0, "{f:?}");
-        assert!(f.candidates.iter().all(|c| c.overlap_pixels <= f.target_pixels), "{f:?}");
+        let seen = &f.in_view;
+        assert_eq!(f.chosen_score.is_some(), seen.chosen_pixels > 0, "{f:?}");
+        assert!(seen.candidates.iter().all(|c| c.overlap_pixels <= seen.target_pixels), "{f:?}");
     }
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -40,11 +40,12 @@ evaluate() {
 # keep ROW: the row's results (and closed-loop scores, if any) into KEEP.
 keep() {
   [ -n "${KEEP:-}" ] || return 0
-  mkdir -p "$KEEP/$1/seed$SEED"
-  cp "$(row "$1")"/valid_seen.json "$(row "$1")"/valid_unseen.json "$KEEP/$1/seed$SEED/"
-  if [ -d "$(row "$1")/closed_loop" ]; then
-    mkdir -p "$KEEP/$1/seed$SEED/closed_loop"
-    cp "$(row "$1")"/closed_loop/*.json "$KEEP/$1/seed$SEED/closed_loop/"
+  from=$(row "$1") to="$KEEP/$1/seed$SEED"
+  mkdir -p "$to"
+  cp "$from/valid_seen.json" "$from/valid_unseen.json" "$to/"
+  if [ -d "$from/closed_loop" ]; then
+    mkdir -p "$to/closed_loop"
+    cp "$from"/closed_loop/*.json "$to/closed_loop/"
   fi
 }
 

@@ -21,7 +21,10 @@ pub use frame_perception::FramePerception;
 pub use instance::Instance;
 pub use mask_model::{MaskModel, MaskModelConfig};
 pub use oracle::{ORACLE_MIN_PIXELS, oracle_instances, oracle_instances_of};
-pub use perceived_expert::{Candidate, FailedInteraction, InteractionTally, MaskSource, PerceivedExpert, PerceivedExpertFactory};
+pub use perceived_expert::{
+    Candidate, FailedInteraction, InView, InteractionTally, MaskSource, PerceivedExpert,
+    PerceivedExpertFactory,
+};
 pub use predictor::{
     ClassGrid, FeatureEncoder, MIN_INSTANCE_CELLS, MIN_INSTANCE_CELLS_FINE, MaskPredictor,
     WEAK_THRESHOLD, compact_perception,

@@ -7,8 +7,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 
 use hearth_api::{
-    Action, Agent, AgentFactory, EpisodeInfo, InstanceId, LowAction, Mask, Observation, Privileged,
-    Target,
+    Action, Agent, AgentFactory, EpisodeInfo, LowAction, Mask, Observation, Privileged, Target,
 };
 use serde::Serialize;
 
@@ -53,18 +52,27 @@ pub struct FailedInteraction {
     /// Steps taken before it.
     pub step: usize,
     pub action: String,
-    /// The expert's target and its type.
+    /// The expert's target.
     pub target: String,
-    pub target_type: String,
     /// The target's class (`unknown`: its type has none).
     pub class: String,
+    /// The chosen instance's score (`None`: nothing of the class was found).
+    pub chosen_score: Option<f32>,
+    #[serde(flatten)]
+    pub in_view: InView,
+}
+
+/// What the privileged frame says of an interaction's mask and candidates.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct InView {
+    /// The target's type (empty: the target is not in the world, as a slice never cut).
+    pub target_type: String,
     /// The target's true pixels in the frame.
     pub target_pixels: u64,
     /// Every instance of the class perception found in the frame (for a cut piece, also of
     /// its whole object's class, which selection falls back to).
     pub candidates: Vec<Candidate>,
-    /// The chosen instance's score and pixels (`None`: nothing of the class was found).
-    pub chosen_score: Option<f32>,
+    /// The chosen mask's pixels.
     pub chosen_pixels: u64,
     /// The chosen mask's pixels on the target.
     pub overlap_pixels: u64,
@@ -261,26 +269,15 @@ impl Agent for PerceivedExpert {
                 self.tally.missing.fetch_add(1, Ordering::Relaxed);
                 Mask::from_bitmap(&[], p.frame.width, p.frame.height)
             });
-        let failure = describe(
-            &p,
-            id,
-            &mask,
-            &candidates,
-            FailedInteraction {
-                goal: self.goal.clone(),
-                step: obs.step,
-                action: a.action.name().to_string(),
-                target: id.to_string(),
-                target_type: String::new(),
-                class: class.map_or_else(|| "unknown".into(), |c| c.name().to_string()),
-                target_pixels: 0,
-                candidates: Vec::new(),
-                chosen_score,
-                chosen_pixels: 0,
-                overlap_pixels: 0,
-                best_iou_type: None,
-            },
-        );
+        let failure = FailedInteraction {
+            goal: self.goal.clone(),
+            step: obs.step,
+            action: a.action.name().to_string(),
+            target: id.to_string(),
+            class: class.map_or_else(|| "unknown".into(), |c| c.name().to_string()),
+            chosen_score,
+            in_view: in_view(&p, id, &mask, &candidates),
+        };
         self.awaiting = Some(Sent {
             action: a.action.name(),
             failure,
@@ -289,58 +286,63 @@ impl Agent for PerceivedExpert {
     }
 }
 
-/// `failure` with what the privileged frame says of `mask`: the target's pixels, the mask's,
-/// their overlap, and the type of the object the mask overlaps best by IoU.
-fn describe(
+/// What the privileged frame says of `mask` and `candidates`: the target's pixels, the mask's,
+/// their overlaps, and the type of the object the mask overlaps best by IoU.
+fn in_view(
     p: &Privileged<'_>,
     target: &hearth_api::ObjectId,
     mask: &Mask,
     candidates: &[&Instance],
-    mut failure: FailedInteraction,
-) -> FailedInteraction {
+) -> InView {
     let objects = &p.metadata.objects;
     let target = objects.iter().position(|o| &o.id == target);
-    let on_target = |m: &Mask| -> u64 {
-        let Some(t) = target else { return 0 };
-        m.to_bitmap()
-            .iter()
-            .zip(&p.frame.instance)
-            .filter(|&(&b, &id)| b != 0 && id.entity_index() == Some(t))
-            .count() as u64
-    };
-    failure.candidates = candidates
-        .iter()
-        .map(|i| Candidate {
-            score: i.score,
-            pixels: i.pixels(),
-            overlap_pixels: on_target(&i.mask),
-            centroid: i.centroid().unwrap_or_default(),
-        })
-        .collect();
-    let bits = mask.to_bitmap();
-    let (mut inter, mut area) = (vec![0u64; objects.len()], vec![0u64; objects.len()]);
-    for (&b, &id) in bits.iter().zip(&p.frame.instance) {
-        failure.chosen_pixels += u64::from(b != 0);
-        if let Some(i) = InstanceId::entity_index(id).filter(|&i| i < objects.len()) {
-            area[i] += 1;
-            inter[i] += u64::from(b != 0);
+    // The frame's pixels per object, then the mask's pixels and its pixels on each object.
+    let mut area = vec![0u64; objects.len()];
+    for i in p.frame.instance.iter().filter_map(|id| id.entity_index()) {
+        if let Some(a) = area.get_mut(i) {
+            *a += 1;
         }
     }
-    if let Some(t) = target {
-        failure.target_type = objects[t].object_type.clone();
-        failure.target_pixels = area[t];
-        failure.overlap_pixels = inter[t];
-    }
+    let overlaps = |m: &Mask| -> (u64, Vec<u64>) {
+        let mut inter = vec![0u64; objects.len()];
+        let mut pixels = 0;
+        for (&b, id) in m.to_bitmap().iter().zip(&p.frame.instance) {
+            if b == 0 {
+                continue;
+            }
+            pixels += 1;
+            if let Some(n) = id.entity_index().and_then(|i| inter.get_mut(i)) {
+                *n += 1;
+            }
+        }
+        (pixels, inter)
+    };
+    let on_target = |inter: &[u64]| target.map_or(0, |t| inter[t]);
+    let (chosen_pixels, inter) = overlaps(mask);
     let held = p.metadata.held_object.as_ref();
-    failure.best_iou_type = (0..objects.len())
-        .filter(|&i| inter[i] > 0 && Some(&objects[i].id) != held)
-        .map(|i| {
-            (
-                inter[i] as f64 / (area[i] + failure.chosen_pixels - inter[i]) as f64,
-                i,
-            )
-        })
-        .max_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)))
-        .map(|(_, i)| objects[i].object_type.clone());
-    failure
+    InView {
+        target_type: target.map_or_else(String::new, |t| objects[t].object_type.clone()),
+        target_pixels: target.map_or(0, |t| area[t]),
+        candidates: candidates
+            .iter()
+            .map(|i| Candidate {
+                score: i.score,
+                pixels: i.pixels(),
+                overlap_pixels: on_target(&overlaps(&i.mask).1),
+                centroid: i.centroid().unwrap_or_default(),
+            })
+            .collect(),
+        chosen_pixels,
+        overlap_pixels: on_target(&inter),
+        best_iou_type: (0..objects.len())
+            .filter(|&i| inter[i] > 0 && Some(&objects[i].id) != held)
+            .map(|i| {
+                (
+                    inter[i] as f64 / (area[i] + chosen_pixels - inter[i]) as f64,
+                    i,
+                )
+            })
+            .max_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)))
+            .map(|(_, i)| objects[i].object_type.clone()),
+    }
 }
